@@ -1,0 +1,1 @@
+"""Behaviour: the mission state machine and its recovery rules."""

@@ -1,0 +1,1 @@
+"""YAML configuration shipped with trolleybot (read with trolleybot.config)."""

@@ -1,0 +1,1 @@
+"""UMCP perception: network (training only), ONNX runtime, decoding, geometry, rear-plane refinement."""

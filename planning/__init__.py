@@ -1,0 +1,1 @@
+"""Planning: maps and footprints, OMPL planner, staging/dock/corral poses, Ruckig profiles."""

@@ -1,0 +1,369 @@
+"""The digital twin: a PyBullet hall with the robot, trolleys and people, behind reset/step.
+
+``Twin.reset(seed, scene)`` builds a scene and returns the first :class:`Observation`;
+``Twin.step(command)`` advances one control period and returns the next. Observations hold only
+what the robot's own sensors give (odometry, joint states, grasp switch, camera frames); ground
+truth comes from :meth:`Twin.truth` and :meth:`Twin.frame_truth` and is for labels, metrics and
+tests only.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+import pybullet
+from pybullet_utils.bullet_client import BulletClient
+
+from trolleybot.camera_model import PinholeCamera
+from trolleybot.frames import Pose2, quaternion_from_rotation
+from trolleybot.settings import (
+    CameraConfig,
+    MissionConfig,
+    RobotConfig,
+    SceneConfig,
+    TrolleyConfig,
+    load_camera,
+    load_mission,
+    load_robot,
+    load_scene,
+    load_trolley,
+)
+from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout
+from trolleybot.sim.camera import Lighting, RenderTruth, RgbdImage, SimCamera
+from trolleybot.sim.hall import HallBodies, build_hall
+from trolleybot.sim.labels import KeypointLabels, keypoint_labels
+from trolleybot.sim.people import SimPerson
+from trolleybot.sim.robot import JointStates, JointTargets, SimRobot
+from trolleybot.sim.trolley import SimTrolley, TrolleyTruth
+from trolleybot.sim.urdf import robot_urdf
+
+GraspState = Literal["open", "closing", "holding", "refused"]
+
+
+class TwinError(RuntimeError):
+    """The twin was used out of contract (step before reset, a bad command, a bad scene)."""
+
+
+@dataclass(frozen=True)
+class Command:
+    """One control-period command: body twist in base_link and manipulator targets.
+
+    ``joints=None`` keeps the previous manipulator targets. Closing the gripper (a target gap
+    below half of the open gap) attempts a grasp; opening it releases.
+    """
+
+    v: float = 0.0  # m/s, forward
+    omega: float = 0.0  # rad/s, counter-clockwise
+    joints: JointTargets | None = None
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the robot senses after a step.
+
+    Attributes
+    ----------
+    t
+        Sim time (s).
+    odom
+        base_link pose in odom from wheel odometry (odom = base_link at reset).
+    odom_twist
+        (v m/s, omega rad/s) from wheel odometry over the last control period.
+    joints
+        Measured manipulator joint positions.
+    grasp
+        The gripper's grasp switch: open, closing, holding a trolley, or refused (closed on
+        nothing within tolerance).
+    image
+        The camera frame exposed during this step, or None (the camera runs slower than control).
+    """
+
+    t: float
+    odom: Pose2
+    odom_twist: tuple[float, float]
+    joints: JointStates
+    grasp: GraspState
+    image: RgbdImage | None
+
+
+@dataclass(frozen=True)
+class CollisionEvent:
+    t: float
+    kind: Literal["obstacle", "person", "trolley"]
+    body: int
+
+
+@dataclass(frozen=True)
+class WorldTruth:
+    """Ground truth of the whole twin at one instant (labels, metrics and tests only)."""
+
+    t: float
+    robot: Pose2  # base_link in world (map)
+    odom_origin: Pose2  # odom frame in world
+    trolleys: tuple[TrolleyTruth, ...]
+    people: tuple[Pose2, ...]
+    held_trolley: int | None  # index of the trolley in the gripper
+    collisions: tuple[CollisionEvent, ...]
+
+
+@dataclass(frozen=True)
+class FrameTruth:
+    """Ground truth of the last rendered frame."""
+
+    render: RenderTruth
+    camera: PinholeCamera
+    keypoints: tuple[KeypointLabels, ...]  # one per trolley, in trolley index order
+    trolley_bodies: tuple[int, ...]
+
+
+@dataclass
+class _Episode:
+    scene: SceneConfig
+    hall: HallBodies
+    robot: SimRobot
+    trolleys: list[SimTrolley]
+    people: list[SimPerson]
+    rng: np.random.Generator
+    odom_origin: Pose2
+    t: float = 0.0
+    steps: int = 0
+    grasp: GraspState = "open"
+    held: int | None = None
+    constraint: int | None = None
+    contacts: set[int] = field(default_factory=set)
+    collisions: list[CollisionEvent] = field(default_factory=list)
+    last_render: RenderTruth | None = None
+    last_render_trolleys: tuple[TrolleyTruth, ...] = ()
+    last_camera: PinholeCamera | None = None
+
+
+class Twin:
+    """PyBullet digital twin in DIRECT mode; owns its client and its temporary files.
+
+    Parameters
+    ----------
+    robot, camera, trolley, mission
+        Configs; the packaged defaults when None.
+    camera_model
+        Camera used for rendering; the robot's camera from ``camera`` and ``robot.camera_mount``
+        when None (dataset rendering passes a jittered one).
+    """
+
+    def __init__(
+        self,
+        robot: RobotConfig | None = None,
+        camera: CameraConfig | None = None,
+        trolley: TrolleyConfig | None = None,
+        mission: MissionConfig | None = None,
+        camera_model: PinholeCamera | None = None,
+    ):
+        self.robot_cfg = robot or load_robot()
+        self.camera_cfg = camera or load_camera()
+        self.trolley_cfg = trolley or load_trolley()
+        self.timing = (mission or load_mission()).timing
+        self.camera_model = camera_model or PinholeCamera.from_config(self.camera_cfg, self.robot_cfg.camera_mount)
+        self.physics_dt = 1.0 / self.timing.physics_rate_hz
+        self.control_dt = 1.0 / self.timing.control_rate_hz
+        self.substeps = round(self.timing.physics_rate_hz / self.timing.control_rate_hz)
+        ratio = self.timing.control_rate_hz / self.camera_cfg.rate_hz
+        if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
+            raise ValueError(
+                f"camera rate_hz {self.camera_cfg.rate_hz} must divide the control rate {self.timing.control_rate_hz} Hz"
+            )
+        self.camera_every = round(ratio)
+        with quiet_stdout():
+            self.client = BulletClient(connection_mode=pybullet.DIRECT)
+        self._workdir = new_workdir()
+        self.camera = SimCamera(self.client, self.camera_cfg)
+        self.lighting = Lighting()
+        self._ep: _Episode | None = None
+
+    def close(self) -> None:
+        """Release the PyBullet client and the temporary files. The twin is unusable after."""
+        if self.client is not None:
+            self.camera.close()
+            with quiet_stdout():
+                self.client.disconnect()
+            self.client = None  # type: ignore[assignment]
+            self._workdir.cleanup()
+
+    def __enter__(self) -> Twin:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    @property
+    def renderer(self) -> str:
+        """``"egl"`` or ``"tiny"``: the renderer in use."""
+        return self.camera.renderer
+
+    def reset(self, seed: int, scene: SceneConfig | str = "default") -> Observation:
+        """Build ``scene`` from scratch with randomness from ``seed``; returns the first observation."""
+        if isinstance(scene, str):
+            scene = load_scene(scene)
+        for i, t in enumerate(scene.trolleys):
+            try:
+                self.trolley_cfg.variant(t.variant)
+            except KeyError as e:
+                raise TwinError(f"scene {scene.name!r}: trolleys[{i}].variant: {e.args[0]}") from None
+        c = self.client
+        c.resetSimulation()
+        c.setGravity(0, 0, -9.81)
+        c.setPhysicsEngineParameter(fixedTimeStep=self.physics_dt, numSolverIterations=50, deterministicOverlappingPairs=1)
+        rng = np.random.default_rng(seed)
+        workdir = Path(self._workdir.name)
+        hall = build_hall(c, scene, workdir)
+        start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
+        robot_body = load_urdf_text(c, robot_urdf(self.robot_cfg), workdir, "robot", start.to_transform())
+        robot = SimRobot(c, robot_body, self.robot_cfg, np.random.default_rng(rng.integers(2**63)))
+        trolleys = [
+            SimTrolley(c, self.trolley_cfg, i, Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw), t.state, t.variant, rng, workdir)
+            for i, t in enumerate(scene.trolleys)
+        ]
+        people = [SimPerson(c, p, rng) for p in scene.people]
+        self._ep = _Episode(scene, hall, robot, trolleys, people, np.random.default_rng(rng.integers(2**63)), start)
+        for _ in range(self.substeps):  # let contacts settle before odometry starts
+            robot.apply_twist(0.0, 0.0, self.physics_dt)
+            c.stepSimulation()
+        self._ep.odom_origin = robot.pose()
+        robot.odom = Pose2(0.0, 0.0, 0.0)
+        robot._wheel_angles = robot._read_wheel_angles()
+        return self._observe(render=True)
+
+    def _episode(self) -> _Episode:
+        if self._ep is None:
+            raise TwinError("call reset(seed, scene) before step()")
+        return self._ep
+
+    def step(self, command: Command) -> Observation:
+        """Advance one control period (``1 / control_rate_hz`` s) under ``command``.
+
+        Raises
+        ------
+        TwinError
+            On a non-finite command; the robot is stopped first, so nothing is left moving.
+        """
+        ep = self._episode()
+        if not (math.isfinite(command.v) and math.isfinite(command.omega)):
+            ep.robot.stop()
+            raise TwinError(f"command twist must be finite, got v={command.v!r}, omega={command.omega!r}")
+        if command.joints is not None:
+            j = command.joints
+            if not all(math.isfinite(x) for x in (j.lift_m, j.reach_m, j.gripper_m)):
+                ep.robot.stop()
+                raise TwinError(f"manipulator targets must be finite, got {j!r}")
+            ep.robot.apply_joint_targets(j)
+        for _ in range(self.substeps):
+            ep.robot.apply_twist(command.v, command.omega, self.physics_dt)
+            self.client.stepSimulation()
+        ep.steps += 1
+        ep.t = ep.steps * self.control_dt
+        for person in ep.people:
+            person.place(ep.t)
+        ep.robot.update_odometry(self.control_dt)
+        self._update_grasp(ep)
+        self._update_collisions(ep)
+        return self._observe(render=ep.steps % self.camera_every == 0)
+
+    def _observe(self, render: bool) -> Observation:
+        ep = self._episode()
+        image = self.render() if render else None
+        r = ep.robot
+        return Observation(ep.t, r.odom, r.odom_twist, r.joint_states(), ep.grasp, image)
+
+    def render(self, camera: PinholeCamera | None = None) -> RgbdImage:
+        """Render the robot's camera now; ``camera`` overrides the camera model for this frame."""
+        ep = self._episode()
+        camera = camera or self.camera_model
+        optical2world = base_frame(self.client, ep.robot.body) @ camera.optical2base
+        image, truth = self.camera.render(camera, optical2world, ep.t, ep.rng, self.lighting)
+        ep.last_render, ep.last_camera = truth, camera
+        ep.last_render_trolleys = tuple(t.truth() for t in ep.trolleys)
+        return image
+
+    def _update_grasp(self, ep: _Episode) -> None:
+        m = self.robot_cfg.manipulator
+        closing = ep.robot.targets.gripper_m < m.gripper_open_m / 2
+        if not closing:
+            if ep.constraint is not None:
+                self.client.removeConstraint(ep.constraint)
+            ep.constraint, ep.held, ep.grasp = None, None, "open"
+            return
+        if ep.grasp == "open":
+            ep.grasp = "closing"
+        if ep.grasp != "closing" or ep.robot.joint_states().gripper_m > ep.robot.targets.gripper_m + 0.002:
+            return
+        # Fingers closed: the grasp holds only on a trolley's grasp feature within tolerance.
+        tip = ep.robot.grasp_point()
+        best, best_d = None, math.inf
+        for t in ep.trolleys:
+            d = float(np.linalg.norm(t.truth().grasp_feature_in_world - tip))
+            if d < best_d:
+                best, best_d = t, d
+        if best is None or best_d > m.grasp_tolerance_m:
+            ep.grasp = "refused"
+            return
+        tip2world = link_frame(self.client, ep.robot.body, ep.robot.grasp_link)
+        tip_in_com = np.linalg.inv(com_frame(self.client, best.body)) @ tip2world
+
+        ep.constraint = self.client.createConstraint(
+            ep.robot.body,
+            ep.robot.grasp_link,
+            best.body,
+            -1,
+            pybullet.JOINT_FIXED,
+            [0, 0, 0],
+            [0, 0, 0],
+            tip_in_com[:3, 3].tolist(),
+            childFrameOrientation=quaternion_from_rotation(tip_in_com[:3, :3]),
+        )
+        self.client.changeConstraint(ep.constraint, maxForce=3000.0)
+        ep.held, ep.grasp = best.index, "holding"
+
+    def _update_collisions(self, ep: _Episode) -> None:
+        kinds: dict[int, Literal["obstacle", "person", "trolley"]] = {b: "obstacle" for b in ep.hall.obstacles}
+        kinds.update({p.body: "person" for p in ep.people})
+        kinds.update({t.body: "trolley" for t in ep.trolleys if t.index != ep.held})
+        movers = [ep.robot.body] + ([ep.trolleys[ep.held].body] if ep.held is not None else [])
+        touching: set[int] = set()
+        for body in movers:
+            for contact in self.client.getContactPoints(bodyA=body):
+                other = contact[2]
+                if other in kinds and other not in movers:
+                    touching.add(other)
+        for other in sorted(touching - ep.contacts):
+            ep.collisions.append(CollisionEvent(ep.t, kinds[other], other))
+        ep.contacts = touching
+
+    def truth(self) -> WorldTruth:
+        """Ground truth now (labels, metrics and tests only: the mission never calls this)."""
+        ep = self._episode()
+        return WorldTruth(
+            ep.t,
+            ep.robot.pose(),
+            ep.odom_origin,
+            tuple(t.truth() for t in ep.trolleys),
+            tuple(p.pose_at(ep.t) for p in ep.people),
+            ep.held,
+            tuple(ep.collisions),
+        )
+
+    def frame_truth(self) -> FrameTruth:
+        """Ground truth of the last rendered frame, with keypoint labels per trolley."""
+        ep = self._episode()
+        if ep.last_render is None:
+            raise TwinError("no frame rendered yet")
+        labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t) for t in ep.last_render_trolleys)
+        return FrameTruth(ep.last_render, ep.last_camera, labels, tuple(t.body for t in ep.trolleys))
+
+    @property
+    def scene(self) -> SceneConfig:
+        return self._episode().scene
+
+    def people_bodies(self) -> tuple[int, ...]:
+        return tuple(p.body for p in self._episode().people)

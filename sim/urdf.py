@@ -1,0 +1,211 @@
+"""URDF text for the robot and the trolley, generated from their configs.
+
+The twin builds its articulated bodies from these strings, so the geometry in ``config/`` is the
+one place the dimensions live. Link and joint names here are what the rest of the twin looks up.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from trolleybot.settings import RobotConfig, TrolleyConfig, TrolleyVariant
+
+Rgba = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class Shape:
+    """One primitive of a link, at ``xyz`` (m) / ``rpy`` (rad) in the link frame."""
+
+    kind: str  # "box" | "cylinder" | "sphere"
+    size: tuple[float, ...]  # box: (x, y, z); cylinder: (radius, length); sphere: (radius,)
+    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rgba: Rgba | None = None  # visual only when set; None -> collision only
+    collide: bool = True
+
+
+def _lines(parts: list[str]) -> str:
+    # One element per line: Bullet's URDF reader has been seen to reject valid one-line files.
+    return "".join(parts).replace("><", ">\n<") + "\n"
+
+
+def _f(values) -> str:
+    return " ".join(f"{v:.6g}" for v in values)
+
+
+def _geometry(s: Shape) -> str:
+    if s.kind == "box":
+        return f'<box size="{_f(s.size)}"/>'
+    if s.kind == "cylinder":
+        return f'<cylinder radius="{s.size[0]:.6g}" length="{s.size[1]:.6g}"/>'
+    if s.kind == "sphere":
+        return f'<sphere radius="{s.size[0]:.6g}"/>'
+    raise ValueError(f"unknown shape kind {s.kind!r}")
+
+
+def _box_inertia(mass: float, sx: float, sy: float, sz: float) -> tuple[float, float, float]:
+    return (mass * (sy**2 + sz**2) / 12, mass * (sx**2 + sz**2) / 12, mass * (sx**2 + sy**2) / 12)
+
+
+def link(
+    name: str,
+    shapes: list[Shape],
+    mass: float,
+    com: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    inertia: tuple[float, float, float] = (1e-4, 1e-4, 1e-4),
+) -> str:
+    parts = [f'<link name="{name}">']
+    parts.append(
+        f'<inertial><origin xyz="{_f(com)}"/><mass value="{mass:.6g}"/>'
+        f'<inertia ixx="{inertia[0]:.6g}" iyy="{inertia[1]:.6g}" izz="{inertia[2]:.6g}" ixy="0" ixz="0" iyz="0"/></inertial>'
+    )
+    for i, s in enumerate(shapes):
+        origin = f'<origin xyz="{_f(s.xyz)}" rpy="{_f(s.rpy)}"/>'
+        if s.rgba is not None:
+            parts.append(
+                f'<visual>{origin}<geometry>{_geometry(s)}</geometry>'
+                f'<material name="{name}_m{i}"><color rgba="{_f(s.rgba)}"/></material></visual>'
+            )
+        if s.collide:
+            parts.append(f"<collision>{origin}<geometry>{_geometry(s)}</geometry></collision>")
+    parts.append("</link>")
+    return "".join(parts)
+
+
+def joint(
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    xyz: tuple[float, float, float],
+    axis: tuple[float, float, float] = (1.0, 0.0, 0.0),
+    limits: tuple[float, float] | None = None,
+    damping: float = 0.0,
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> str:
+    text = (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{_f(xyz)}" rpy="{_f(rpy)}"/><axis xyz="{_f(axis)}"/>'
+    )
+    if limits is not None:
+        text += f'<limit lower="{limits[0]:.6g}" upper="{limits[1]:.6g}" effort="500" velocity="10"/>'
+    if damping:
+        text += f'<dynamics damping="{damping:.6g}" friction="0"/>'
+    return text + "</joint>"
+
+
+def robot_urdf(cfg: RobotConfig) -> str:
+    """URDF of the collection robot. base_link sits on the floor at the centre of the axle."""
+    b, w, c, m = cfg.base, cfg.wheels, cfg.casters, cfg.manipulator
+    body_h = b.height_m - b.clearance_m
+    body_z = b.clearance_m + body_h / 2
+    grey, dark, accent = (0.30, 0.32, 0.36, 1.0), (0.08, 0.08, 0.09, 1.0), (0.95, 0.55, 0.10, 1.0)
+    front = b.length_m / 2
+    chassis = [
+        Shape("box", (b.length_m, b.width_m, body_h), (0.0, 0.0, body_z), rgba=grey),
+        # a bumper band and a status light make heading visible in camera frames
+        Shape("box", (0.02, b.width_m * 0.98, 0.05), (front - 0.005, 0.0, b.clearance_m + 0.08), rgba=accent, collide=False),
+        Shape("box", (b.length_m * 0.6, b.width_m * 0.6, 0.03), (0.0, 0.0, b.height_m - 0.01), rgba=accent, collide=False),
+    ]
+    com_z = b.clearance_m + body_h * 0.35  # batteries sit low
+    parts = ['<?xml version="1.0"?><robot name="trolleybot">']
+    parts.append(link("base_link", chassis, b.mass_kg, (0.0, 0.0, com_z), _box_inertia(b.mass_kg, b.length_m, b.width_m, body_h)))
+    wheel_shape = Shape("cylinder", (w.radius_m, w.width_m), rpy=(math.pi / 2, 0.0, 0.0), rgba=dark)
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        parts.append(link(f"{side}_wheel", [wheel_shape], w.mass_kg, inertia=(0.002, 0.004, 0.002)))
+        parts.append(
+            joint(f"{side}_wheel_joint", "continuous", "base_link", f"{side}_wheel", (0.0, sign * w.track_m / 2, w.radius_m), (0, 1, 0))
+        )
+    ball = Shape("sphere", (c.radius_m,), rgba=dark)
+    for name, sign in (("front", 1.0), ("rear", -1.0)):
+        parts.append(link(f"{name}_caster", [ball], 0.2))
+        # the ball hangs 1 mm clear of a level floor so the driven wheels always carry the load
+        parts.append(joint(f"{name}_caster_joint", "fixed", "base_link", f"{name}_caster", (sign * c.offset_x_m, 0.0, c.radius_m + 0.001)))
+    mount = cfg.camera_mount
+    parts.append(link("camera_link", [Shape("box", (0.025, 0.09, 0.025), rgba=dark, collide=False)], 0.05))
+    parts.append(joint("camera_joint", "fixed", "base_link", "camera_link", (mount.x_m, mount.y_m, mount.z_m), rpy=(0.0, mount.pitch_rad, 0.0)))
+    # Manipulator: the carriage rides the front face, the arm slides forward from it.
+    lift_lo, lift_hi = m.lift_range_m
+    reach_lo, reach_hi = m.reach_range_m
+    arm_len = 0.20
+    parts.append(link("lift_carriage", [Shape("box", (0.03, 0.16, 0.08), (0.015, 0.0, 0.0), rgba=accent, collide=False)], 0.8))
+    parts.append(joint("lift_joint", "prismatic", "base_link", "lift_carriage", (front, 0.0, 0.0), (0, 0, 1), (lift_lo, lift_hi), damping=5.0))
+    parts.append(link("reach_arm", [Shape("box", (arm_len, 0.05, 0.04), (-arm_len / 2, 0.0, 0.0), rgba=grey, collide=False)], 0.5))
+    parts.append(joint("reach_joint", "prismatic", "lift_carriage", "reach_arm", (0.0, 0.0, 0.0), (1, 0, 0), (reach_lo, reach_hi), damping=5.0))
+    finger = Shape("box", (m.finger_length_m, 0.01, 0.03), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark, collide=False)
+    gap = m.gripper_open_m
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        parts.append(link(f"finger_{side}", [finger], 0.05))
+        parts.append(
+            joint(f"finger_{side}_joint", "prismatic", "reach_arm", f"finger_{side}", (0.0, 0.0, 0.0), (0, sign, 0), (0.0, gap / 2), damping=1.0)
+        )
+    parts.append(link("grasp_point", [], 0.01))
+    parts.append(joint("grasp_point_joint", "fixed", "reach_arm", "grasp_point", (m.finger_length_m, 0.0, 0.0)))
+    parts.append("</robot>")
+    return _lines(parts)
+
+
+def trolley_urdf(cfg: TrolleyConfig, variant: TrolleyVariant, luggage: list[Shape] | None = None) -> str:
+    """URDF of a luggage trolley with four swivelling, rolling casters.
+
+    ``luggage`` adds boxes (trolley frame) to the body when the trolley is occupied.
+    """
+    fr, panel, basket = variant.frame_rgba, variant.panel_rgba, variant.basket_rgba
+    r = cfg.tube_radius_m
+    L, W = cfg.length_m, cfg.width_m
+    xr, hz, hw = cfg.rear_frame_x_m, cfg.handle_height_m, cfg.handle_half_width_m
+    deck_top = cfg.deck_height_m
+    deck_t = 0.02
+    up_y = hw  # uprights carry the handle ends
+    up_len = hz - (deck_top - deck_t)
+    bx0, bx1 = cfg.basket_x_range_m
+    bz0, bz1 = cfg.basket_z_range_m
+    pz0, pz1 = cfg.panel_z_range_m
+    gx, gy, gz = cfg.grasp_feature_m
+    half_pi = math.pi / 2
+    shapes = [
+        # luggage deck and its side rails and nose
+        Shape("box", (L - 0.08, W - 0.06, deck_t), (0.02, 0.0, deck_top - deck_t / 2), rgba=fr),
+        Shape("cylinder", (r, L - 0.03), (0.0, W / 2 - 0.03, deck_top - deck_t / 2), (0.0, half_pi, 0.0), rgba=fr),
+        Shape("cylinder", (r, L - 0.03), (0.0, -(W / 2 - 0.03), deck_top - deck_t / 2), (0.0, half_pi, 0.0), rgba=fr),
+        Shape("cylinder", (r, W - 0.06), (L / 2 - r, 0.0, deck_top - deck_t / 2), (half_pi, 0.0, 0.0), rgba=fr),
+        # rear uprights, push handle (grip colour), grasp bar
+        Shape("cylinder", (r, up_len), (xr, up_y, deck_top - deck_t + up_len / 2), rgba=fr),
+        Shape("cylinder", (r, up_len), (xr, -up_y, deck_top - deck_t + up_len / 2), rgba=fr),
+        Shape("cylinder", (r * 1.2, 2 * hw + 2 * r), (xr, 0.0, hz), (half_pi, 0.0, 0.0), rgba=(0.1, 0.1, 0.1, 1.0)),
+        Shape("cylinder", (r, 2 * hw), (gx, gy, gz), (half_pi, 0.0, 0.0), rgba=(0.85, 0.75, 0.1, 1.0)),
+        # the planar rear panel (advertising board), the plane the robot refines its pose on
+        Shape("box", (0.008, 2 * cfg.panel_half_width_m, pz1 - pz0), (cfg.panel_x_m, 0.0, (pz0 + pz1) / 2), rgba=panel),
+        # basket: floor, front wall and two side walls, open at the top
+        Shape("box", (bx1 - bx0, 2 * (hw - r), 0.01), ((bx0 + bx1) / 2, 0.0, bz0), rgba=basket),
+        Shape("box", (0.01, 2 * (hw - r), bz1 - bz0), (bx1, 0.0, (bz0 + bz1) / 2), rgba=basket),
+        Shape("box", (bx1 - bx0, 0.01, bz1 - bz0), ((bx0 + bx1) / 2, hw - r, (bz0 + bz1) / 2), rgba=basket),
+        Shape("box", (bx1 - bx0, 0.01, bz1 - bz0), ((bx0 + bx1) / 2, -(hw - r), (bz0 + bz1) / 2), rgba=basket),
+        # basket struts down to the deck
+        Shape("cylinder", (r * 0.7, bz0 - deck_top), (bx1, hw - r, (bz0 + deck_top) / 2), rgba=fr),
+        Shape("cylinder", (r * 0.7, bz0 - deck_top), (bx1, -(hw - r), (bz0 + deck_top) / 2), rgba=fr),
+    ]
+    shapes += luggage or []
+    mass = cfg.mass_kg
+    parts = ['<?xml version="1.0"?><robot name="trolley">']
+    parts.append(link("trolley_base", shapes, mass, (-0.05, 0.0, 0.45), _box_inertia(mass, L, W, 0.9)))
+    swivel_z = cfg.wheel_radius_m + 0.07
+    fork = [
+        Shape("box", (0.05, 0.05, 0.01), (0.0, 0.0, 0.0), rgba=fr, collide=False),
+        Shape("box", (cfg.caster_trail_m + 0.02, 0.006, 0.07), (-cfg.caster_trail_m / 2, cfg.wheel_width_m / 2 + 0.004, -0.035), rgba=fr, collide=False),
+        Shape("box", (cfg.caster_trail_m + 0.02, 0.006, 0.07), (-cfg.caster_trail_m / 2, -cfg.wheel_width_m / 2 - 0.004, -0.035), rgba=fr, collide=False),
+    ]
+    wheel = Shape("cylinder", (cfg.wheel_radius_m, cfg.wheel_width_m), rpy=(half_pi, 0.0, 0.0), rgba=(0.05, 0.05, 0.05, 1.0))
+    for name, sx, sy in (("rear_left", -1, 1), ("rear_right", -1, -1), ("front_left", 1, 1), ("front_right", 1, -1)):
+        parts.append(link(f"{name}_swivel", fork, 0.2, inertia=(2e-4, 2e-4, 2e-4)))
+        parts.append(
+            joint(f"{name}_swivel_joint", "continuous", "trolley_base", f"{name}_swivel", (sx * cfg.caster_x_m, sy * cfg.caster_y_m, swivel_z), (0, 0, 1))
+        )
+        parts.append(link(f"{name}_wheel", [wheel], 0.3, inertia=(3e-4, 6e-4, 3e-4)))
+        parts.append(
+            joint(f"{name}_wheel_joint", "continuous", f"{name}_swivel", f"{name}_wheel", (-cfg.caster_trail_m, 0.0, cfg.wheel_radius_m - swivel_z), (0, 1, 0))
+        )
+    parts.append("</robot>")
+    return _lines(parts)
