@@ -31,7 +31,7 @@ manipulator:
   lift_range_m: [0.15, 0.60]
   reach_range_m: [0.0, 0.30]
   gripper_open_m: 0.06
-  finger_length_m: 0.06
+  finger_length_m: 0.03
   lift_speed_m_s: 0.15
   reach_speed_m_s: 0.15
   gripper_speed_m_s: 0.05

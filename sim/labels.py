@@ -8,6 +8,7 @@ import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.frames import transform_points
+from trolleybot.settings import TrolleyConfig
 from trolleybot.sim.camera import RenderTruth
 from trolleybot.sim.trolley import TrolleyTruth
 
@@ -39,19 +40,31 @@ class KeypointLabels:
     depth: np.ndarray
 
 
+def keypoint_tolerances(cfg: TrolleyConfig) -> np.ndarray:
+    """``(6,)`` how far (m) the surface the camera sees may lie in front of each keypoint.
+
+    Handle keypoints sit on the tube's axis, one tube radius behind its surface; wheel
+    keypoints sit on the swivel axis, behind a wheel that trails it, so the wheel's tread can
+    be up to trail + radius nearer. A few cm are added for the slant of the surface.
+    """
+    handle = 1.2 * cfg.tube_radius_m + 0.03
+    wheel = cfg.caster_trail_m + cfg.wheel_radius_m + 0.02
+    return np.array([handle, handle, wheel, wheel, wheel, wheel])
+
+
 def keypoint_labels(
     camera: PinholeCamera,
     render: RenderTruth,
     trolley: TrolleyTruth,
-    tolerance_m: float = 0.06,
+    tolerance_m: np.ndarray,
     window_px: int = 2,
 ) -> KeypointLabels:
     """Project a trolley's keypoints and decide each one's visibility from the noise-free depth.
 
     A keypoint in frame is visible when, somewhere within ``window_px`` of its pixel, the
-    rendered surface is no nearer than ``tolerance_m`` in front of the keypoint (the keypoints
-    sit on tube axes and wheel hubs, a few cm behind the surface the camera sees). Otherwise it
-    is occluded, by whatever body the centre pixel shows.
+    rendered surface is no nearer than ``tolerance_m[i]`` in front of the keypoint (see
+    :func:`keypoint_tolerances`). Otherwise it is occluded, by whatever body the centre pixel
+    shows (the trolley itself for self-occlusion).
     """
     p = transform_points(render.world2optical, trolley.keypoints_in_world)
     uv, in_front = camera.project(p)
@@ -64,7 +77,7 @@ def keypoint_labels(
         r0, r1 = max(0, row - window_px), min(h, row + window_px + 1)
         c0, c1 = max(0, col - window_px), min(w, col + window_px + 1)
         nearest_gap = p[i, 2] - render.depth[r0:r1, c0:c1]  # > 0 where something is in front
-        if np.min(nearest_gap) <= tolerance_m:
+        if np.min(nearest_gap) <= tolerance_m[i]:
             vis[i] = VISIBLE
         else:
             vis[i] = OCCLUDED

@@ -35,7 +35,7 @@ from trolleybot.settings import (
 from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout
 from trolleybot.sim.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.hall import HallBodies, build_hall
-from trolleybot.sim.labels import KeypointLabels, keypoint_labels
+from trolleybot.sim.labels import KeypointLabels, keypoint_labels, keypoint_tolerances
 from trolleybot.sim.people import SimPerson
 from trolleybot.sim.robot import JointStates, JointTargets, SimRobot
 from trolleybot.sim.trolley import SimTrolley, TrolleyTruth
@@ -358,7 +358,8 @@ class Twin:
         ep = self._episode()
         if ep.last_render is None:
             raise TwinError("no frame rendered yet")
-        labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t) for t in ep.last_render_trolleys)
+        tol = keypoint_tolerances(self.trolley_cfg)
+        labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t, tol) for t in ep.last_render_trolleys)
         return FrameTruth(ep.last_render, ep.last_camera, labels, tuple(t.body for t in ep.trolleys))
 
     @property

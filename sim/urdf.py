@@ -112,9 +112,15 @@ def robot_urdf(cfg: RobotConfig) -> str:
     com_z = b.clearance_m + body_h * 0.35  # batteries sit low
     parts = ['<?xml version="1.0"?><robot name="trolleybot">']
     parts.append(link("base_link", chassis, b.mass_kg, (0.0, 0.0, com_z), _box_inertia(b.mass_kg, b.length_m, b.width_m, body_h)))
-    wheel_shape = Shape("cylinder", (w.radius_m, w.width_m), rpy=(math.pi / 2, 0.0, 0.0), rgba=dark)
+    # A sphere touches the floor in one point in the wheel's mid-plane at exactly its radius; a
+    # Bullet cylinder touches at its rims and rolls on radius + collision margin, which biased
+    # odometry by ~1 % in distance and heading.
+    wheel_shapes = [
+        Shape("cylinder", (w.radius_m, w.width_m), rpy=(math.pi / 2, 0.0, 0.0), rgba=dark, collide=False),
+        Shape("sphere", (w.radius_m,)),
+    ]
     for side, sign in (("left", 1.0), ("right", -1.0)):
-        parts.append(link(f"{side}_wheel", [wheel_shape], w.mass_kg, inertia=(0.002, 0.004, 0.002)))
+        parts.append(link(f"{side}_wheel", wheel_shapes, w.mass_kg, inertia=(0.002, 0.004, 0.002)))
         parts.append(
             joint(f"{side}_wheel_joint", "continuous", "base_link", f"{side}_wheel", (0.0, sign * w.track_m / 2, w.radius_m), (0, 1, 0))
         )

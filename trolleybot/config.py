@@ -110,9 +110,13 @@ def _convert(tp: Any, value: Any, key: str, meta: typing.Mapping[str, Any]) -> A
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError("wrong type: expected a number", key=key, value=value)
-        value = float(value)
-        if not math.isfinite(value):
+        try:
+            number = float(value)
+        except OverflowError:
+            number = math.inf
+        if not math.isfinite(number):
             raise ConfigError("not a finite number", key=key, value=value)
+        value = number
         _check_range(value, meta, key)
         return value
     if tp is int:
@@ -215,7 +219,9 @@ def load(cls: type[T], path: str | Path) -> T:
     if not path.is_file():
         raise ConfigError("file not found", value=str(path), file=str(path))
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"not UTF-8 text: {e}", value=None, file=str(path)) from None
     except yaml.YAMLError as e:
         raise ConfigError(f"not valid YAML: {e}".replace("\n", " "), value=None, file=str(path)) from None
     try:

@@ -351,7 +351,7 @@ class SceneConfig:
 
     def __post_init__(self) -> None:
         hx, hy = self.hall.size_m[0] / 2, self.hall.size_m[1] / 2
-        points = [("robot_start.pose.xy_m", self.robot_start.xy_m)]
+        points = [("robot_start.xy_m", self.robot_start.xy_m)]
         points += [(f"trolleys[{i}].pose.xy_m", t.pose.xy_m) for i, t in enumerate(self.trolleys)]
         points += [(f"demo_route_m[{i}]", p) for i, p in enumerate(self.demo_route_m)]
         for key, (x, y) in points:
@@ -399,7 +399,7 @@ def load_mission(path: str | Path | None = None) -> MissionConfig:
 def load_scene(name_or_path: str | Path) -> SceneConfig:
     """Load a scene by name (``"default"`` -> the packaged ``scenes/default.yaml``) or path."""
     p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
+    if isinstance(name_or_path, Path) or p.suffix in (".yaml", ".yml") or len(p.parts) > 1:
         return load(SceneConfig, p)
     return load(SceneConfig, config_path(f"scenes/{name_or_path}.yaml"))
 

@@ -1,0 +1,235 @@
+"""The twin's reset/step contract, determinism, driving, odometry and camera labels."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import math
+
+import numpy as np
+import pytest
+from twin_scenes import ROBOT_START, scene_with
+
+from trolleybot.frames import wrap_angle
+from trolleybot.settings import load_robot
+from trolleybot.sim.labels import OCCLUDED, VISIBLE
+from trolleybot.sim.robot import JointTargets
+from trolleybot.sim.twin import Command, Twin, TwinError
+
+pytestmark = pytest.mark.sim
+
+
+def _run(seed: int, steps: int = 30) -> tuple[str, np.ndarray]:
+    commands = [Command(0.5, 0.3 * math.sin(i / 5)) for i in range(steps)]
+    digest = hashlib.sha256()
+    poses = []
+    with Twin() as twin:
+        obs = twin.reset(seed, "default")
+        for cmd in commands:
+            obs = twin.step(cmd)
+            if obs.image is not None:
+                digest.update(obs.image.rgb.tobytes())
+                digest.update(obs.image.depth.tobytes())
+            poses.append(twin.truth().robot.as_array())
+    return digest.hexdigest(), np.array(poses)
+
+
+def test_same_seed_same_images_and_trajectory():
+    hash_a, path_a = _run(seed=3)
+    hash_b, path_b = _run(seed=3)
+    assert hash_a == hash_b
+    np.testing.assert_array_equal(path_a, path_b)
+    # the robot really moved, so the comparison compared something
+    assert np.linalg.norm(path_a[-1, :2] - path_a[0, :2]) > 0.3
+
+
+def test_other_seed_other_sensor_noise():
+    hash_a, _ = _run(seed=3, steps=2)
+    hash_b, _ = _run(seed=4, steps=2)
+    assert hash_a != hash_b
+
+
+def test_step_before_reset_is_an_error():
+    with Twin() as twin, pytest.raises(TwinError, match="reset"):
+        twin.step(Command())
+
+
+def test_non_finite_command_stops_the_robot(twin):
+    twin.reset(0, scene_with())
+    for _ in range(20):
+        twin.step(Command(0.5, 0.0))
+    with pytest.raises(TwinError, match="finite"):
+        twin.step(Command(float("nan"), 0.0))
+    before = twin.truth().robot
+    obs = twin.step(Command(0.0, 0.0))
+    after = twin.truth().robot
+    # braked at once (a few cm of wheel-floor braking), not ramped down at 0.8 m/s^2 (~16 cm)
+    assert math.hypot(after.x - before.x, after.y - before.y) < 0.05
+    assert abs(obs.odom_twist[0]) < 0.15
+
+
+def _drive(twin: Twin, v: float, omega: float, seconds: float, settle_s: float = 1.0):
+    steps = round(seconds / twin.control_dt)
+    for _ in range(steps):
+        obs = twin.step(Command(v, omega))
+    for _ in range(round(settle_s / twin.control_dt)):
+        obs = twin.step(Command(0.0, 0.0))
+    return obs
+
+
+def test_drives_one_metre_straight(twin):
+    twin.reset(0, scene_with())
+    start = twin.truth().robot
+    _drive(twin, 0.5, 0.0, 2.0)
+    rel = start.inverse().compose(twin.truth().robot)
+    assert abs(rel.x - 1.0) < 0.02
+    assert abs(rel.y) < 0.02
+    assert abs(math.degrees(rel.yaw)) < 1.0
+
+
+def test_turns_ninety_degrees(twin):
+    twin.reset(0, scene_with())
+    start = twin.truth().robot
+    _drive(twin, 0.0, math.pi / 4, 2.0)
+    rel = start.inverse().compose(twin.truth().robot)
+    assert abs(math.degrees(rel.yaw) - 90.0) < 1.0
+    assert math.hypot(rel.x, rel.y) < 0.02  # turned on the spot
+
+
+def _odometry_error(seed: int, sigma: float) -> tuple[float, float, float]:
+    robot = load_robot()
+    robot = dataclasses.replace(robot, odometry=dataclasses.replace(robot.odometry, wheel_sigma_m_per_sqrt_m=sigma))
+    with Twin(robot=robot) as twin:
+        twin.reset(seed, scene_with())
+        start = twin.truth().robot
+        obs = _drive(twin, 0.6, 0.25, 4.0, settle_s=0.5)
+        truth = start.inverse().compose(twin.truth().robot)
+        distance = math.hypot(truth.x, truth.y)
+        return math.hypot(obs.odom.x - truth.x, obs.odom.y - truth.y), abs(float(wrap_angle(obs.odom.yaw - truth.yaw))), distance
+
+
+def test_odometry_without_noise_matches_ground_truth():
+    pos_err, yaw_err, distance = _odometry_error(seed=0, sigma=0.0)
+    assert distance > 2.0
+    assert pos_err < 0.005
+    assert math.degrees(yaw_err) < 0.2
+
+
+@pytest.mark.slow
+def test_odometry_drift_stays_within_its_noise_model():
+    sigma = 0.01  # m/sqrt(m), five times the shipped value to make the model dominate
+    track = load_robot().wheels.track_m
+    pos_errs, yaw_errs = [], []
+    for seed in range(6):
+        pos_err, yaw_err, distance = _odometry_error(seed, sigma)
+        # Each wheel's travel error is a random walk with variance sigma^2 * distance.
+        sigma_yaw = sigma * math.sqrt(2 * distance) / track
+        # Heading error becomes lateral error along the path: bound it at 4 sigma.
+        bound_pos = 4 * (sigma * math.sqrt(distance / 2) + sigma_yaw * distance / math.sqrt(3)) + 0.005
+        assert yaw_err < 4 * sigma_yaw + math.radians(0.2)
+        assert pos_err < bound_pos
+        pos_errs.append(pos_err)
+        yaw_errs.append(yaw_err)
+    # and the noise is really there: the errors are not all near zero
+    assert max(yaw_errs) > 0.5 * sigma * math.sqrt(2 * 2.4) / track
+
+
+def test_people_walk_their_waypoints(twin):
+    scene = dataclasses.replace(
+        scene_with(),
+        people=(dataclasses.replace(scene_with(people=[(0.0, 0.0)]).people[0], waypoints_m=((0.0, 0.0), (2.0, 0.0)), speed_m_s=1.0),),
+    )
+    twin.reset(0, scene)
+    for _ in range(20):  # 1 s at 1 m/s
+        twin.step(Command())
+    p = twin.truth().people[0]
+    assert p.x == pytest.approx(1.0, abs=0.06) and p.y == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("yaw_deg", [0.0, 45.0, 90.0, 180.0, -120.0])
+def test_visible_keypoints_lie_on_their_trolley(twin, yaw_deg):
+    twin.reset(0, scene_with(trolleys=[(ROBOT_START[0] + 3.0, 0.0, yaw_deg)]))
+    truth = twin.frame_truth()
+    labels = truth.keypoints[0]
+    body = truth.trolley_bodies[0]
+    seg = truth.render.segmentation
+    visible = np.flatnonzero(labels.visibility == VISIBLE)
+    assert len(visible) >= 3, labels.visibility
+    for i in visible:
+        col, row = np.round(labels.uv[i]).astype(int)
+        window = seg[max(0, row - 2) : row + 3, max(0, col - 2) : col + 3]
+        assert (window == body).any(), f"keypoint {i} at {labels.uv[i]} is not on the trolley"
+
+
+def test_person_in_front_hides_keypoints(twin):
+    trolley = (ROBOT_START[0] + 3.0, 0.0, 0.0)
+    twin.reset(0, scene_with(trolleys=[trolley]))
+    clear = twin.frame_truth().keypoints[0].visibility
+    assert (clear == VISIBLE).sum() >= 3
+    twin.reset(0, scene_with(trolleys=[trolley], people=[(ROBOT_START[0] + 1.5, 0.0)]))
+    truth = twin.frame_truth()
+    blocked = truth.keypoints[0]
+    person = twin.people_bodies()[0]
+    was_visible = clear == VISIBLE
+    assert (blocked.visibility[was_visible] == OCCLUDED).all(), blocked.visibility
+    assert (blocked.occluder[was_visible] == person).all()
+
+
+def test_keypoints_out_of_frame_are_labelled_so(twin):
+    # a trolley beside the robot is outside the camera's field of view
+    twin.reset(0, scene_with(trolleys=[(ROBOT_START[0], 2.0, 0.0)]))
+    assert (twin.frame_truth().keypoints[0].visibility == 0).all()
+
+
+def test_depth_is_metric_and_aligned(twin):
+    twin.reset(0, scene_with(trolleys=[(ROBOT_START[0] + 3.0, 0.0, 0.0)]))
+    truth = twin.frame_truth()
+    labels = truth.keypoints[0]
+    i = 0  # handle_left, seen from behind
+    col, row = np.round(labels.uv[i]).astype(int)
+    window = truth.render.depth[row - 2 : row + 3, col - 2 : col + 3]
+    # the handle tube's near surface: within its radius (plus a pixel of slant) of the axis
+    assert np.min(np.abs(window - labels.depth[i])) < 0.03
+    expected = 3.0 - 0.2 - 0.375  # base->trolley minus camera x minus rear frame offset
+    assert labels.depth[i] == pytest.approx(expected, abs=0.01)
+
+
+def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
+    """Dock the robot behind a trolley (placed by ground truth), grasp, pull it, release."""
+    robot = twin.robot_cfg
+    m = robot.manipulator
+    front = robot.base.length_m / 2
+    trolley_cfg = twin.trolley_cfg
+    gx, _, gz = trolley_cfg.grasp_feature_m
+    gap = 0.05
+    # trolley rear faces the robot: trolley yaw 0, robot front `gap` behind the trolley's rear
+    trolley_x = ROBOT_START[0] + front + gap + trolley_cfg.length_m / 2
+    reach = (trolley_x + gx) - (ROBOT_START[0] + front + m.finger_length_m)
+    for offset, expect in ((0.0, "holding"), (m.grasp_tolerance_m + 0.02, "refused")):
+        twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+        obs = twin.step(Command(joints=JointTargets(gz, reach + offset, m.gripper_open_m)))
+        for _ in range(60):
+            obs = twin.step(Command())
+        assert np.linalg.norm(obs.joints.lift_m - gz) < 0.005
+        for _ in range(40):
+            obs = twin.step(Command(joints=JointTargets(gz, reach + offset, 0.0)))
+            if obs.grasp in ("holding", "refused"):
+                break
+        assert obs.grasp == expect
+        before = twin.truth().trolleys[0].pose
+        _drive(twin, -0.3, 0.0, 2.0)
+        after = twin.truth().trolleys[0].pose
+        moved = math.hypot(after.x - before.x, after.y - before.y)
+        if expect == "holding":
+            assert twin.truth().held_trolley == 0
+            assert moved == pytest.approx(0.6, abs=0.05)  # pulled along with the robot
+            obs = twin.step(Command(joints=JointTargets(gz, reach, m.gripper_open_m)))
+            assert obs.grasp == "open" and twin.truth().held_trolley is None
+            released = twin.truth().trolleys[0].pose
+            _drive(twin, -0.3, 0.0, 1.0)
+            still = twin.truth().trolleys[0].pose
+            assert math.hypot(still.x - released.x, still.y - released.y) < 0.02
+        else:
+            assert twin.truth().held_trolley is None
+            assert moved < 0.02
+    assert twin.truth().collisions == ()

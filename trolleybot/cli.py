@@ -1,0 +1,89 @@
+"""The ``trolleybot`` command line.
+
+Each subcommand imports its area lazily, so ``trolleybot --help`` is fast and a missing optional
+dependency only affects the subcommand that needs it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from trolleybot import __version__
+from trolleybot.config import ConfigError
+
+DESCRIPTION = """\
+trolleybot: autonomy for robots that collect luggage trolleys at airports.
+
+The PyBullet digital twin runs headless; every command writes its results under --out.
+"""
+
+EPILOG = """\
+examples:
+  trolleybot demo --out out/demo             drive the default scene, save frames and a plot
+  trolleybot bench sim --out out/bench       render / physics / real-time-factor benchmark
+"""
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from trolleybot.sim.demo import run_demo
+
+    summary = run_demo(Path(args.out), args.scene, args.seed)
+    print(
+        f"demo: {summary['waypoints_reached']}/{summary['waypoints']} waypoints, {summary['distance_m']:.1f} m in "
+        f"{summary['sim_time_s']:.1f} s sim / {summary['wall_time_s']:.1f} s wall, odometry error "
+        f"{summary['odometry_error_m'] * 100:.1f} cm, {summary['collisions']} collisions; wrote {args.out}/"
+    )
+    return 0 if summary["waypoints_reached"] == summary["waypoints"] else 1
+
+
+def _cmd_bench_sim(args: argparse.Namespace) -> int:
+    from trolleybot.sim.bench import run_bench_sim
+
+    report = run_bench_sim(Path(args.out), frames=args.frames, sim_seconds=args.sim_seconds, seed=args.seed, scene=args.scene)
+    print(json.dumps({k: report[k] for k in ("render", "physics", "realtime")}, indent=2))
+    print(f"wrote {Path(args.out) / 'sim.json'}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--version", action="version", version=f"trolleybot {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
+    demo.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default)")
+    demo.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    demo.set_defaults(func=_cmd_demo)
+
+    bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
+    bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
+    sim = bench_sub.add_parser("sim", help="twin: render ms per frame, physics us per step, real-time factor")
+    sim.add_argument("--out", default="out/bench", help="output folder for sim.json (default: out/bench)")
+    sim.add_argument("--frames", type=int, default=30, help="frames to time per renderer (default: 30)")
+    sim.add_argument("--sim-seconds", type=float, default=20.0, help="sim time for the real-time factor (default: 20)")
+    sim.add_argument("--scene", default="default", help="scene (default: default)")
+    sim.add_argument("--seed", type=int, default=0)
+    sim.set_defaults(func=_cmd_bench_sim)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as e:
+        print(f"trolleybot: config error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("trolleybot: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
