@@ -203,13 +203,17 @@ def trolley_urdf(cfg: TrolleyConfig, variant: TrolleyVariant, luggage: list[Shap
         Shape("box", (cfg.caster_trail_m + 0.02, 0.006, 0.07), (-cfg.caster_trail_m / 2, cfg.wheel_width_m / 2 + 0.004, -0.035), rgba=fr, collide=False),
         Shape("box", (cfg.caster_trail_m + 0.02, 0.006, 0.07), (-cfg.caster_trail_m / 2, -cfg.wheel_width_m / 2 - 0.004, -0.035), rgba=fr, collide=False),
     ]
-    wheel = Shape("cylinder", (cfg.wheel_radius_m, cfg.wheel_width_m), rpy=(half_pi, 0.0, 0.0), rgba=(0.05, 0.05, 0.05, 1.0))
+    # sphere contact for the same reason as the robot's wheels (see robot_urdf)
+    wheel = [
+        Shape("cylinder", (cfg.wheel_radius_m, cfg.wheel_width_m), rpy=(half_pi, 0.0, 0.0), rgba=(0.05, 0.05, 0.05, 1.0), collide=False),
+        Shape("sphere", (cfg.wheel_radius_m,)),
+    ]
     for name, sx, sy in (("rear_left", -1, 1), ("rear_right", -1, -1), ("front_left", 1, 1), ("front_right", 1, -1)):
         parts.append(link(f"{name}_swivel", fork, 0.2, inertia=(2e-4, 2e-4, 2e-4)))
         parts.append(
             joint(f"{name}_swivel_joint", "continuous", "trolley_base", f"{name}_swivel", (sx * cfg.caster_x_m, sy * cfg.caster_y_m, swivel_z), (0, 0, 1))
         )
-        parts.append(link(f"{name}_wheel", [wheel], 0.3, inertia=(3e-4, 6e-4, 3e-4)))
+        parts.append(link(f"{name}_wheel", wheel, 0.3, inertia=(3e-4, 6e-4, 3e-4)))
         parts.append(
             joint(f"{name}_wheel_joint", "continuous", f"{name}_swivel", f"{name}_wheel", (-cfg.caster_trail_m, 0.0, cfg.wheel_radius_m - swivel_z), (0, 1, 0))
         )

@@ -233,3 +233,32 @@ def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
             assert twin.truth().held_trolley is None
             assert moved < 0.02
     assert twin.truth().collisions == ()
+
+
+def test_trolley_casters_roll_and_swivel(twin):
+    """Pull a grasped trolley through a turn: its wheels roll and its casters swivel."""
+    from trolleybot.sim.bullet import joint_indices
+
+    robot, trolley_cfg = twin.robot_cfg, twin.trolley_cfg
+    m = robot.manipulator
+    front = robot.base.length_m / 2
+    gx, _, gz = trolley_cfg.grasp_feature_m
+    trolley_x = ROBOT_START[0] + front + 0.05 + trolley_cfg.length_m / 2
+    reach = (trolley_x + gx) - (ROBOT_START[0] + front + m.finger_length_m)
+    twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+    for _ in range(40):
+        obs = twin.step(Command(joints=JointTargets(gz, reach, 0.0)))
+    assert obs.grasp == "holding"
+    body = twin.truth().trolleys[0].body
+    joints = joint_indices(twin.client, body)
+    wheel = joints["front_left_wheel_joint"]
+    swivel = joints["front_left_swivel_joint"]
+    w0 = twin.client.getJointState(body, wheel)[0]
+    s0 = twin.client.getJointState(body, swivel)[0]
+    _drive(twin, 0.4, 0.0, 2.5)  # push it 1 m forward
+    w1 = twin.client.getJointState(body, wheel)[0]
+    assert abs(w1 - w0) * trolley_cfg.wheel_radius_m == pytest.approx(1.0, abs=0.1)
+    _drive(twin, 0.3, 0.5, 3.0)  # push it through a left turn
+    s1 = twin.client.getJointState(body, swivel)[0]
+    assert abs(float(wrap_angle(s1 - s0))) > math.radians(10)
+    assert twin.truth().collisions == ()
