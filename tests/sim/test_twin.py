@@ -194,17 +194,21 @@ def test_depth_is_metric_and_aligned(twin):
     assert labels.depth[i] == pytest.approx(expected, abs=0.01)
 
 
+def _docking_geometry(twin: Twin, gap: float = 0.05) -> tuple[float, float, float]:
+    """Trolley x (yaw 0, rear toward the robot at its start, ``gap`` m from its front) and the
+    lift and reach that put the grasp point on the trolley's grasp bar."""
+    robot, trolley = twin.robot_cfg, twin.trolley_cfg
+    front = robot.base.length_m / 2
+    gx, _, gz = trolley.grasp_feature_m
+    trolley_x = ROBOT_START[0] + front + gap + trolley.length_m / 2
+    reach = (trolley_x + gx) - (ROBOT_START[0] + front + robot.manipulator.finger_length_m)
+    return trolley_x, gz, reach
+
+
 def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
     """Dock the robot behind a trolley (placed by ground truth), grasp, pull it, release."""
-    robot = twin.robot_cfg
-    m = robot.manipulator
-    front = robot.base.length_m / 2
-    trolley_cfg = twin.trolley_cfg
-    gx, _, gz = trolley_cfg.grasp_feature_m
-    gap = 0.05
-    # trolley rear faces the robot: trolley yaw 0, robot front `gap` behind the trolley's rear
-    trolley_x = ROBOT_START[0] + front + gap + trolley_cfg.length_m / 2
-    reach = (trolley_x + gx) - (ROBOT_START[0] + front + m.finger_length_m)
+    m = twin.robot_cfg.manipulator
+    trolley_x, gz, reach = _docking_geometry(twin)
     for offset, expect in ((0.0, "holding"), (m.grasp_tolerance_m + 0.02, "refused")):
         twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
         obs = twin.step(Command(joints=JointTargets(gz, reach + offset, m.gripper_open_m)))
@@ -239,12 +243,8 @@ def test_trolley_casters_roll_and_swivel(twin):
     """Pull a grasped trolley through a turn: its wheels roll and its casters swivel."""
     from trolleybot.sim.bullet import joint_indices
 
-    robot, trolley_cfg = twin.robot_cfg, twin.trolley_cfg
-    m = robot.manipulator
-    front = robot.base.length_m / 2
-    gx, _, gz = trolley_cfg.grasp_feature_m
-    trolley_x = ROBOT_START[0] + front + 0.05 + trolley_cfg.length_m / 2
-    reach = (trolley_x + gx) - (ROBOT_START[0] + front + m.finger_length_m)
+    trolley_cfg = twin.trolley_cfg
+    trolley_x, gz, reach = _docking_geometry(twin)
     twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
     for _ in range(40):
         obs = twin.step(Command(joints=JointTargets(gz, reach, 0.0)))
