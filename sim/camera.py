@@ -143,8 +143,13 @@ class SimCamera:
         stamp: float,
         rng: np.random.Generator,
         lighting: Lighting = Lighting(),
+        depth_noise: bool = True,
     ) -> tuple[RgbdImage, RenderTruth]:
-        """Render one frame from the optical frame pose ``optical2world`` ``(4, 4)``."""
+        """Render one frame from the optical frame pose ``optical2world`` ``(4, 4)``.
+
+        ``depth_noise=False`` skips the sensor model (the image's depth is then the true depth),
+        for renders that only serve ground truth.
+        """
         world2optical = np.linalg.inv(optical2world)
         view = optical2gl @ world2optical
         proj = projection_matrix(camera, self.cfg.near_m, self.cfg.far_m)
@@ -173,5 +178,5 @@ class SimCamera:
         depth_true = (far * near / (far - (far - near) * d)).astype(np.float32)
         depth_true[d >= 1.0] = np.inf
         seg = np.asarray(seg, dtype=np.int32).reshape(camera.height, camera.width)
-        depth = add_depth_noise(depth_true, self.cfg.depth, rng)
+        depth = add_depth_noise(depth_true, self.cfg.depth, rng) if depth_noise else depth_true
         return RgbdImage(rgb, depth, stamp), RenderTruth(seg, depth_true, world2optical)

@@ -39,6 +39,7 @@ class HallBodies:
     """Body ids of the static scene; ``obstacles`` are what the robot must not touch."""
 
     floor: int
+    walls: int
     obstacles: tuple[int, ...]
     corral: int
 
@@ -123,7 +124,7 @@ def build_hall(client: BulletClient, scene: SceneConfig, workdir: Path) -> HallB
     ]
     static_body(client, marks, collide=False)
     obstacles.append(corral_body)
-    return HallBodies(floor, tuple(obstacles), corral_body)
+    return HallBodies(floor, walls, tuple(obstacles), corral_body)
 
 
 def corral_frame(scene: SceneConfig) -> Pose2:

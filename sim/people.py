@@ -46,6 +46,7 @@ class SimPerson:
             ("sphere", (head_r,), at(0, 0, h - head_r), skin),
         ]
         self.body = static_body(client, parts)
+        self.hold: Pose2 | None = None  # a pose that overrides walking (tests, dataset staging)
         self.points = np.array(cfg.waypoints_m, dtype=float)
         if len(self.points) > 1:
             loop = np.vstack([self.points, self.points[:1]])
@@ -54,7 +55,9 @@ class SimPerson:
         self.place(0.0)
 
     def pose_at(self, t: float) -> Pose2:
-        """Pose (world) at time ``t`` (s), facing the walking direction."""
+        """Pose (world) at time ``t`` (s), facing the walking direction (or the held pose)."""
+        if self.hold is not None:
+            return self.hold
         if len(self.points) == 1 or self.cfg.speed_m_s == 0:
             p = self.points[0]
             if len(self.points) > 1:
@@ -71,5 +74,5 @@ class SimPerson:
         return Pose2(float(p[0]), float(p[1]), math.atan2(b[1] - a[1], b[0] - a[0]))
 
     def place(self, t: float) -> None:
-        pose = self.pose_at(t)
+        pose = self.hold or self.pose_at(t)
         set_base_frame(self.client, self.body, transform_from(rotation_z(pose.yaw), np.array([pose.x, pose.y, 0.0])))

@@ -92,6 +92,7 @@ class SimTrolley:
         for j in range(-1, client.getNumJoints(self.body)):
             client.changeVisualShape(self.body, j, specularColor=[spec, spec, spec])
         joints = joint_indices(client, self.body)
+        self.swivel_joints = tuple(joints[f"{c}_swivel_joint"] for c in ("rear_left", "rear_right", "front_left", "front_right"))
         for name, j in joints.items():
             # velocity control at zero with a small force is how PyBullet models joint friction
             client.setJointMotorControl2(self.body, j, pybullet.VELOCITY_CONTROL, targetVelocity=0.0, force=cfg.caster_friction_nm)

@@ -32,7 +32,7 @@ from trolleybot.settings import (
     load_scene,
     load_trolley,
 )
-from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout
+from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame
 from trolleybot.sim.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.hall import HallBodies, build_hall
 from trolleybot.sim.labels import KeypointLabels, keypoint_labels, keypoint_tolerances
@@ -361,6 +361,66 @@ class Twin:
         tol = keypoint_tolerances(self.trolley_cfg)
         labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t, tol) for t in ep.last_render_trolleys)
         return FrameTruth(ep.last_render, ep.last_camera, labels, tuple(t.body for t in ep.trolleys))
+
+    def place_robot(self, pose: Pose2) -> None:
+        """Teleport the robot (at rest) to ``pose`` in the map; odometry does not see it."""
+        ep = self._episode()
+        ep.robot.stop()
+        set_base_frame(self.client, ep.robot.body, pose.to_transform())
+        self.client.resetBaseVelocity(ep.robot.body, [0, 0, 0], [0, 0, 0])
+
+    def place_trolley(self, index: int, pose: Pose2, swivel_rad: tuple[float, ...] | None = None) -> None:
+        """Teleport trolley ``index`` (at rest) to ``pose``; ``swivel_rad`` sets its 4 caster angles.
+
+        For dataset staging and fault injection (a trolley nudged by a passer-by).
+        """
+        ep = self._episode()
+        body = ep.trolleys[index].body
+        set_base_frame(self.client, body, pose.to_transform())
+        self.client.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
+        if swivel_rad is not None:
+            for j, angle in zip(ep.trolleys[index].swivel_joints, swivel_rad):
+                self.client.resetJointState(body, j, angle)
+
+    def place_person(self, index: int, pose: Pose2 | None) -> None:
+        """Hold person ``index`` at ``pose`` (``None``: back to walking its waypoints)."""
+        ep = self._episode()
+        ep.people[index].hold = pose
+        ep.people[index].place(ep.t)
+
+    def hide_bodies(self, bodies: list[int]) -> dict[int, np.ndarray]:
+        """Move ``bodies`` far below the floor; returns their poses for :meth:`restore_bodies`."""
+        saved = {b: base_frame(self.client, b) for b in bodies}
+        for b, frame in saved.items():
+            hidden = frame.copy()
+            hidden[2, 3] = -100.0
+            set_base_frame(self.client, b, hidden)
+        return saved
+
+    def restore_bodies(self, saved: dict[int, np.ndarray]) -> None:
+        for b, frame in saved.items():
+            set_base_frame(self.client, b, frame)
+
+    def render_truth(self, camera: PinholeCamera | None = None) -> RenderTruth:
+        """Render ground truth only (segmentation, noise-free depth); the last frame is kept."""
+        ep = self._episode()
+        camera = camera or self.camera_model
+        optical2world = base_frame(self.client, ep.robot.body) @ camera.optical2base
+        _, truth = self.camera.render(camera, optical2world, ep.t, ep.rng, self.lighting, depth_noise=False)
+        return truth
+
+    def set_hall_colours(self, floor_rgba: tuple[float, float, float, float], wall_rgba: tuple[float, float, float, float]) -> None:
+        """Tint the floor texture and recolour the walls (dataset randomisation)."""
+        ep = self._episode()
+        self.client.changeVisualShape(ep.hall.floor, -1, rgbaColor=list(floor_rgba))
+        self.client.changeVisualShape(ep.hall.walls, -1, rgbaColor=list(wall_rgba))
+
+    def static_bodies(self) -> tuple[int, ...]:
+        """Obstacle bodies of the hall (walls, pillars, benches, corral)."""
+        return self._episode().hall.obstacles
+
+    def trolley_bodies(self) -> tuple[int, ...]:
+        return tuple(t.body for t in self._episode().trolleys)
 
     @property
     def scene(self) -> SceneConfig:

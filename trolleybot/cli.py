@@ -23,6 +23,8 @@ The PyBullet digital twin runs headless; every command writes its results under 
 EPILOG = """\
 examples:
   trolleybot demo --out out/demo             drive the default scene, save frames and a plot
+  trolleybot dataset render --out data/trolleys --count 12000 --workers 2
+  trolleybot dataset show data/trolleys --n 16
   trolleybot bench sim --out out/bench       render / physics / real-time-factor benchmark
 """
 
@@ -48,6 +50,30 @@ def _cmd_bench_sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_dataset_render(args: argparse.Namespace) -> int:
+    from trolleybot.sim.dataset import DatasetSpec, render_dataset
+
+    spec = DatasetSpec(count=args.count, seed=args.seed, block_size=args.block_size)
+    summary = render_dataset(Path(args.out), spec, workers=args.workers, progress=not args.quiet)
+    rate = summary["images_per_s"]
+    print(
+        f"dataset: {args.count} images in {args.out} ({summary['rendered_now']} rendered now"
+        + (f", {rate:.1f} images/s with {args.workers} workers" if rate else ", nothing left to render")
+        + ")"
+    )
+    return 0
+
+
+def _cmd_dataset_show(args: argparse.Namespace) -> int:
+    from trolleybot.sim.dataset_show import contact_sheet
+
+    data = Path(args.dir)
+    out = Path(args.out) if args.out else data / f"contact_sheet_{args.split}.png"
+    contact_sheet(data, out, n=args.n, split=args.split, seed=args.seed)
+    print(f"wrote {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -60,6 +86,24 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     demo.set_defaults(func=_cmd_demo)
+
+    dataset = sub.add_parser("dataset", help="render and inspect the synthetic trolley dataset")
+    dataset_sub = dataset.add_subparsers(dest="dataset", metavar="ACTION", required=True)
+    render = dataset_sub.add_parser("render", help="render labelled images (COCO keypoints); resumable, deterministic per seed")
+    render.add_argument("--out", required=True, help="dataset folder (e.g. data/trolleys)")
+    render.add_argument("--count", type=int, required=True, help="number of images")
+    render.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    render.add_argument("--workers", type=int, default=2, help="worker processes (default: 2)")
+    render.add_argument("--block-size", type=int, default=50, help="images per staged scene (default: 50)")
+    render.add_argument("--quiet", action="store_true", help="no progress bar")
+    render.set_defaults(func=_cmd_dataset_render)
+    show = dataset_sub.add_parser("show", help="contact sheet PNG with boxes, keypoints and yaw arrows")
+    show.add_argument("dir", help="dataset folder")
+    show.add_argument("--n", type=int, default=16, help="images on the sheet (default: 16)")
+    show.add_argument("--split", default="train", choices=["train", "val", "test"])
+    show.add_argument("--seed", type=int, default=0, help="which images (default: 0)")
+    show.add_argument("--out", default=None, help="PNG path (default: DIR/contact_sheet_SPLIT.png)")
+    show.set_defaults(func=_cmd_dataset_show)
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
@@ -79,6 +123,9 @@ def main(argv: list[str] | None = None) -> int:
         return args.func(args)
     except ConfigError as e:
         print(f"trolleybot: config error: {e}", file=sys.stderr)
+        return 2
+    except ValueError as e:
+        print(f"trolleybot: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("trolleybot: interrupted", file=sys.stderr)

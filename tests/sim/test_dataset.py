@@ -1,0 +1,154 @@
+"""Dataset rendering: COCO labels, determinism, resume, visibility fraction, contact sheet."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import cv2
+import numpy as np
+import pytest
+from twin_scenes import ROBOT_START
+
+from trolleybot.cli import main
+from trolleybot.frames import Pose2
+from trolleybot.settings import KEYPOINT_NAMES, load_scene
+from trolleybot.sim.camera import Lighting
+from trolleybot.sim.dataset import DatasetSpec, StagedImage, _stage_scene, annotate, render_dataset, stage_image
+from trolleybot.sim.twin import Twin
+
+pytestmark = [pytest.mark.sim, pytest.mark.slow]
+
+SPEC = DatasetSpec(count=12, seed=5, block_size=6)
+
+
+def _load(out, split):
+    return json.loads((out / "annotations" / f"{split}.json").read_text())
+
+
+def _all(out):
+    images, anns = [], []
+    for split in ("train", "val", "test"):
+        d = _load(out, split)
+        images += d["images"]
+        anns += d["annotations"]
+    return sorted(images, key=lambda i: i["id"]), sorted(anns, key=lambda a: a["id"])
+
+
+@pytest.fixture(scope="module")
+def rendered(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ds")
+    render_dataset(out, SPEC, workers=1, progress=False)
+    return out
+
+
+def test_coco_keypoint_schema(rendered):
+    image_ids = set()
+    for split in ("train", "val", "test"):
+        coco = _load(rendered, split)
+        assert {"info", "licenses", "categories", "images", "annotations"} <= coco.keys()
+        (cat,) = coco["categories"]
+        assert cat["keypoints"] == list(KEYPOINT_NAMES) and cat["id"] == 1
+        ids = {i["id"] for i in coco["images"]}
+        assert not ids & image_ids, "splits overlap"
+        image_ids |= ids
+        for img in coco["images"]:
+            assert {"id", "file_name", "width", "height", "trolley_count", "camera"} <= img.keys()
+            assert (rendered / img["file_name"]).is_file()
+            assert np.array(img["camera"]["K"]).shape == (3, 3)
+        for ann in coco["annotations"]:
+            assert ann["image_id"] in ids
+            assert len(ann["keypoints"]) == 18 and len(ann["bbox"]) == 4
+            assert set(ann["keypoints"][2::3]) <= {0, 1, 2}
+            assert 0 < ann["visibility"] <= 1.0 + 1e-9
+            assert ann["state"] in ("idle", "occupied")
+            assert 1.0 - 0.6 < ann["distance_m"] < 12.0 + 0.6
+            assert -180 <= ann["yaw_deg"] <= 180 and -180 <= ann["observation_angle_deg"] <= 180
+    assert image_ids == set(range(SPEC.count))
+
+
+def test_visible_keypoints_inside_their_box(rendered):
+    _, anns = _all(rendered)
+    assert anns, "no trolley was labelled in 12 images"
+    for ann in anns:
+        x, y, w, h = ann["bbox"]
+        kps = np.array(ann["keypoints"]).reshape(-1, 3)
+        for u, v, vis in kps:
+            if vis == 2:
+                assert x - 2.5 <= u <= x + w + 1.5 and y - 2.5 <= v <= y + h + 1.5
+
+
+def test_same_seed_same_dataset_with_other_workers_and_after_resume(rendered, tmp_path):
+    render_dataset(tmp_path, SPEC, workers=2, progress=False)
+    assert _all(tmp_path) == _all(rendered)
+    # interrupt: drop the second block; a rerun renders exactly it again
+    (tmp_path / "blocks" / "block_00001.json").unlink()
+    for i in range(6, 12):
+        (tmp_path / "images" / f"{i:06d}.jpg").unlink()
+    summary = render_dataset(tmp_path, SPEC, workers=1, progress=False)
+    assert summary["rendered_now"] == 6
+    assert _all(tmp_path) == _all(rendered)
+    a = cv2.imread(str(tmp_path / "images" / "000007.jpg"))
+    b = cv2.imread(str(rendered / "images" / "000007.jpg"))
+    assert np.array_equal(a, b)
+
+
+def test_refuses_to_mix_specs(rendered):
+    with pytest.raises(ValueError, match="refusing to mix"):
+        render_dataset(rendered, dataclasses.replace(SPEC, seed=6), workers=1, progress=False)
+
+
+def test_labels_agree_with_the_render():
+    """Stage the images again in a fresh twin: boxes cover trolley pixels, keypoints lie on them."""
+    spec = SPEC
+    rng = np.random.default_rng([spec.seed, 0, 1])
+    with Twin() as twin:
+        scene = _stage_scene(load_scene("default"), spec, rng, [v.name for v in twin.trolley_cfg.variants])
+        twin.reset(0, scene)
+        states = [t.state for t in scene.trolleys]
+        checked = 0
+        for index in range(12):
+            staged = stage_image(twin, spec, index, states)
+            twin.render(staged.camera)
+            truth = twin.frame_truth()
+            in_view = [twin.trolley_bodies()[i] for i in staged.trolleys]
+            seg = truth.render.segmentation
+            for ann in annotate(twin, spec, staged, index, 0):
+                x, y, w, h = ann["bbox"]
+                assert np.isin(seg[y : y + h, x : x + w], in_view).any()
+                for u, v, vis in np.array(ann["keypoints"]).reshape(-1, 3):
+                    if vis == 2:
+                        r, c = int(round(v)), int(round(u))
+                        assert np.isin(seg[max(0, r - 2) : r + 3, max(0, c - 2) : c + 3], in_view).any()
+                        checked += 1
+        assert checked >= 5
+
+
+def test_visibility_fraction_falls_when_a_person_steps_in_front():
+    spec = SPEC
+    rng = np.random.default_rng(0)
+    with Twin() as twin:
+        scene = _stage_scene(load_scene("default"), spec, rng, ["steel_blue"])
+        twin.reset(0, scene)
+        camera = twin.camera_model
+        twin.hide_bodies(list(twin.trolley_bodies()) + list(twin.people_bodies()))
+        robot = Pose2(ROBOT_START[0], 0.0, 0.0)
+        twin.place_robot(robot)
+        twin.place_trolley(0, Pose2(ROBOT_START[0] + 4.0, 0.0, math.radians(30)))
+        staged = StagedImage(camera, robot, (0,), Lighting())
+        twin.render(camera)
+        (clear,) = annotate(twin, spec, staged, 0, 0)
+        twin.place_person(0, Pose2(ROBOT_START[0] + 2.0, 0.15, 0.0))
+        twin.render(camera)
+        (blocked,) = annotate(twin, spec, staged, 0, 0)
+    assert clear["visibility"] > 0.95
+    assert blocked["visibility"] < clear["visibility"] - 0.2
+    assert blocked["area"] < clear["area"]
+
+
+def test_show_writes_a_contact_sheet(rendered, tmp_path):
+    out = tmp_path / "sheet.png"
+    assert main(["dataset", "show", str(rendered), "--n", "4", "--split", "train", "--out", str(out)]) == 0
+    sheet = cv2.imread(str(out))
+    assert sheet is not None and sheet.shape[1] == 4 * 640
