@@ -64,6 +64,20 @@ def _cmd_dataset_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_dataset_check(args: argparse.Namespace) -> int:
+    from trolleybot.sim.dataset_check import check_integrity, write_report
+
+    data = Path(args.dir)
+    splits = check_integrity(data)
+    stats = write_report(data, splits, Path(args.out) if args.out else data / "report")
+    a = stats["all"]
+    print(
+        f"dataset {data}: OK, {a['images']} images, {a['instances']} trolleys, visibility bins {a['visibility_bins']} "
+        f"({100 * a['low_visibility_fraction']:.1f}% below 40%); report in {args.out or data / 'report'}"
+    )
+    return 0
+
+
 def _cmd_dataset_show(args: argparse.Namespace) -> int:
     from trolleybot.sim.dataset_show import contact_sheet
 
@@ -97,6 +111,10 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--block-size", type=int, default=50, help="images per staged scene (default: 50)")
     render.add_argument("--quiet", action="store_true", help="no progress bar")
     render.set_defaults(func=_cmd_dataset_render)
+    check = dataset_sub.add_parser("check", help="integrity check and a statistics report (Markdown + PNG histograms)")
+    check.add_argument("dir", help="dataset folder")
+    check.add_argument("--out", default=None, help="report folder (default: DIR/report)")
+    check.set_defaults(func=_cmd_dataset_check)
     show = dataset_sub.add_parser("show", help="contact sheet PNG with boxes, keypoints and yaw arrows")
     show.add_argument("dir", help="dataset folder")
     show.add_argument("--n", type=int, default=16, help="images on the sheet (default: 16)")

@@ -152,3 +152,35 @@ def test_show_writes_a_contact_sheet(rendered, tmp_path):
     assert main(["dataset", "show", str(rendered), "--n", "4", "--split", "train", "--out", str(out)]) == 0
     sheet = cv2.imread(str(out))
     assert sheet is not None and sheet.shape[1] == 4 * 640
+
+
+def test_check_passes_and_reports(rendered, tmp_path):
+    assert main(["dataset", "check", str(rendered), "--out", str(tmp_path)]) == 0
+    stats = json.loads((tmp_path / "stats.json").read_text())
+    assert stats["all"]["images"] == SPEC.count
+    assert sum(stats["all"]["visibility_bins"].values()) == stats["all"]["instances"]
+    assert (tmp_path / "stats.md").read_text().startswith("# Dataset")
+    assert cv2.imread(str(tmp_path / "stats.png")) is not None
+
+
+def test_check_rejects_a_corrupted_label_file(rendered, tmp_path, capsys):
+    import shutil
+
+    from trolleybot.sim.dataset_check import DatasetError, check_integrity
+
+    copy = tmp_path / "ds"
+    shutil.copytree(rendered, copy)
+    path = copy / "annotations" / "train.json"
+    coco = json.loads(path.read_text())
+    ann = coco["annotations"][0]
+    ann["keypoints"] = [ann["bbox"][0] + ann["bbox"][2] + 50.0, ann["bbox"][1], 2] + ann["keypoints"][3:]
+    coco["images"].append(dict(coco["images"][0]))  # a repeated image id
+    path.write_text(json.dumps(coco))
+    with pytest.raises(DatasetError) as info:
+        check_integrity(copy)
+    msg = str(info.value)
+    assert f"annotation {ann['id']}: visible keypoint handle_left" in msg
+    assert "repeated" in msg and str(path) in msg
+    path.write_text("{not json")
+    assert main(["dataset", "check", str(copy)]) == 2
+    assert "not valid JSON" in capsys.readouterr().err
