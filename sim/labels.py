@@ -61,10 +61,11 @@ def keypoint_labels(
 ) -> KeypointLabels:
     """Project a trolley's keypoints and decide each one's visibility from the noise-free depth.
 
-    A keypoint in frame is visible when, somewhere within ``window_px`` of its pixel, the
-    rendered surface is no nearer than ``tolerance_m[i]`` in front of the keypoint (see
-    :func:`keypoint_tolerances`). Otherwise it is occluded, by whatever body the centre pixel
-    shows (the trolley itself for self-occlusion).
+    A keypoint in frame is visible when, somewhere within ``window_px`` of its pixel, the camera
+    sees the trolley itself at a depth within ``tolerance_m[i]`` of the keypoint (see
+    :func:`keypoint_tolerances`): its own surface there, not something in front of it, and not a
+    background seen past a tube too thin to rasterise at that range. Otherwise it is occluded, by
+    whatever body the centre pixel shows (the trolley itself for self-occlusion).
     """
     p = transform_points(render.world2optical, trolley.keypoints_in_world)
     uv, in_front = camera.project(p)
@@ -76,8 +77,9 @@ def keypoint_labels(
         col, row = int(round(uv[i, 0])), int(round(uv[i, 1]))
         r0, r1 = max(0, row - window_px), min(h, row + window_px + 1)
         c0, c1 = max(0, col - window_px), min(w, col + window_px + 1)
-        nearest_gap = p[i, 2] - render.depth[r0:r1, c0:c1]  # > 0 where something is in front
-        if np.min(nearest_gap) <= tolerance_m[i]:
+        own = render.segmentation[r0:r1, c0:c1] == trolley.body
+        near = np.abs(p[i, 2] - render.depth[r0:r1, c0:c1]) <= tolerance_m[i]
+        if (own & near).any():
             vis[i] = VISIBLE
         else:
             vis[i] = OCCLUDED
