@@ -65,9 +65,7 @@ class SimRobot:
         self.omega = 0.0
         self.targets = JointTargets(cfg.manipulator.lift_range_m[0], cfg.manipulator.reach_range_m[0], cfg.manipulator.gripper_open_m)
         self._setup_dynamics()
-        self.odom = Pose2(0.0, 0.0, 0.0)
-        self.odom_twist = (0.0, 0.0)
-        self._wheel_angles = self._read_wheel_angles()
+        self.reset_odometry()
         for j in (self.lift, self.reach, *self.fingers):
             client.resetJointState(body, j, 0.0)
         client.resetJointState(body, self.lift, self.targets.lift_m)
@@ -86,6 +84,12 @@ class SimRobot:
         # The manipulator does not collide: the grasp is decided by the twin's tolerance check.
         for j in (self.lift, self.reach, *self.fingers, self.camera_link, self.grasp_link):
             c.setCollisionFilterGroupMask(b, j, 0, 0)
+
+    def reset_odometry(self) -> None:
+        """Start odometry afresh: odom is base_link now."""
+        self.odom = Pose2(0.0, 0.0, 0.0)
+        self.odom_twist = (0.0, 0.0)
+        self._wheel_angles = self._read_wheel_angles()
 
     def _read_wheel_angles(self) -> np.ndarray:
         return np.array([self.client.getJointState(self.body, j)[0] for j in (self.left, self.right)])

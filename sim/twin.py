@@ -231,8 +231,7 @@ class Twin:
             robot.apply_twist(0.0, 0.0, self.physics_dt)
             c.stepSimulation()
         self._ep.odom_origin = robot.pose()
-        robot.odom = Pose2(0.0, 0.0, 0.0)
-        robot._wheel_angles = robot._read_wheel_angles()
+        robot.reset_odometry()
         return self._observe(render=True)
 
     def _episode(self) -> _Episode:
@@ -280,11 +279,14 @@ class Twin:
         """Render the robot's camera now; ``camera`` overrides the camera model for this frame."""
         ep = self._episode()
         camera = camera or self.camera_model
-        optical2world = base_frame(self.client, ep.robot.body) @ camera.optical2base
-        image, truth = self.camera.render(camera, optical2world, ep.t, ep.rng, self.lighting)
+        image, truth = self.camera.render(camera, self._optical2world(camera), ep.t, ep.rng, self.lighting)
         ep.last_render, ep.last_camera = truth, camera
         ep.last_render_trolleys = tuple(t.truth() for t in ep.trolleys)
         return image
+
+    def _optical2world(self, camera: PinholeCamera) -> np.ndarray:
+        """``(4, 4)`` pose of ``camera``'s optical frame on the robot's true pose."""
+        return base_frame(self.client, self._episode().robot.body) @ camera.optical2base
 
     def _update_grasp(self, ep: _Episode) -> None:
         m = self.robot_cfg.manipulator
@@ -405,8 +407,7 @@ class Twin:
         """Render ground truth only (segmentation, noise-free depth); the last frame is kept."""
         ep = self._episode()
         camera = camera or self.camera_model
-        optical2world = base_frame(self.client, ep.robot.body) @ camera.optical2base
-        _, truth = self.camera.render(camera, optical2world, ep.t, ep.rng, self.lighting, depth_noise=False)
+        _, truth = self.camera.render(camera, self._optical2world(camera), ep.t, ep.rng, self.lighting, depth_noise=False)
         return truth
 
     def set_hall_colours(self, floor_rgba: tuple[float, float, float, float], wall_rgba: tuple[float, float, float, float]) -> None:
