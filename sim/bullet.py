@@ -103,7 +103,7 @@ def static_body(
 
     ``kind`` is ``"box"`` (full extents), ``"cylinder"`` (radius, length) or ``"sphere"`` (radius).
     """
-    vis, col, pos, orn = [], [], [], []
+    vis, pos, orn = [], [], []
     for kind, size, pose, rgba in shapes:
         kw: dict = {}
         if kind == "box":

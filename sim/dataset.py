@@ -27,14 +27,13 @@ import cv2
 import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
-from trolleybot.frames import Pose2, transform_points, wrap_angle, yaw_from_rotation
+from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.settings import (
     KEYPOINT_NAMES,
     PersonConfig,
     Pose2Config,
     SceneConfig,
     TrolleyPlacement,
-    load_robot,
     load_scene,
 )
 from trolleybot.sim.camera import Lighting

@@ -139,6 +139,7 @@ class _Episode:
     last_render: RenderTruth | None = None
     last_render_trolleys: tuple[TrolleyTruth, ...] = ()
     last_camera: PinholeCamera | None = None
+    body_kinds: dict[int, Literal["obstacle", "person", "trolley"]] = field(default_factory=dict)
 
 
 class Twin:
@@ -227,6 +228,10 @@ class Twin:
         ]
         people = [SimPerson(c, p, rng) for p in scene.people]
         self._ep = _Episode(scene, hall, robot, trolleys, people, np.random.default_rng(rng.integers(2**63)), start)
+        # what a contact with the robot (or the trolley it holds, which is skipped as a mover) counts as
+        self._ep.body_kinds = {b: "obstacle" for b in hall.obstacles}
+        self._ep.body_kinds.update({p.body: "person" for p in people})
+        self._ep.body_kinds.update({t.body: "trolley" for t in trolleys})
         for _ in range(self.substeps):  # let contacts settle before odometry starts
             robot.apply_twist(0.0, 0.0, self.physics_dt)
             c.stepSimulation()
@@ -328,9 +333,7 @@ class Twin:
         ep.held, ep.grasp = best.index, "holding"
 
     def _update_collisions(self, ep: _Episode) -> None:
-        kinds: dict[int, Literal["obstacle", "person", "trolley"]] = {b: "obstacle" for b in ep.hall.obstacles}
-        kinds.update({p.body: "person" for p in ep.people})
-        kinds.update({t.body: "trolley" for t in ep.trolleys if t.index != ep.held})
+        kinds = ep.body_kinds
         movers = [ep.robot.body] + ([ep.trolleys[ep.held].body] if ep.held is not None else [])
         touching: set[int] = set()
         for body in movers:
