@@ -25,6 +25,9 @@ examples:
   trolleybot demo --out out/demo             drive the default scene, save frames and a plot
   trolleybot dataset render --out data/trolleys --count 12000 --workers 2
   trolleybot dataset show data/trolleys --n 16
+  trolleybot train --data data/trolleys --out runs/umcp --ablation
+  trolleybot export runs/umcp/best.pt --out models/umcp.onnx
+  trolleybot evaluate --data data/trolleys --model models/umcp.onnx --out out/evaluate
   trolleybot bench sim --out out/bench       render / physics / real-time-factor benchmark
 """
 
@@ -88,6 +91,82 @@ def _cmd_dataset_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_train(args: argparse.Namespace) -> int:
+    try:
+        from trolleybot.perception.umcp.train import TrainConfig, train
+    except ImportError as e:
+        print(f"trolleybot train: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+        return 2
+    h, w = _parse_hw(args.input)
+    cfg = TrainConfig(
+        data=args.data,
+        out=args.out,
+        variant=args.variant,
+        input_hw=(h, w),
+        batch=args.batch,
+        stage1_epochs=args.stage1_epochs,
+        stage2_epochs=args.stage2_epochs,
+        seed=args.seed,
+        init=args.init,
+        stages=tuple(int(s) for s in args.stages.split(",")),
+        limit_train=args.limit_train,
+        ablation=args.ablation,
+    )
+    summary = train(cfg, resume=args.resume, progress=not args.quiet)
+    best = summary["best"]
+    print(
+        f"train: {summary['epochs']} epochs in {summary['wall_time_s'] / 60:.1f} min; best val mAP50-95 {best['map50_95']:.3f}, "
+        f"PCK@0.01 {best['pck_0_01']:.3f}, AAE {best['aae_deg']:.2f} deg; wrote {args.out}/best.pt"
+    )
+    return 0
+
+
+def _parse_hw(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--input must be WIDTHxHEIGHT, e.g. 384x288; got {text!r}") from None
+    if w % 32 or h % 32 or w <= 0 or h <= 0:
+        raise ValueError(f"--input {text}: width and height must be positive multiples of 32")
+    return h, w
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    try:
+        from trolleybot.perception.umcp.export import export_onnx, load_checkpoint
+    except ImportError as e:
+        print(f"trolleybot export: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+        return 2
+    model = load_checkpoint(Path(args.checkpoint))
+    hw = _parse_hw(args.input) if args.input else tuple(int(v) for v in model_input_hw(Path(args.checkpoint)))
+    facts = export_onnx(model, Path(args.out), hw)
+    print(json.dumps(facts, indent=2))
+    return 0
+
+
+def model_input_hw(checkpoint: Path) -> tuple[int, int]:
+    import torch
+
+    return tuple(torch.load(checkpoint, map_location="cpu", weights_only=False)["input_hw"])
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from trolleybot.perception.evaluate import run_evaluate
+
+    report = run_evaluate(Path(args.model), Path(args.data), Path(args.out), [Path(p) for p in args.ablation], args.split, args.threads, args.limit)
+    if args.card:
+        from trolleybot.perception.model_card import write_model_card
+
+        sha = write_model_card(Path(args.card), Path(args.model), report, Path(args.run) if args.run else None, Path(args.data))
+        print(f"wrote {args.card} (sha256 {sha[:12]}...)")
+    o = report["overall"]
+    print(
+        f"evaluate: mAP50-95 {o['map50_95']:.3f}, PCK@0.01 {o['pck_0_01']:.3f}, AAE {o['aae_deg']:.2f} deg, "
+        f"{o['params_m']:.2f} M params, {o['gflops']:.2f} GFLOPs, {o['latency_ms']:.1f} ms median; wrote {args.out}/evaluate.md"
+    )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -122,6 +201,41 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--seed", type=int, default=0, help="which images (default: 0)")
     show.add_argument("--out", default=None, help="PNG path (default: DIR/contact_sheet_SPLIT.png)")
     show.set_defaults(func=_cmd_dataset_show)
+
+    tr = sub.add_parser("train", help="train the UMCP network (two stages, checkpoints every epoch, --resume)")
+    tr.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
+    tr.add_argument("--out", default="runs/umcp", help="run folder: checkpoints, log.csv, curves.png (default: runs/umcp)")
+    tr.add_argument("--variant", default="umcp", help="registered variant: umcp, baseline, ofem, umcp-camera-yaw (default: umcp)")
+    tr.add_argument("--input", default="384x288", help="network input WIDTHxHEIGHT, multiples of 32 (default: 384x288)")
+    tr.add_argument("--batch", type=int, default=16)
+    tr.add_argument("--stage1-epochs", type=int, default=6, help="most epochs of stage 1, detection + keypoints (default: 6)")
+    tr.add_argument("--stage2-epochs", type=int, default=3, help="most epochs of stage 2, yaw (default: 3)")
+    tr.add_argument("--stages", default="1,2", help="stages to run (default: 1,2)")
+    tr.add_argument("--init", default=None, help="stage-1 checkpoint to start stage 2 from (ablations)")
+    tr.add_argument("--ablation", action="store_true", help="stage 2 also trains the other variants' orientation branches (ablation)")
+    tr.add_argument("--limit-train", type=int, default=None, help="use only the first N training images")
+    tr.add_argument("--seed", type=int, default=0)
+    tr.add_argument("--resume", action="store_true", help="continue from OUT/last.pt")
+    tr.add_argument("--quiet", action="store_true", help="no progress bar")
+    tr.set_defaults(func=_cmd_train)
+
+    ex = sub.add_parser("export", help="export a checkpoint to static-shape ONNX (opset 17) with metadata")
+    ex.add_argument("checkpoint", help="training checkpoint, e.g. runs/umcp/best.pt")
+    ex.add_argument("--out", default="models/umcp.onnx", help="ONNX path (default: models/umcp.onnx)")
+    ex.add_argument("--input", default=None, help="input WIDTHxHEIGHT (default: the training input)")
+    ex.set_defaults(func=_cmd_export)
+
+    ev = sub.add_parser("evaluate", help="the paper's tables for an ONNX model on a dataset split (Markdown + JSON)")
+    ev.add_argument("--data", required=True, help="dataset folder")
+    ev.add_argument("--model", default="models/umcp.onnx", help="ONNX model (default: models/umcp.onnx)")
+    ev.add_argument("--out", default="out/evaluate", help="report folder (default: out/evaluate)")
+    ev.add_argument("--ablation", nargs="*", default=[], help="more ONNX models for the ablation table")
+    ev.add_argument("--split", default="test", choices=["train", "val", "test"])
+    ev.add_argument("--threads", type=int, default=2, help="onnxruntime threads (default: 2)")
+    ev.add_argument("--limit", type=int, default=None, help="only the first N images")
+    ev.add_argument("--card", default=None, help="also write the model card here (e.g. models/umcp.md)")
+    ev.add_argument("--run", default=None, help="training run folder for the card (e.g. runs/umcp)")
+    ev.set_defaults(func=_cmd_evaluate)
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)

@@ -27,10 +27,10 @@ T = TypeVar("T")
 
 __all__ = [
     "ConfigError",
-    "quantity",
+    "config_path",
     "from_mapping",
     "load",
-    "config_path",
+    "quantity",
 ]
 
 

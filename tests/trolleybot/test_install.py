@@ -30,6 +30,7 @@ IMPORT_INSTALLED = """
 import importlib, importlib.metadata, json, sys
 import trolleybot, trolleybot.perception, trolleybot.planning, trolleybot.control
 import trolleybot.behaviour, trolleybot.sim, trolleybot.sim.twin, trolleybot.settings, trolleybot.cli
+import trolleybot.perception.evaluate, trolleybot.perception.umcp.model
 from trolleybot.config import config_path
 from trolleybot.settings import load_robot, load_scene
 
@@ -132,6 +133,7 @@ def test_non_editable_install_carries_packages_and_yaml(tmp_path):
     from_repo = [f for f in info["modules"] if any(is_inside(f, folder) for folder in source_folders)]
     assert from_repo == []
     assert any(f.endswith("trolleybot/sim/twin.py") for f in info["modules"])
+    assert any(f.endswith("trolleybot/perception/umcp/model.py") for f in info["modules"])
 
 
 def test_areas_are_not_top_level_packages(tmp_path):

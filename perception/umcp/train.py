@@ -1,0 +1,362 @@
+"""`trolleybot train`: two-stage UMCP training with checkpoints, resume, early stopping and logs.
+
+Stage 1 trains the whole network except the orientation branch on detection + keypoints. Stage 2
+(``stage2.py``) freezes everything stage 1 trained and fits orientation branches on the yaw loss;
+with ``ablation`` it trains every registered variant's branch side by side on the same features.
+
+Stage 1 writes, every epoch, ``last.pt`` (model, EMA, optimiser, history: enough to resume),
+``best_stage1.pt`` (the EMA weights with the best validation fitness), a row of ``log.csv`` and
+``curves.png``. ``best.pt`` is the final model. An interrupted run resumes with ``--resume``.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from trolleybot.perception.metrics import ImageResult, evaluate
+from trolleybot.perception.postprocess import NmsConfig, postprocess
+from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_batch
+from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
+from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Training settings (units in comments)."""
+
+    data: str
+    out: str
+    variant: str = "umcp"
+    input_hw: tuple[int, int] = (288, 384)  # pixels (H, W), multiples of 32, 4:3 like the camera
+    batch: int = 16
+    stage1_epochs: int = 6
+    stage2_epochs: int = 3
+    lr: float = 2e-3  # AdamW peak learning rate, stage 1
+    lr_stage2: float = 2e-3
+    weight_decay: float = 5e-4
+    warmup_iters: int = 300
+    patience: int = 3  # epochs without a better validation fitness before the stage stops
+    ema_decay: float = 0.999
+    seed: int = 0
+    threads: int = 2
+    bf16: bool = True  # bf16 autocast (CPU); fp32 master weights
+    limit_train: int | None = None  # images, for quick runs and tests
+    limit_val: int | None = 400
+    init: str | None = None  # stage-1 checkpoint to start stage 2 from (skips stage 1)
+    stages: tuple[int, ...] = (1, 2)
+    ablation: bool = False  # stage 2 also trains every other registered variant's orientation branch
+    loss: LossWeights = field(default_factory=LossWeights)
+
+
+class EMA:
+    """Exponential moving average of the weights, with a warm-up ramp on the decay."""
+
+    def __init__(self, model: torch.nn.Module, decay: float, updates: int = 0) -> None:
+        self.module = copy.deepcopy(model).eval()
+        for p in self.module.parameters():
+            p.requires_grad_(False)
+        self.decay = decay
+        self.updates = updates
+
+    @torch.no_grad()
+    def update(self, model: torch.nn.Module) -> None:
+        self.updates += 1
+        d = self.decay * (1 - math.exp(-self.updates / 1000))
+        msd = model.state_dict()
+        for k, v in self.module.state_dict().items():
+            if v.dtype.is_floating_point:
+                v.mul_(d).add_(msd[k].detach(), alpha=1 - d)
+            else:
+                v.copy_(msd[k])
+
+
+def _stage1_parameters(model: UMCP) -> list[torch.nn.Parameter]:
+    """Everything but the orientation branch (which stage 2 trains)."""
+    yaw_ids = {id(p) for p in model.orientation_parameters()}
+    for p in model.parameters():
+        p.requires_grad_(id(p) not in yaw_ids)
+    return [p for p in model.parameters() if p.requires_grad]
+
+
+EVAL_NMS = NmsConfig(score_threshold=0.001)  # keep low-score boxes: AP integrates over all of them
+
+
+@torch.no_grad()
+def predict_split(model: UMCP, split: Split, batch: int = 16, nms: NmsConfig = EVAL_NMS) -> list:
+    """Per-image detections (network-input pixels) of a torch model on a split."""
+    model.eval()
+    out = []
+    for s in range(0, len(split), batch):
+        idx = np.arange(s, min(len(split), s + batch))
+        x = torch.from_numpy(np.stack([np.asarray(split.images[i]) for i in idx])).permute(0, 3, 1, 2).float() / 255.0
+        p = model.predict(x)
+        arrays = {k: v.float().numpy() for k, v in p.items()}
+        for j in range(len(idx)):
+            out.append(postprocess(arrays["boxes"][j], arrays["scores"][j], arrays["keypoints"][j], arrays["yaw_logits"][j], nms))
+    return out
+
+
+def image_results(split: Split, detections: list, yaw_target: str) -> list[ImageResult]:
+    """Detections and labels in camera-image pixels, grouped by visibility, count and state.
+
+    The yaw compared is the network's own target (observation angle or camera-frame yaw);
+    ``trolleybot evaluate`` converts to camera-frame yaw with the geometry.
+    """
+    lb = split.letterbox
+    results = []
+    for i, det in enumerate(detections):
+        rec, anns = split.records[i], split.annotations[i]
+        boxes = np.concatenate((lb.edges_to_image(det.boxes[:, :2]), lb.edges_to_image(det.boxes[:, 2:])), 1) if len(det) else np.zeros((0, 4))
+        kpts = lb.points_to_image(det.keypoints[..., :2]) if len(det) else np.zeros((0, 6, 2))
+        gt_boxes = np.array([[a["bbox"][0], a["bbox"][1], a["bbox"][0] + a["bbox"][2], a["bbox"][1] + a["bbox"][3]] for a in anns]).reshape(-1, 4)
+        gt_kpts = np.array([a["keypoints"] for a in anns], float).reshape(-1, 6, 3)
+        key = "observation_angle_deg" if yaw_target == "observation" else "yaw_deg"
+        results.append(
+            ImageResult(
+                boxes,
+                det.scores,
+                kpts,
+                det.yaw_deg,
+                gt_boxes,
+                gt_kpts,
+                np.array([a[key] for a in anns], float),
+                [{visibility_group(a["visibility"]), a["state"]} for a in anns],
+                {f"count_{len(anns)}"},
+                math.hypot(rec["width"], rec["height"]),
+            )
+        )
+    return results
+
+
+def visibility_group(v: float) -> str:
+    """The paper's visibility bins."""
+    return "vis_gt80" if v > 0.8 else "vis_40_80" if v >= 0.4 else "vis_lt40"
+
+
+GROUPS = ["vis_gt80", "vis_40_80", "vis_lt40", "count_1", "count_2", "count_3", "idle", "occupied"]
+
+
+def fitness(stage: int, m: dict) -> float:
+    """What early stopping and ``best.pt`` maximise."""
+    if stage == 1:
+        return 0.5 * m["map50_95"] + 0.5 * m["pck_0_01"]
+    return -m["aae_deg"]
+
+
+def _lr_at(it: int, total: int, peak: float, warmup: int) -> float:
+    if it < warmup:
+        return peak * (it + 1) / warmup
+    frac = (it - warmup) / max(1, total - warmup)
+    return peak * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * min(1.0, frac))))
+
+
+def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict:
+    """Run (or resume) both stages; returns the summary written to ``summary.json``."""
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    if not (resume and (out / "config.json").exists()):
+        (out / "config.json").write_text(json.dumps(asdict(cfg), indent=2))
+    t_start = time.perf_counter()
+    init = cfg.init
+    history: list[dict] = []
+    if 1 in cfg.stages and not cfg.init:
+        history = train_stage1(cfg, resume, progress)
+        init = str(out / "best_stage1.pt")
+    final = out / "best_stage1.pt"
+    stage2: dict[str, dict] = {}
+    if 2 in cfg.stages:
+        if init is None or not Path(init).exists():
+            raise FileNotFoundError(f"stage 2 needs a stage-1 checkpoint; {init} does not exist")
+        from trolleybot.perception.umcp.stage2 import Stage2Config, train_orientation
+
+        others = [v for v in VARIANTS if v != cfg.variant] if cfg.ablation else []
+        s2 = Stage2Config(
+            data=cfg.data,
+            out=cfg.out,
+            init=init,
+            variants=(cfg.variant, *others),
+            input_hw=cfg.input_hw,
+            batch=cfg.batch,
+            epochs=cfg.stage2_epochs,
+            lr=cfg.lr_stage2,
+            weight_decay=cfg.weight_decay,
+            seed=cfg.seed,
+            threads=cfg.threads,
+            bf16=cfg.bf16,
+            limit_train=cfg.limit_train,
+            limit_val=cfg.limit_val,
+        )
+        stage2 = train_orientation(s2, resume, progress)
+        final = out / "stage2" / cfg.variant / "best.pt"
+    best = torch.load(final, map_location="cpu", weights_only=False)
+    s1 = torch.load(init, map_location="cpu", weights_only=False)["metrics"] if init else {}
+    # detection and keypoints come from stage 1 (frozen since), yaw from stage 2
+    best["metrics"] = {**s1, **{k: best["metrics"][k] for k in ("aae_deg", "yaw_p90_deg")}} if stage2 else best["metrics"]
+    torch.save(best, out / "best.pt")
+    summary = {
+        "config": asdict(cfg),
+        "best": best["metrics"],
+        "stage2": {k: {"aae_deg": v["aae_deg"]} for k, v in stage2.items()},
+        "wall_time_s": time.perf_counter() - t_start,
+        "epochs": len(history),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    return summary
+
+
+def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> list[dict]:
+    """Stage 1 (detection + keypoints), resumable per epoch; returns the epoch history."""
+    from tqdm import tqdm
+
+    stage = 1
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    out = Path(cfg.out)
+    variant = get_variant(cfg.variant)
+    spec = TargetSpec(variant.yaw_target, variant.yaw_loss, variant.yaw_sigma_deg)
+    train_split = load_split(Path(cfg.data), "train", cfg.input_hw, cfg.limit_train)
+    val_split = load_split(Path(cfg.data), "val", cfg.input_hw, cfg.limit_val)
+    model = build_model(cfg.variant, cfg.input_hw)
+    loss_fn = UMCPLoss(model, cfg.loss)
+    state = {"stage_index": 0, "epoch": 0, "best": -math.inf, "bad_epochs": 0, "history": [], "iter": 0}
+    ema = EMA(model, cfg.ema_decay)
+    optimizer_state = None
+    if resume and (out / "last.pt").exists():
+        ck = torch.load(out / "last.pt", map_location="cpu", weights_only=False)
+        model.load_state_dict(ck["model"])
+        ema = EMA(model, cfg.ema_decay, ck["ema_updates"])
+        ema.module.load_state_dict(ck["ema"])
+        state = ck["state"]
+        optimizer_state = ck["optimizer"]
+    if state["stage_index"] > 0:
+        return state["history"]  # stage 1 finished before
+    params = _stage1_parameters(model)
+    optimizer = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay, betas=(0.9, 0.999))
+    if optimizer_state is not None:
+        optimizer.load_state_dict(optimizer_state)
+    iters_per_epoch = len(train_split) // cfg.batch
+    total_iters = iters_per_epoch * cfg.stage1_epochs
+    while state["epoch"] < cfg.stage1_epochs:
+        model.train()
+        # one generator per epoch: a resumed run draws the same batches as an uninterrupted one
+        rng = np.random.default_rng([cfg.seed, stage, state["epoch"]])
+        order = rng.permutation(len(train_split))
+        sums: dict[str, float] = {}
+        bar = tqdm(range(iters_per_epoch), disable=not progress, desc=f"stage 1 epoch {state['epoch'] + 1}/{cfg.stage1_epochs}", unit="it")
+        t0 = time.perf_counter()
+        # the next batch is augmented in a thread while this one trains (numpy and OpenCV release the GIL)
+        pool = ThreadPoolExecutor(1)
+        pending = pool.submit(make_batch, train_split, order[: cfg.batch], spec, rng)
+        for k in bar:
+            for gparam in optimizer.param_groups:
+                gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters)
+            batch = pending.result()
+            if k + 1 < iters_per_epoch:
+                pending = pool.submit(make_batch, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
+                raw = model(batch["images"], with_yaw=False)
+            loss, parts = loss_fn(raw, batch, stage)
+            if not torch.isfinite(loss):
+                raise FloatingPointError(f"stage 1 epoch {state['epoch'] + 1} iteration {k}: loss is {float(loss)}; parts {parts}")
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(params, 10.0)
+            optimizer.step()
+            ema.update(model)
+            state["iter"] += 1
+            for name, v in parts.items():
+                sums[name] = sums.get(name, 0.0) + v
+            sums["loss"] = sums.get("loss", 0.0) + float(loss.detach())
+            if k % 10 == 0:
+                bar.set_postfix(loss=f"{sums['loss'] / (k + 1):.3f}")
+        bar.close()
+        pool.shutdown()
+        train_time = time.perf_counter() - t0
+        metrics = evaluate(image_results(val_split, predict_split(ema.module, val_split), variant.yaw_target), GROUPS, 0.25)["overall"]
+        state["epoch"] += 1
+        row = {
+            "stage": stage,
+            "epoch": state["epoch"],
+            "lr": optimizer.param_groups[0]["lr"],
+            "train_s": round(train_time, 1),
+            "images_per_s": round(iters_per_epoch * cfg.batch / train_time, 2),
+            **{f"train_{k}": v / iters_per_epoch for k, v in sums.items()},
+            **{f"val_{k}": metrics[k] for k in ("precision", "recall", "map50", "map50_95", "pck_0_01", "aae_deg")},
+        }
+        state["history"].append(row)
+        fit = float(np.nan_to_num(fitness(stage, metrics), nan=-1e9))
+        improved = fit > state["best"]
+        if improved:
+            state["best"], state["bad_epochs"] = fit, 0
+            torch.save({"ema": ema.module.state_dict(), "variant": cfg.variant, "input_hw": cfg.input_hw, "stage": stage, "metrics": metrics}, out / "best_stage1.pt")
+        else:
+            state["bad_epochs"] += 1
+        stop = state["bad_epochs"] >= cfg.patience or state["epoch"] >= cfg.stage1_epochs
+        if stop:
+            state = {**state, "stage_index": 1}
+        _save_last(out, model, ema, None if stop else optimizer, state)
+        _write_log(out, state["history"])
+        if progress:
+            print(
+                f"stage 1 epoch {row['epoch']}: loss {row['train_loss']:.3f}, val mAP50-95 {metrics['map50_95']:.3f}, "
+                f"PCK {metrics['pck_0_01']:.3f}, {row['images_per_s']} img/s" + (" (best)" if improved else ""),
+                flush=True,
+            )
+        if stop:
+            break
+    return state["history"]
+
+
+def _save_last(out: Path, model: UMCP, ema: EMA, optimizer: torch.optim.Optimizer | None, state: dict) -> None:
+    tmp = out / "last.pt.tmp"
+    opt = optimizer.state_dict() if optimizer is not None else None
+    torch.save({"model": model.state_dict(), "ema": ema.module.state_dict(), "ema_updates": ema.updates, "optimizer": opt, "state": state}, tmp)
+    tmp.replace(out / "last.pt")
+
+
+def write_csv(path: Path, rows: list[dict]) -> None:
+    """Rows of dicts to CSV (columns: the union of keys; stage / epoch / variant first)."""
+    keys = sorted({k for row in rows for k in row}, key=lambda k: (not k.startswith(("stage", "epoch", "variant")), k))
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def _write_log(out: Path, history: list[dict]) -> None:
+    write_csv(out / "log.csv", history)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    x = np.arange(1, len(history) + 1)
+    for name in ("train_box", "train_cls", "train_dfl", "train_oks", "train_kpt_vis", "train_yaw"):
+        ys = [row.get(name, np.nan) for row in history]
+        if not all(np.isnan(ys)):
+            axes[0].plot(x, ys, marker="o", label=name[6:])
+    axes[0].set_title("training loss parts")
+    axes[0].set_yscale("log")
+    axes[0].legend(fontsize=7)
+    for name in ("val_map50_95", "val_pck_0_01"):
+        axes[1].plot(x, [row[name] for row in history], marker="o", label=name[4:])
+    axes[1].set_title("validation")
+    axes[1].legend(fontsize=7)
+    axes[2].plot(x, [row["val_aae_deg"] for row in history], marker="o")
+    axes[2].set_title("validation AAE (deg)")
+    for ax in axes:
+        ax.set_xlabel("epoch (both stages)")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "curves.png", dpi=90)
+    plt.close(fig)
