@@ -12,6 +12,7 @@ deck_height_m: 0.20
 panel_x_m: -0.36
 panel_z_range_m: [0.34, 0.86]
 panel_half_width_m: 0.22
+panel_thickness_m: 0.008
 basket_x_range_m: [-0.35, -0.05]
 basket_z_range_m: [0.66, 0.86]
 caster_x_m: 0.30

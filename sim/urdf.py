@@ -183,7 +183,7 @@ def trolley_urdf(cfg: TrolleyConfig, variant: TrolleyVariant, luggage: list[Shap
         Shape("cylinder", (r * 1.2, 2 * hw + 2 * r), (xr, 0.0, hz), (half_pi, 0.0, 0.0), rgba=(0.1, 0.1, 0.1, 1.0)),
         Shape("cylinder", (r, 2 * hw), (gx, gy, gz), (half_pi, 0.0, 0.0), rgba=(0.85, 0.75, 0.1, 1.0)),
         # the planar rear panel (advertising board), the plane the robot refines its pose on
-        Shape("box", (0.008, 2 * cfg.panel_half_width_m, pz1 - pz0), (cfg.panel_x_m, 0.0, (pz0 + pz1) / 2), rgba=panel),
+        Shape("box", (cfg.panel_thickness_m, 2 * cfg.panel_half_width_m, pz1 - pz0), (cfg.panel_x_m, 0.0, (pz0 + pz1) / 2), rgba=panel),
         # basket: floor, front wall and two side walls, open at the top
         Shape("box", (bx1 - bx0, 2 * (hw - r), 0.01), ((bx0 + bx1) / 2, 0.0, bz0), rgba=basket),
         Shape("box", (0.01, 2 * (hw - r), bz1 - bz0), (bx1, 0.0, (bz0 + bz1) / 2), rgba=basket),

@@ -213,6 +213,7 @@ class TrolleyConfig:
     panel_x_m: float = quantity("m")  # rear panel plane
     panel_z_range_m: tuple[float, float] = quantity("m", ge=0)
     panel_half_width_m: float = quantity("m", gt=0)
+    panel_thickness_m: float = quantity("m", gt=0)  # the board; its rear face is what depth sees
     basket_x_range_m: tuple[float, float] = quantity("m")
     basket_z_range_m: tuple[float, float] = quantity("m", ge=0)
     caster_x_m: float = quantity("m", gt=0)  # swivel axes at (+-x, +-y)
@@ -243,6 +244,10 @@ class TrolleyConfig:
                     key=f"keypoints[{i}].offset_m",
                     value=list(kp.offset_m),
                 )
+
+    def panel_rear_face_x_m(self) -> float:
+        """x of the rear panel's outer (rear-facing) surface in the trolley frame."""
+        return self.panel_x_m - self.panel_thickness_m / 2
 
     def model_keypoints(self) -> tuple[tuple[float, float, float], ...]:
         """Keypoint offsets implied by the geometry: handle ends and caster axes at hub height."""

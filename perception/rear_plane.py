@@ -1,0 +1,208 @@
+"""`refine_rear_plane(depth, detection, pose)`: the trolley's rear panel in the depth image.
+
+At docking range the keypoint pose is good to a few centimetres; the rear panel (a flat board
+across the back of the trolley, ``config/trolley.yaml``) gives distance and yaw to millimetres and
+tenths of a degree. From the keypoint pose we predict where the panel is in the image, take the
+depth pixels inside that region (shrunk, so pose error does not pull in the background), lift them
+to base_link and fit a vertical plane with RANSAC. The plane's normal gives the yaw, its offset
+the distance along the trolley's axis; the lateral position comes from the panel's visible edges
+when the whole width is seen, and stays the keypoint estimate otherwise.
+
+The refined pose is used only when the fit is good (enough points, high inlier ratio, a yaw close
+to the keypoint yaw); the result always says which estimate was used and why.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import cv2
+import numpy as np
+from trolleybot.perception.detector import Detection, ImageError
+from trolleybot.perception.localise import TrolleyPose
+
+from trolleybot.camera_model import PinholeCamera
+from trolleybot.settings import TrolleyConfig, load_trolley
+
+
+@dataclass(frozen=True)
+class RearPlaneConfig:
+    """RANSAC and acceptance settings."""
+
+    max_range_m: float = 2.0  # beyond this depth noise and pixel footprint make the fit not worth it
+    shrink_height: float = 0.2  # fraction of the panel height cut off top and bottom of the region
+    widen: float = 1.3  # the region spans this times the panel width, so the fit sees its side edges
+    max_points: int = 3000
+    iterations: int = 150
+    inlier_m: float = 0.012  # point-to-plane distance of an inlier
+    min_points: int = 150
+    min_inlier_ratio: float = 0.6
+    max_tilt_deg: float = 12.0  # the panel is vertical: a fitted normal tilted more is not it
+    max_yaw_change_deg: float = 25.0  # disagreement with the keypoint yaw beyond which we distrust the fit
+    full_width_fraction: float = 0.9  # inliers spanning at least this much of the panel width fix the lateral position
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class RearPlaneResult:
+    """Outcome of a refinement.
+
+    Attributes
+    ----------
+    pose : the refined pose when ``used``, else the input pose
+    used : whether the plane fit replaced the keypoint estimate
+    reason : why not, when not used (empty when used)
+    inlier_ratio : inliers / points fitted (0 when no fit)
+    points : depth points fitted
+    lateral_from_plane : whether the lateral position came from the panel's edges
+    """
+
+    pose: TrolleyPose
+    used: bool
+    reason: str
+    inlier_ratio: float
+    points: int
+    lateral_from_plane: bool = False
+
+
+def check_depth(depth: np.ndarray, camera: PinholeCamera) -> None:
+    """Raise ``ImageError`` unless ``depth`` is a float ``(H, W)`` map of the camera's size."""
+    if not isinstance(depth, np.ndarray) or depth.dtype.kind != "f":
+        raise ImageError(f"depth must be a float array in metres, got {getattr(depth, 'dtype', type(depth).__name__)}")
+    if depth.ndim != 2:
+        raise ImageError(f"depth must be (H, W), got shape {depth.shape}")
+    if depth.shape != (camera.height, camera.width):
+        raise ImageError(f"depth is {depth.shape[1]}x{depth.shape[0]} but the camera is {camera.width}x{camera.height}")
+
+
+def panel_corners(trolley: TrolleyConfig, shrink_height: float, widen: float) -> np.ndarray:
+    """Corners ``(4, 3)`` in the trolley frame of the region searched for the rear face: the face's
+    height less ``shrink_height`` top and bottom, ``widen`` times its width."""
+    x = trolley.panel_rear_face_x_m()
+    hw = trolley.panel_half_width_m * widen
+    z0, z1 = trolley.panel_z_range_m
+    dz = (z1 - z0) * shrink_height
+    return np.array([[x, -hw, z0 + dz], [x, hw, z0 + dz], [x, hw, z1 - dz], [x, -hw, z1 - dz]])
+
+
+def _to_base(pose: TrolleyPose, pts: np.ndarray) -> np.ndarray:
+    c, s = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
+    out = pts.copy()
+    out[:, 0] = pose.x_m + c * pts[:, 0] - s * pts[:, 1]
+    out[:, 1] = pose.y_m + s * pts[:, 0] + c * pts[:, 1]
+    return out
+
+
+def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np.ndarray] | None:
+    """RANSAC for a near-vertical plane through ``points (N, 3)``; returns its unit normal and the
+    inlier mask, or None."""
+    rng = np.random.default_rng(cfg.seed)
+    best = None
+    best_count = 0
+    n_pts = len(points)
+    max_nz = math.sin(math.radians(cfg.max_tilt_deg))
+    for _ in range(cfg.iterations):
+        a, b, c = points[rng.choice(n_pts, 3, replace=False)]
+        n = np.cross(b - a, c - a)
+        norm = np.linalg.norm(n)
+        if norm < 1e-9:
+            continue
+        n = n / norm
+        if abs(n[2]) > max_nz:
+            continue
+        inl = np.abs(points @ n - n @ a) < cfg.inlier_m
+        count = int(inl.sum())
+        if count > best_count:
+            best_count, best = count, inl
+    if best is None:
+        return None
+    # least squares on the inliers (smallest singular vector), then once more with the refit
+    for _ in range(2):
+        p = points[best]
+        centroid = p.mean(0)
+        _, _, vt = np.linalg.svd(p - centroid, full_matrices=False)
+        n = vt[-1]
+        best = np.abs((points - centroid) @ n) < cfg.inlier_m
+    return n, best
+
+
+def refine_rear_plane(
+    depth: np.ndarray,
+    detection: Detection,
+    pose: TrolleyPose,
+    camera: PinholeCamera,
+    trolley: TrolleyConfig | None = None,
+    cfg: RearPlaneConfig = RearPlaneConfig(),
+) -> RearPlaneResult:
+    """Refine ``pose`` (base_link) on the rear panel seen in ``depth (H, W)`` metres (NaN = no return)."""
+    check_depth(depth, camera)
+    trolley = trolley or load_trolley()
+
+    def keep(reason: str, ratio: float = 0.0, n: int = 0) -> RearPlaneResult:
+        return RearPlaneResult(pose, False, reason, ratio, n)
+
+    cam_xy = camera.optical2base[:2, 3]
+    rng_m = float(np.hypot(*(pose.xy - cam_xy)))
+    if rng_m > cfg.max_range_m:
+        return keep(f"trolley at {rng_m:.2f} m, beyond {cfg.max_range_m} m")
+    # the panel faces the camera only when we look at the trolley's rear
+    heading = np.array([math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)])
+    if heading @ (pose.xy - cam_xy) <= 0.2 * rng_m:
+        return keep("the rear panel does not face the camera")
+    corners = _to_base(pose, panel_corners(trolley, cfg.shrink_height, cfg.widen))
+    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
+    if not in_front.all():
+        return keep("the panel is behind the camera")
+    mask = np.zeros(depth.shape, np.uint8)
+    cv2.fillConvexPoly(mask, np.round(uv).astype(np.int32), 1)
+    x0, y0, x1, y1 = (int(v) for v in np.round(detection.box))
+    box_mask = np.zeros_like(mask)
+    box_mask[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)] = 1
+    rows, cols = np.nonzero(mask & box_mask)
+    z = depth[rows, cols]
+    good = np.isfinite(z) & (z > 0.05)
+    rows, cols, z = rows[good], cols[good], z[good]
+    if len(z) < cfg.min_points:
+        return keep(f"only {len(z)} valid depth pixels on the predicted panel", 0.0, len(z))
+    if len(z) > cfg.max_points:
+        pick = np.random.default_rng(cfg.seed).choice(len(z), cfg.max_points, replace=False)
+        rows, cols, z = rows[pick], cols[pick], z[pick]
+    K = camera.K
+    opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))
+    pts = (camera.optical2base[:3, :3] @ opt.T).T + camera.optical2base[:3, 3]
+    fit = _fit_plane(pts, cfg)
+    if fit is None:
+        return keep("no vertical plane among the depth points", 0.0, len(pts))
+    n, inl = fit
+    ratio = float(inl.mean())
+    if ratio < cfg.min_inlier_ratio or inl.sum() < cfg.min_points:
+        return keep(f"inlier ratio {ratio:.2f} below {cfg.min_inlier_ratio}", ratio, len(pts))
+    n2 = n[:2] / np.linalg.norm(n[:2])
+    if n2 @ heading < 0:  # the trolley's +x points away from the face, the face normal towards it
+        n2 = -n2
+    d2 = float(pts[inl, :2].mean(0) @ n2)
+    yaw = math.atan2(n2[1], n2[0])
+    dyaw = math.degrees(abs(math.atan2(math.sin(yaw - pose.yaw_rad), math.cos(yaw - pose.yaw_rad))))
+    if dyaw > cfg.max_yaw_change_deg:
+        return keep(f"plane yaw differs from the keypoint yaw by {dyaw:.1f} deg", ratio, len(pts))
+    face_x = trolley.panel_rear_face_x_m()
+    along = np.array([-n2[1], n2[0]])  # across the panel
+    # distance: the face lies at the plane; the origin is -face_x along the trolley's axis from it
+    centre = pose.xy + (d2 - (pose.xy + face_x * n2) @ n2) * n2
+    lateral = False
+    s = pts[inl, :2] @ along
+    lo, hi = np.percentile(s, [1, 99])
+    width = 2 * trolley.panel_half_width_m
+    # the frame's uprights stand just behind the panel's side edges, so the span may be a little wider
+    if cfg.full_width_fraction * width <= hi - lo <= 1.3 * width:
+        centre = centre + ((lo + hi) / 2 - centre @ along) * along
+        lateral = True
+    cov = pose.covariance.copy()
+    sigma_n = 0.003 + 0.002 * rng_m  # metres along the normal; the fit averages thousands of points
+    rot = np.column_stack((n2, along))
+    pos_cov = rot @ np.diag([sigma_n**2, (0.005 if lateral else math.sqrt(pose.covariance[:2, :2].max())) ** 2]) @ rot.T
+    cov[:2, :2] = pos_cov
+    cov[2, 2] = math.radians(0.3) ** 2
+    refined = replace(pose, x_m=float(centre[0]), y_m=float(centre[1]), yaw_rad=yaw, covariance=cov, method="rear_plane")
+    return RearPlaneResult(refined, True, "", ratio, len(pts), lateral)

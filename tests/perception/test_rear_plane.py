@@ -1,0 +1,94 @@
+"""Rear-plane refinement on depth rendered by the twin, and its refusals."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from trolleybot.frames import Pose2
+from trolleybot.perception.detector import Detection, ImageError
+from trolleybot.perception.localise import TrolleyPose
+from trolleybot.perception.rear_plane import check_depth, refine_rear_plane
+from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene, load_trolley
+
+pytestmark = pytest.mark.sim
+
+ROBOT = (-7.5, 0.0)
+
+
+def _scene(x: float, y: float, yaw_deg: float):
+    base = load_scene("default")
+    return dataclasses.replace(
+        base,
+        name="rear_plane",
+        trolleys=(TrolleyPlacement(Pose2Config((x, y), yaw_deg), "idle", "steel_blue"),),
+        people=(),
+        robot_start=Pose2Config(ROBOT, 0.0),
+        demo_route_m=(),
+    )
+
+
+def _view(twin, panel_distance_m: float, lateral_m: float, yaw_deg: float):
+    """Render a trolley whose rear panel is ``panel_distance_m`` ahead of the camera."""
+    face = -load_trolley().panel_rear_face_x_m()
+    cam_x = twin.camera_model.optical2base[0, 3]
+    twin.reset(0, _scene(ROBOT[0] + cam_x + panel_distance_m + face, ROBOT[1] + lateral_m, yaw_deg))
+    image = twin.render()
+    truth = twin.truth()
+    rel = truth.robot.inverse().compose(truth.trolleys[0].pose)
+    frame = twin.frame_truth()
+    rows, cols = np.nonzero(frame.render.segmentation == truth.trolleys[0].body)
+    labels = frame.keypoints[0]
+    det = Detection(
+        box=np.array([cols.min(), rows.min(), cols.max() + 1, rows.max() + 1], float),
+        score=0.9,
+        keypoints=np.nan_to_num(labels.uv),
+        keypoint_conf=(labels.visibility == 2).astype(float),
+        yaw_probs=np.full(360, 1 / 360),
+        yaw_deg=0.0,
+        yaw_sigma_deg=5.0,
+        yaw_target="observation",
+    )
+    return image, det, rel
+
+
+def _pose(p: Pose2, dx=0.0, dy=0.0, dyaw_deg=0.0) -> TrolleyPose:
+    return TrolleyPose(p.x + dx, p.y + dy, p.yaw + math.radians(dyaw_deg), np.diag([0.03**2, 0.03**2, 0.05**2]), "umcp", 6, 0.9)
+
+
+@pytest.mark.parametrize("distance, lateral, yaw", [(0.6, 0.0, 0.0), (1.0, 0.1, 8.0), (1.5, -0.15, -12.0)])
+def test_refines_a_perturbed_pose_to_2_cm_and_1_deg(twin, distance, lateral, yaw):
+    image, det, truth = _view(twin, distance, lateral, yaw)
+    start = _pose(truth, 0.04, -0.03, 3.0)
+    result = refine_rear_plane(image.depth, det, start, twin.camera_model)
+    assert result.used, result.reason
+    assert result.inlier_ratio > 0.6
+    p = result.pose
+    assert p.method == "rear_plane"
+    assert math.hypot(p.x_m - truth.x, p.y_m - truth.y) < 0.02
+    assert abs(math.degrees(math.atan2(math.sin(p.yaw_rad - truth.yaw), math.cos(p.yaw_rad - truth.yaw)))) < 1.0
+
+
+def test_keeps_the_keypoint_pose_when_the_depth_is_useless(twin):
+    image, det, truth = _view(twin, 1.0, 0.0, 0.0)
+    start = _pose(truth)
+    result = refine_rear_plane(np.full_like(image.depth, np.nan), det, start, twin.camera_model)
+    assert not result.used and "valid depth" in result.reason
+    assert result.pose == start
+    far = refine_rear_plane(image.depth, det, _pose(Pose2(4.0, 0.0, 0.0)), twin.camera_model)
+    assert not far.used and "beyond" in far.reason
+    front = refine_rear_plane(image.depth, det, _pose(truth, dyaw_deg=180.0), twin.camera_model)
+    assert not front.used and "face" in front.reason
+
+
+def test_depth_of_the_wrong_kind_is_an_error(twin):
+    cam = twin.camera_model
+    with pytest.raises(ImageError, match="float"):
+        check_depth(np.zeros((cam.height, cam.width), np.uint16), cam)
+    with pytest.raises(ImageError, match="camera is 640x480"):
+        check_depth(np.zeros((240, 320), np.float32), cam)
+    with pytest.raises(ImageError, match=r"\(H, W\)"):
+        check_depth(np.zeros((cam.height, cam.width, 1), np.float32), cam)
