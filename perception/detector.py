@@ -6,6 +6,7 @@ truncated or altered file fails loudly instead of producing wrong poses.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -92,11 +93,18 @@ class Detector:
         self.model = UmcpOnnx(path, threads=threads)
         self.nms = nms
 
-    def detect(self, image: np.ndarray) -> list[Detection]:
-        """Trolleys in ``image (H, W, 3) uint8 RGB``, best score first."""
+    def detect(self, image: np.ndarray, timings: dict[str, float] | None = None) -> list[Detection]:
+        """Trolleys in ``image (H, W, 3) uint8 RGB``, best score first.
+
+        ``timings``, when given, receives the seconds spent in ``preprocess``, ``inference`` and
+        ``decode``.
+        """
         check_rgb(image)
+        t0 = time.perf_counter()
         x, lb = self.model.preprocess(image)
+        t1 = time.perf_counter()
         out = self.model.run(x)
+        t2 = time.perf_counter()
         raw = postprocess(out["boxes"], out["scores"], out["keypoints"], out["yaw_logits"], self.nms)
         dets = []
         for i in range(len(raw)):
@@ -115,4 +123,6 @@ class Detector:
                     yaw_target=self.model.yaw_target,
                 )
             )
+        if timings is not None:
+            timings.update(preprocess=t1 - t0, inference=t2 - t1, decode=time.perf_counter() - t2)
         return dets

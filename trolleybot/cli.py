@@ -13,6 +13,7 @@ from pathlib import Path
 
 from trolleybot import __version__
 from trolleybot.config import ConfigError
+from trolleybot.perception.onnx_model import ModelError
 
 DESCRIPTION = """\
 trolleybot: autonomy for robots that collect luggage trolleys at airports.
@@ -167,6 +168,50 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_perceive(args: argparse.Namespace) -> int:
+    from trolleybot.perception.detector import Detector
+    from trolleybot.perception.perceive import (
+        annotate,
+        default_camera,
+        perceive,
+        read_depth,
+        read_image,
+        to_json,
+    )
+
+    image = read_image(Path(args.image))
+    depth = read_depth(Path(args.depth)) if args.depth else None
+    detector = Detector(args.model)
+    records = to_json(*perceive(image, detector, default_camera(), depth))
+    print(json.dumps({"image": args.image, "trolleys": records}, indent=2))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    import cv2
+
+    png = out / (Path(args.image).stem + "_perceived.png")
+    cv2.imwrite(str(png), annotate(image, records))
+    print(f"wrote {png}", file=sys.stderr)
+    return 0
+
+
+def _cmd_bench_localise(args: argparse.Namespace) -> int:
+    from trolleybot.perception.bench_localise import run_bench_localise
+
+    report = run_bench_localise(Path(args.out), Path(args.model) if args.model else None, args.seed)
+    print(json.dumps({"methods": {k: {m: v.get(m) for m in ("localised", "views", "mae_m", "rmse_m", "yaw_mae_deg")} for k, v in report["methods"].items()}, "bars": report["bars"]}, indent=2))
+    print(f"wrote {Path(args.out) / 'localise.json'}")
+    return 0
+
+
+def _cmd_bench_perceive(args: argparse.Namespace) -> int:
+    from trolleybot.perception.perceive import run_bench_perceive
+
+    report = run_bench_perceive(Path(args.out), Path(args.model) if args.model else None, args.frames, args.seed)
+    print(json.dumps(report["per_frame"], indent=2))
+    print(f"wrote {Path(args.out) / 'perceive.json'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -237,8 +282,26 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--run", default=None, help="training run folder for the card (e.g. runs/umcp)")
     ev.set_defaults(func=_cmd_evaluate)
 
+    pc = sub.add_parser("perceive", help="one image (and depth) through detection, localisation and rear-plane refinement")
+    pc.add_argument("image", help="RGB image file (PNG or JPEG), the robot camera's size")
+    pc.add_argument("--depth", default=None, help="depth: .npy float metres or 16-bit PNG millimetres")
+    pc.add_argument("--model", default=None, help="ONNX model (default: the shipped models/umcp.onnx)")
+    pc.add_argument("--out", default="out/perceive", help="folder for the annotated PNG (default: out/perceive)")
+    pc.set_defaults(func=_cmd_perceive)
+
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
+    bl = bench_sub.add_parser("localise", help="the paper's localisation grid in the twin: MAE / RMSE per method")
+    bl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
+    bl.add_argument("--seed", type=int, default=0)
+    bl.set_defaults(func=_cmd_bench_localise)
+    bp = bench_sub.add_parser("perceive", help="per-frame perception latency (preprocess, inference, decode, geometry)")
+    bp.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bp.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
+    bp.add_argument("--frames", type=int, default=60)
+    bp.add_argument("--seed", type=int, default=0)
+    bp.set_defaults(func=_cmd_bench_perceive)
     sim = bench_sub.add_parser("sim", help="twin: render ms per frame, physics us per step, real-time factor")
     sim.add_argument("--out", default="out/bench", help="output folder for sim.json (default: out/bench)")
     sim.add_argument("--frames", type=int, default=30, help="frames to time per renderer (default: 30)")
@@ -253,6 +316,9 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except ModelError as e:
+        print(f"trolleybot: model error: {e}", file=sys.stderr)
+        return 2
     except ConfigError as e:
         print(f"trolleybot: config error: {e}", file=sys.stderr)
         return 2

@@ -1,0 +1,160 @@
+"""`trolleybot perceive IMAGE [--depth FILE]`: one frame through the whole perception chain.
+
+Detect, localise (UMCP geometry) and, where a depth map is given and the trolley is close, refine on
+the rear plane. Prints JSON and writes an annotated PNG. Also ``bench perceive``: the per-frame
+latency of that chain on rendered frames.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+from trolleybot.perception.detector import Detection, Detector, ImageError
+from trolleybot.perception.localise import TrolleyPose, localise
+from trolleybot.perception.rear_plane import (
+    RearPlaneResult,
+    check_depth,
+    refine_rear_plane,
+)
+
+from trolleybot.camera_model import PinholeCamera
+from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.settings import KEYPOINT_NAMES, load_camera, load_robot
+
+
+def default_camera() -> PinholeCamera:
+    """The robot's camera from config (intrinsics and mount)."""
+    return PinholeCamera.from_config(load_camera(), load_robot().camera_mount)
+
+
+def read_image(path: Path) -> np.ndarray:
+    """An RGB uint8 image from a file; ``ImageError`` naming the file when it cannot be read."""
+    if not Path(path).is_file():
+        raise ImageError(f"{path}: no such image file")
+    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    if bgr is None:
+        raise ImageError(f"{path}: not a readable image (corrupt or unsupported format)")
+    return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+
+
+def read_depth(path: Path) -> np.ndarray:
+    """Depth in metres from ``.npy`` (float, metres) or a 16-bit PNG (millimetres, 0 = no return)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ImageError(f"{path}: no such depth file")
+    if path.suffix == ".npy":
+        try:
+            d = np.load(path, allow_pickle=False)
+        except ValueError as e:
+            raise ImageError(f"{path}: not a numpy depth array: {e}") from e
+        if d.dtype.kind != "f":
+            raise ImageError(f"{path}: depth .npy must hold float metres, got {d.dtype}")
+        return d.astype(np.float32)
+    raw = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if raw is None or raw.dtype != np.uint16 or raw.ndim != 2:
+        raise ImageError(f"{path}: depth PNG must be single-channel 16-bit millimetres")
+    d = raw.astype(np.float32) / 1000.0
+    d[raw == 0] = np.nan
+    return d
+
+
+def perceive(image: np.ndarray, detector: Detector, camera: PinholeCamera, depth: np.ndarray | None = None) -> tuple[list[Detection], list[TrolleyPose | None], list[RearPlaneResult | None]]:
+    """Detections, their keypoint poses (None where the geometry gave none) and rear-plane results."""
+    if depth is not None:
+        check_depth(depth, camera)
+        if image.shape[:2] != depth.shape:
+            raise ImageError(f"depth is {depth.shape[1]}x{depth.shape[0]} but the image is {image.shape[1]}x{image.shape[0]}")
+    dets = detector.detect(image)
+    poses: list[TrolleyPose | None] = []
+    refined: list[RearPlaneResult | None] = []
+    for d in dets:
+        p = localise([d], camera)
+        poses.append(p[0] if p else None)
+        refined.append(refine_rear_plane(depth, d, p[0], camera) if (depth is not None and p) else None)
+    return dets, poses, refined
+
+
+def to_json(dets: list[Detection], poses: list, refined: list) -> list[dict]:
+    """JSON-ready records, one per detection."""
+    out = []
+    for d, p, r in zip(dets, poses, refined):
+        best = r.pose if (r is not None and r.used) else p
+        out.append(
+            {
+                "box_xyxy_px": [round(float(v), 1) for v in d.box],
+                "score": round(d.score, 4),
+                "keypoints": {n: {"uv_px": [round(float(u), 1), round(float(v), 1)], "conf": round(float(c), 3)} for n, (u, v), c in zip(KEYPOINT_NAMES, d.keypoints, d.keypoint_conf)},
+                "yaw_deg": round(d.yaw_deg, 2),
+                "yaw_sigma_deg": round(d.yaw_sigma_deg, 2),
+                "yaw_target": d.yaw_target,
+                "pose_base_link": None
+                if best is None
+                else {"x_m": round(best.x_m, 4), "y_m": round(best.y_m, 4), "yaw_deg": round(math.degrees(best.yaw_rad), 2), "method": best.method, "covariance": np.round(best.covariance, 6).tolist()},
+                "keypoint_pose": None if p is None else {"x_m": round(p.x_m, 4), "y_m": round(p.y_m, 4), "yaw_deg": round(math.degrees(p.yaw_rad), 2)},
+                "rear_plane": None if r is None else {"used": r.used, "reason": r.reason, "inlier_ratio": round(r.inlier_ratio, 3), "points": r.points},
+            }
+        )
+    return out
+
+
+def annotate(image: np.ndarray, records: list[dict]) -> np.ndarray:
+    """The image (BGR for writing) with boxes, keypoints and poses drawn."""
+    img = cv2.cvtColor(image, cv2.COLOR_RGB2BGR)
+    for rec in records:
+        x0, y0, x1, y1 = (round(v) for v in rec["box_xyxy_px"])
+        cv2.rectangle(img, (x0, y0), (x1, y1), (0, 200, 255), 2)
+        for k in rec["keypoints"].values():
+            if k["conf"] >= 0.5:
+                cv2.circle(img, (round(k["uv_px"][0]), round(k["uv_px"][1])), 4, (255, 80, 0), -1)
+        p = rec["pose_base_link"]
+        text = f"{rec['score']:.2f}" + (f" x{p['x_m']:.2f} y{p['y_m']:.2f} {p['yaw_deg']:.0f}deg {p['method']}" if p else "")
+        cv2.putText(img, text, (x0, max(12, y0 - 5)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 3)
+        cv2.putText(img, text, (x0, max(12, y0 - 5)), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255), 1)
+    return img
+
+
+def run_bench_perceive(out: Path, model: Path | None = None, frames: int = 60, seed: int = 0) -> dict:
+    """Latency of detect + localise per rendered frame of the default scene (render excluded)."""
+    from trolleybot.sim.twin import Command, Twin
+
+    detector = Detector(model)
+    times = {"preprocess": [], "inference": [], "decode": [], "geometry": [], "total": []}
+    with Twin() as twin:
+        obs = twin.reset(seed, "default")
+        images = []
+        while len(images) < frames:
+            obs = twin.step(Command(0.3, 0.15))
+            if obs.image is not None:
+                images.append(obs.image.rgb)
+        cam = twin.camera_model
+    for i, rgb in enumerate(images * 2):
+        parts: dict[str, float] = {}
+        t0 = time.perf_counter()
+        dets = detector.detect(rgb, parts)
+        t1 = time.perf_counter()
+        localise(dets, cam)
+        t2 = time.perf_counter()
+        if i < len(images):
+            continue  # the first pass warms up
+        for k, v in parts.items():
+            times[k].append(v)
+        times["geometry"].append(t2 - t1)
+        times["total"].append(t2 - t0)
+    stats = {k: {"median_ms": 1000 * float(np.median(v)), "p90_ms": 1000 * float(np.percentile(v, 90))} for k, v in times.items()}
+    report = {
+        "command": command_line(),
+        "machine": machine_info(),
+        "versions": versions("onnxruntime", "numpy", "opencv-python-headless"),
+        "model": str(detector.model.path),
+        "providers": detector.model.providers,
+        "frames": len(times["total"]),
+        "per_frame": stats,
+        "median_ms": stats["total"]["median_ms"],
+        "p90_ms": stats["total"]["p90_ms"],
+    }
+    write_json(out / "perceive.json", report)
+    return report
