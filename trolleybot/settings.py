@@ -378,6 +378,33 @@ class TimingConfig:
 
 
 @dataclass(frozen=True)
+class PlanningConfig:
+    """Planning (``config/planning.yaml``)."""
+
+    staging_distance_m: float = quantity("m", gt=0)  # robot front to trolley rear at the staging pose
+    dock_gap_m: float = quantity("m", ge=0)  # robot front to trolley rear when docked
+    clearance_margin_m: float = quantity("m", ge=0)
+    state_space: str  # se2 | reeds_shepp
+    turning_radius_m: float = quantity("m", gt=0)
+    planner: str  # rrt_connect | bit_star | prm_star
+    time_limit_s: float = quantity("s", gt=0)
+    simplify_time_s: float = quantity("s", ge=0)
+    waypoint_spacing_m: float = quantity("m", gt=0)
+    corral_slot_gap_m: float = quantity("m", ge=0)
+
+    def __post_init__(self) -> None:
+        if self.state_space not in ("se2", "reeds_shepp"):
+            raise ConfigError("must be 'se2' or 'reeds_shepp'", key="state_space", value=self.state_space)
+        if self.planner not in ("rrt_connect", "bit_star", "prm_star"):
+            raise ConfigError("must be 'rrt_connect', 'bit_star' or 'prm_star'", key="planner", value=self.planner)
+
+
+def load_planning(path: str | Path | None = None) -> PlanningConfig:
+    """``config/planning.yaml`` (or ``path``)."""
+    return load(PlanningConfig, path or config_path("planning.yaml"))
+
+
+@dataclass(frozen=True)
 class MissionConfig:
     """Mission-wide settings (``config/mission.yaml``)."""
 

@@ -108,3 +108,27 @@ def test_evaluate_reports_the_tables_for_the_onnx_model(overfit, tiny_dataset, t
     md = (tmp_path / "eval" / "evaluate.md").read_text()
     for heading in ("## Detection", "## Keypoints", "## Yaw", "## Complexity", "## Ablation"):
         assert heading in md
+
+
+def test_train_cli_writes_checkpoints_logs_and_resumes(tiny_dataset, tmp_path):
+    import csv
+
+    from trolleybot.cli import main
+
+    run = tmp_path / "run"
+    args = ["train", "--data", str(tiny_dataset), "--out", str(run), "--input", "128x96", "--batch", "4", "--stage1-epochs", "2", "--stage2-epochs", "1", "--ablation", "--quiet"]
+    assert main(args) == 0
+    for name in ("last.pt", "best_stage1.pt", "best.pt", "log.csv", "curves.png", "summary.json", "config.json", "stage2/log.csv", "stage2/curves.png"):
+        assert (run / name).is_file(), name
+    for variant in ("umcp", "baseline", "ofem", "umcp-camera-yaw"):
+        assert (run / "stage2" / variant / "best.pt").is_file(), variant
+    rows = list(csv.DictReader(open(run / "log.csv")))
+    assert [r["epoch"] for r in rows] == ["1", "2"]
+    assert {"train_box", "train_oks", "val_map50_95", "val_pck_0_01"} <= set(rows[0])
+    stamp = (run / "best_stage1.pt").stat().st_mtime
+    # a resumed run finds both stages done and does not train again
+    assert main([*args, "--resume"]) == 0
+    assert (run / "best_stage1.pt").stat().st_mtime == stamp
+    assert len(list(csv.DictReader(open(run / "log.csv")))) == 2
+    assert main(["export", str(run / "best.pt"), "--out", str(tmp_path / "m.onnx")]) == 0
+    assert (tmp_path / "m.onnx").is_file()

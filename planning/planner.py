@@ -1,0 +1,162 @@
+"""OMPL path planning in SE(2) for a footprint in the world's distance field.
+
+``Planner.plan(start, goal, footprint)`` returns a collision-free path of poses, simplified and
+interpolated for the controller, or raises a typed ``PlanningError``:
+
+- ``StartOccupied`` / ``GoalOccupied``: the footprint collides at the start / goal;
+- ``NoPathFound``: start and goal are not connected even for a disc the size of the footprint's
+  narrowest part (a flood fill of the distance field proves it, fast);
+- ``PlannerTimedOut``: OMPL found no path within the time limit.
+
+State space (SE(2) or Reeds-Shepp curves) and planner are config choices; ``bench plan`` measures
+them. A differential-drive robot can follow Reeds-Shepp curves (forward, reverse, turning radius)
+exactly; plain SE(2) paths need in-place turns at their vertices.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from trolleybot.planning.footprint import Footprint
+from trolleybot.planning.world import WorldMap
+
+from trolleybot.frames import Pose2
+from trolleybot.settings import PlanningConfig
+
+
+class PlanningError(RuntimeError):
+    """A plan could not be made; the subclass says why."""
+
+
+class StartOccupied(PlanningError):
+    pass
+
+
+class GoalOccupied(PlanningError):
+    pass
+
+
+class NoPathFound(PlanningError):
+    pass
+
+
+class PlannerTimedOut(PlanningError):
+    pass
+
+
+@dataclass(frozen=True)
+class Path:
+    """A planned path in the map.
+
+    Attributes
+    ----------
+    poses : (N, 3) x, y (m), yaw (rad), spaced about ``waypoint_spacing_m``
+    length_m : path length in the plane
+    planning_time_s : wall time of the request
+    footprint : name of the footprint planned for
+    """
+
+    poses: np.ndarray
+    length_m: float
+    planning_time_s: float
+    footprint: str
+
+
+def _so2(yaw: float) -> float:
+    """Yaw in [-pi, pi), the interval OMPL's SO(2) accepts."""
+    return (yaw + math.pi) % (2 * math.pi) - math.pi
+
+
+def _quiet_ompl() -> None:
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LogLevel.LOG_WARN)
+
+
+class Planner:
+    """Plans for one world and config; footprints are passed per request."""
+
+    def __init__(self, world: WorldMap, cfg: PlanningConfig) -> None:
+        _quiet_ompl()
+        self.world = world
+        self.cfg = cfg
+
+    def is_free(self, pose: Pose2, footprint: Footprint) -> bool:
+        """Whether ``footprint`` at ``pose`` (map) clears every obstacle by the margin."""
+        d = self.world.clearance(footprint.in_map(pose))
+        return bool(np.all(d > footprint.radii + self.cfg.clearance_margin_m))
+
+    def plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None = None) -> Path:
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        t0 = time.perf_counter()
+        if not self.is_free(start, footprint):
+            raise StartOccupied(f"start ({start.x:.2f}, {start.y:.2f}, {math.degrees(start.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
+        if not self.is_free(goal, footprint):
+            raise GoalOccupied(f"goal ({goal.x:.2f}, {goal.y:.2f}, {math.degrees(goal.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
+        if not self._connected(start, goal, footprint):
+            raise NoPathFound(f"no corridor wide enough for the {footprint.name} footprint joins start and goal")
+        space = ob.ReedsSheppStateSpace(self.cfg.turning_radius_m) if self.cfg.state_space == "reeds_shepp" else ob.SE2StateSpace()
+        sx, sy = self.world.scene.hall.size_m
+        bounds = ob.RealVectorBounds(2)
+        bounds.setLow(0, -sx / 2)
+        bounds.setHigh(0, sx / 2)
+        bounds.setLow(1, -sy / 2)
+        bounds.setHigh(1, sy / 2)
+        space.setBounds(bounds)
+        si = ob.SpaceInformation(space)
+        margin = footprint.radii + self.cfg.clearance_margin_m
+        centres = footprint.centres
+
+        def valid(state) -> bool:
+            p = Pose2(state.getX(), state.getY(), state.getYaw())
+            return bool(np.all(self.world.clearance(p.transform_points(centres)) > margin))
+
+        si.setStateValidityChecker(valid)
+        # check motions every ~2.5 cm of the space's extent
+        si.setStateValidityCheckingResolution(0.025 / space.getMaximumExtent())
+        si.setup()
+        s, g = space.allocState(), space.allocState()
+        for st, p in ((s, start), (g, goal)):
+            st.setX(p.x)
+            st.setY(p.y)
+            st.setYaw(_so2(p.yaw))
+        pdef = ob.ProblemDefinition(si)
+        pdef.setStartAndGoalStates(s, g, 1e-3)
+        planner = {"rrt_connect": og.RRTConnect, "bit_star": og.BITstar, "prm_star": og.PRMstar}[self.cfg.planner](si)
+        planner.setProblemDefinition(pdef)
+        planner.setup()
+        limit = time_limit_s if time_limit_s is not None else self.cfg.time_limit_s
+        status = planner.solve(limit)
+        if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+            raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint ({status.asString()})")
+        path = pdef.getSolutionPath()
+        if self.cfg.simplify_time_s > 0:
+            og.PathSimplifier(si).simplify(path, self.cfg.simplify_time_s)
+        # the space's path length (Reeds-Shepp: along the curves; SE(2): with a yaw term) sets the
+        # number of waypoints, so they come out at about the configured spacing or closer
+        path.interpolate(max(2, math.ceil(path.length() / self.cfg.waypoint_spacing_m) + 1))
+        poses = np.array([[path.getState(i).getX(), path.getState(i).getY(), path.getState(i).getYaw()] for i in range(path.getStateCount())])
+        planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
+        return Path(poses, planar, time.perf_counter() - t0, footprint.name)
+
+    def _connected(self, start: Pose2, goal: Pose2, footprint: Footprint) -> bool:
+        """Flood fill of the cells where a disc of the footprint's narrowest half width fits.
+
+        A necessary condition: every pose of a path has its origin at least that far from all
+        obstacles, so if no such corridor joins start and goal, no path exists.
+        """
+        inscribed = float(np.min(footprint.radii)) / 1.12 + self.cfg.clearance_margin_m
+        free = (self.world.distance > inscribed).astype(np.uint8)
+        r = self.world.cfg.resolution_m
+        cs = np.floor((np.array([start.x, start.y]) - self.world.origin) / r).astype(int)
+        cg = np.floor((np.array([goal.x, goal.y]) - self.world.origin) / r).astype(int)
+        if not (free[cs[1], cs[0]] and free[cg[1], cg[0]]):
+            return True  # too tight a spot for this test to say anything; leave it to the planner
+        _n, labels = cv2.connectedComponents(free, connectivity=8)
+        return bool(labels[cs[1], cs[0]] == labels[cg[1], cg[0]])

@@ -1,0 +1,117 @@
+"""Planning: collision-free paths, typed errors, footprints, and the poses around a trolley."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from trolleybot.frames import Pose2
+from trolleybot.planning.footprint import cover_rectangle, robot_footprint, transport_footprint
+from trolleybot.planning.planner import GoalOccupied, NoPathFound, Planner, PlannerTimedOut, StartOccupied
+from trolleybot.planning.poses import corral_slots, dock_pose, staging_pose
+from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
+from trolleybot.settings import PillarConfig, load_planning, load_robot, load_scene, load_trolley
+
+ROBOT, TROLLEY, CFG = load_robot(), load_trolley(), load_planning()
+
+
+def _path_is_free(planner: Planner, path, footprint) -> None:
+    for x, y, yaw in path.poses:
+        assert planner.is_free(Pose2(x, y, yaw), footprint), (x, y, yaw)
+    steps = np.hypot(*np.diff(path.poses[:, :2], axis=0).T)
+    assert steps.max() < 0.1
+
+
+@pytest.mark.parametrize("space", ["se2", "reeds_shepp"])
+@pytest.mark.parametrize("goal", [(3.0, 0.0, 90.0), (6.5, -1.0, -90.0), (-1.0, 5.0, 180.0)])
+def test_paths_in_the_default_hall_are_collision_free(space, goal):
+    world = WorldMap(load_scene("default"))
+    planner = Planner(world, dataclasses.replace(CFG, state_space=space))
+    fp = robot_footprint(ROBOT)
+    g = Pose2(goal[0], goal[1], math.radians(goal[2]))
+    path = planner.plan(Pose2(-7.5, 0.0, 0.0), g, fp)
+    assert np.allclose(path.poses[0, :2], (-7.5, 0.0)) and np.allclose(path.poses[-1, :2], goal[:2], atol=1e-6)
+    _path_is_free(planner, path, fp)
+    assert path.length_m >= math.hypot(goal[0] + 7.5, goal[1]) - 1e-6
+
+
+def test_occupied_start_and_goal_raise_their_own_errors():
+    world = WorldMap(load_scene("default"))
+    planner = Planner(world, CFG)
+    fp = robot_footprint(ROBOT)
+    with pytest.raises(StartOccupied, match="start"):
+        planner.plan(Pose2(-3.0, 3.0, 0.0), Pose2(0.0, 0.0, 0.0), fp)  # on a pillar
+    with pytest.raises(GoalOccupied, match="goal"):
+        planner.plan(Pose2(-7.5, 0.0, 0.0), Pose2(9.95, 0.0, 0.0), fp)  # in the wall
+
+
+def test_an_enclosed_goal_is_no_path_and_a_tiny_budget_times_out():
+    scene = load_scene("default")
+    ring = [PillarConfig((5.0 + 1.2 * math.cos(a), 1.5 + 1.2 * math.sin(a)), 0.35) for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)]
+    world = WorldMap(dataclasses.replace(scene, pillars=scene.pillars + tuple(ring)))
+    planner = Planner(world, CFG)
+    fp = robot_footprint(ROBOT)
+    with pytest.raises(NoPathFound):
+        planner.plan(Pose2(-7.5, 0.0, 0.0), Pose2(5.0, 1.5, 0.0), fp)
+    with pytest.raises(PlannerTimedOut):
+        planner.plan(Pose2(-7.5, 0.0, 0.0), Pose2(8.0, 5.0, 0.0), fp, time_limit_s=1e-5)
+
+
+def test_transport_footprint_keeps_the_trolley_off_a_pillar_the_robot_alone_clears():
+    world = WorldMap(dataclasses.replace(load_scene("default"), pillars=(PillarConfig((0.0, 0.0), 0.3),)))
+    planner = Planner(world, CFG)
+    alone, loaded = robot_footprint(ROBOT), transport_footprint(ROBOT, TROLLEY, CFG.dock_gap_m)
+    pose = Pose2(-0.9, 0.0, 0.0)  # pillar 0.9 m ahead: clear of the robot, under the trolley
+    assert planner.is_free(pose, alone)
+    assert not planner.is_free(pose, loaded)
+    path = planner.plan(Pose2(-2.5, 0.0, 0.0), Pose2(2.5, 0.0, 0.0), loaded)
+    _path_is_free(planner, path, loaded)
+    offsets = loaded.centres
+    for x, y, yaw in path.poses:
+        pts = Pose2(x, y, yaw).transform_points(offsets)
+        assert np.all(np.hypot(pts[:, 0], pts[:, 1]) > 0.3 + loaded.radii)
+
+
+def test_disc_cover_contains_the_whole_rectangle():
+    fp = cover_rectangle("box", (-0.3, 0.5), 0.2)
+    xs, ys = np.meshgrid(np.linspace(-0.3, 0.5, 41), np.linspace(-0.2, 0.2, 21))
+    pts = np.column_stack((xs.ravel(), ys.ravel()))
+    d = np.hypot(pts[:, None, 0] - fp.centres[None, :, 0], pts[:, None, 1] - fp.centres[None, :, 1])
+    assert np.all((d <= fp.radii[None, :] + 1e-9).any(axis=1))
+
+
+def test_staging_and_dock_poses_sit_on_the_trolley_axis_behind_its_rear():
+    trolley = Pose2(2.0, 1.0, math.radians(40))
+    for pose, gap in ((staging_pose(trolley, ROBOT, TROLLEY, CFG), CFG.staging_distance_m), (dock_pose(trolley, ROBOT, TROLLEY, CFG), CFG.dock_gap_m)):
+        rel = trolley.inverse().compose(pose)
+        assert abs(rel.y) < 1e-9 and abs(rel.yaw) < 1e-9
+        front = rel.x + ROBOT.base.length_m / 2
+        assert front == pytest.approx(TROLLEY.rear_frame_x_m - gap)
+
+
+def test_corral_slots_fit_inside_the_corral_and_do_not_overlap():
+    scene = load_scene("default")
+    slots = corral_slots(scene, TROLLEY, CFG)
+    assert len(slots) >= 4
+    c = scene.corral
+    corral = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
+    for s in slots:
+        corners = corral.inverse().transform_points(trolley_obstacle(s, TROLLEY).corners())
+        assert corners[:, 0].min() > 0 and corners[:, 0].max() < c.depth_m
+        assert np.abs(corners[:, 1]).max() < c.width_m / 2
+    xy = np.array([[s.x, s.y] for s in slots])
+    d = np.hypot(*(xy[:, None] - xy[None]).transpose(2, 0, 1))
+    assert d[np.triu_indices(len(slots), 1)].min() >= TROLLEY.width_m
+
+
+def test_run_time_obstacles_block_the_map():
+    world = WorldMap(load_scene("default"))
+    planner = Planner(world.with_dynamic([trolley_obstacle(Pose2(0.0, 0.0, 0.0), TROLLEY)], [(2.0, 0.0)]), CFG)
+    fp = robot_footprint(ROBOT)
+    assert not planner.is_free(Pose2(0.0, 0.0, 0.0), fp)
+    assert not planner.is_free(Pose2(2.0, 0.0, 0.0), fp)
+    assert Planner(world, CFG).is_free(Pose2(0.0, 0.0, 0.0), fp)
+    assert isinstance(world.obstacles[0], (Disc, Rect))
