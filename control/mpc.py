@@ -39,12 +39,12 @@ class MpcConfig:
     omega_max_rad_s: float = 1.2
     a_max_m_s2: float = 0.5
     alpha_max_rad_s2: float = 2.0
-    w_long: float = 40.0
-    w_lat: float = 40.0
-    w_yaw: float = 8.0
-    w_v: float = 2.0  # tracking: match the reference speed
-    w_a: float = 0.5
-    w_alpha: float = 0.2
+    w_long: float = 200.0
+    w_lat: float = 200.0
+    w_yaw: float = 20.0
+    w_v: float = 5.0  # match the reference speed
+    w_a: float = 0.1
+    w_alpha: float = 0.05
     terminal_factor: float = 10.0  # terminal pose weight = factor x stage weight
     dock_w_lat: float = 300.0
     dock_w_yaw: float = 60.0

@@ -176,6 +176,8 @@ class Twin:
                 f"camera rate_hz {self.camera_cfg.rate_hz} must divide the control rate {self.timing.control_rate_hz} Hz"
             )
         self.camera_every = round(ratio)
+        # oracle runs (planning and control alone) switch the camera off: no rendering cost
+        self.camera_enabled = True
         with quiet_stdout():
             self.client = BulletClient(connection_mode=pybullet.DIRECT)
         self._workdir = new_workdir()
@@ -272,7 +274,7 @@ class Twin:
         ep.robot.update_odometry(self.control_dt)
         self._update_grasp(ep)
         self._update_collisions(ep)
-        return self._observe(render=ep.steps % self.camera_every == 0)
+        return self._observe(render=self.camera_enabled and ep.steps % self.camera_every == 0)
 
     def _observe(self, render: bool) -> Observation:
         ep = self._episode()
