@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 from trolleybot.control.mpc import MpcConfig, UnicycleMpc
 from trolleybot.planning.profile import Trajectory
 
@@ -39,6 +38,7 @@ class MotionController:
         self._dock: tuple[float, float, float] | None = None
         self.last_error: str | None = None
         self.last_solve_s: float | None = None
+        self.last_solver: str | None = None
 
     def follow(self, trajectory: Trajectory, t_now: float) -> None:
         """Track ``trajectory`` (map frame), its time origin at ``t_now`` (s)."""
@@ -72,11 +72,12 @@ class MotionController:
                 weights = self.mpc.dock_weights()
             result = self.mpc.solve(state, ref, weights)
             self.last_solve_s = result.solve_time_s
+            self.last_solver = result.solver
             self.last_error = None
             if not (np.isfinite(result.v) and np.isfinite(result.omega)):
                 raise ValueError(f"MPC returned a non-finite twist ({result.v}, {result.omega})")
             return Twist(result.v, result.omega)
-        except Exception as e:  # the control path: whatever failed, stand still
+        except Exception as e:  # noqa: BLE001 - the control path: whatever failed, stand still
             self.last_error = f"{type(e).__name__}: {e}"
             self.mpc.reset()
             return ZERO

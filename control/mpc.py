@@ -75,7 +75,7 @@ def _wrap(a):
 class UnicycleMpc:
     """One optimal control problem, two kinds of reference (``track`` and ``dock``)."""
 
-    def __init__(self, cfg: MpcConfig = MpcConfig()) -> None:  # noqa: B008
+    def __init__(self, cfg: MpcConfig = MpcConfig()) -> None:
         import casadi as ca
 
         self.cfg = cfg

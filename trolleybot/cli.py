@@ -212,6 +212,28 @@ def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_plan(args: argparse.Namespace) -> int:
+    from trolleybot.control.bench import run_bench_plan
+
+    report = run_bench_plan(Path(args.out), args.repeats)
+    print(json.dumps({"plan": {k: v for k, v in report["plan"].items() if k != "by_state_space"}, "mpc": report["mpc"]}, indent=2))
+    print(f"wrote {Path(args.out) / 'plan.json'}")
+    return 0
+
+
+def _cmd_bench_dock(args: argparse.Namespace) -> int:
+    if not args.oracle:
+        print("trolleybot bench dock: only --oracle (true trolley pose as target) is a bench of control alone; "
+              "docking with perception in the loop is measured by the scenario suites", file=sys.stderr)
+        return 2
+    from trolleybot.control.bench import run_bench_dock
+
+    report = run_bench_dock(Path(args.out), args.seed)
+    print(json.dumps(report["dock"], indent=2))
+    print(f"wrote {Path(args.out) / 'dock.json'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -291,6 +313,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
+    bpl = bench_sub.add_parser("plan", help="OMPL planning times (approach, transport) and MPC solve times at N=20/40")
+    bpl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bpl.add_argument("--repeats", type=int, default=10, help="plans per trolley and state space (default: 10)")
+    bpl.set_defaults(func=_cmd_bench_plan)
+    bd = bench_sub.add_parser("dock", help="docking in the twin from a grid of staging offsets (needs --oracle)")
+    bd.add_argument("--oracle", action="store_true", help="target the true trolley pose (control alone, camera off)")
+    bd.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bd.add_argument("--seed", type=int, default=0)
+    bd.set_defaults(func=_cmd_bench_dock)
     bl = bench_sub.add_parser("localise", help="the paper's localisation grid in the twin: MAE / RMSE per method")
     bl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
     bl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")

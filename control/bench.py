@@ -1,0 +1,199 @@
+"""`trolleybot bench plan` and `trolleybot bench dock --oracle`.
+
+- plan: approach plans (robot start to each trolley's staging pose, the other trolleys as
+  obstacles) and transport plans (each dock pose to a corral release pose, robot + trolley
+  footprint) in the default scene, repeated; and the MPC's solve time per step at N = 20 and 40
+  over docking runs on the kinematic model.
+- dock --oracle: in the twin, the robot starts at a grid of offsets from the staging pose
+  (lateral +-0.3 m, yaw +-20 deg) and docks with the true trolley pose as its target (the camera
+  off: this measures control alone). Final errors are the robot's pose against the dock pose in the
+  dock frame; a run succeeds when it settles within the grasp tolerance without a collision.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+from trolleybot.control.controller import MotionController
+from trolleybot.control.mpc import MpcConfig
+from trolleybot.planning.footprint import robot_footprint, transport_footprint
+from trolleybot.planning.planner import Planner
+from trolleybot.planning.poses import (
+    corral_slots,
+    dock_pose,
+    release_pose,
+    staging_pose,
+)
+from trolleybot.planning.world import WorldMap, trolley_obstacle
+
+from trolleybot.frames import Pose2
+from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.settings import (
+    Pose2Config,
+    TrolleyPlacement,
+    load_planning,
+    load_robot,
+    load_scene,
+    load_trolley,
+)
+
+
+def _stats(xs: list[float], scale: float = 1.0) -> dict:
+    a = np.asarray(xs, np.float64) * scale
+    return {"median": float(np.median(a)), "p90": float(np.percentile(a, 90)), "max": float(a.max()), "n": len(a)}
+
+
+def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
+    """Planning times (ms) for approach and transport plans, per state space."""
+    from ompl import util as ou
+
+    scene = load_scene(scene_name)
+    robot, trolley, cfg = load_robot(), load_trolley(), load_planning()
+    start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
+    poses = [Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw) for t in scene.trolleys]
+    slots = corral_slots(scene, trolley, cfg)
+    out = {}
+    for space in ("reeds_shepp", "se2"):
+        c = dataclasses.replace(cfg, state_space=space)
+        approach, transport, lengths = [], [], []
+        for r in range(repeats):
+            ou.RNG.setSeed(1000 + r)
+            for i, p in enumerate(poses):
+                others = [trolley_obstacle(q, trolley) for j, q in enumerate(poses) if j != i]
+                planner = Planner(WorldMap(scene, others), c)
+                path = planner.plan(start, staging_pose(p, robot, trolley, c), robot_footprint(robot))
+                approach.append(path.planning_time_s)
+                lengths.append(path.length_m)
+                path = planner.plan(dock_pose(p, robot, trolley, c), release_pose(slots[i % len(slots)], robot, trolley, c), transport_footprint(robot, trolley, c.dock_gap_m))
+                transport.append(path.planning_time_s)
+        out[space] = {"approach_ms": _stats(approach, 1000), "transport_ms": _stats(transport, 1000), "approach_length_m_median": float(np.median(lengths))}
+    return out
+
+
+def bench_mpc(horizons: tuple[int, ...] = (20, 40), runs: int = 6) -> dict:
+    """Solve time per step (ms) of docking runs on the kinematic unicycle."""
+    out = {}
+    for n in horizons:
+        ctrl = MotionController(MpcConfig(horizon=n))
+        times, fallbacks = [], 0
+        for r in range(runs):
+            lat = -0.3 + 0.6 * r / max(1, runs - 1)
+            yaw = math.radians(-20 + 40 * ((r * 7) % runs) / max(1, runs - 1))
+            ctrl.stop()
+            ctrl.dock((0.0, 0.0, 0.0))
+            x, y, th, v, w = -0.75, lat, yaw, 0.0, 0.0
+            for k in range(200):
+                tw = ctrl.step(k * 0.05, (x, y, th), (v, w))
+                if ctrl.last_error is None:
+                    times.append(ctrl.last_solve_s)
+                    fallbacks += ctrl.last_solver != ctrl.cfg.solver
+                v, w = tw.v, tw.omega
+                x, y, th = x + v * math.cos(th) * 0.05, y + v * math.sin(th) * 0.05, th + w * 0.05
+        out[f"n{n}"] = {**{f"solve_ms_{k}": v for k, v in _stats(times, 1000).items() if k != "n"}, "solves": len(times), "fallbacks": fallbacks}
+    return out
+
+
+LATERAL_OFFSETS_M = tuple(float(v) for v in np.linspace(-0.3, 0.3, 7))
+YAW_OFFSETS_DEG = tuple(float(v) for v in np.linspace(-20.0, 20.0, 8))
+
+
+def bench_dock_oracle(offsets_lateral_m: tuple[float, ...] = LATERAL_OFFSETS_M, offsets_yaw_deg: tuple[float, ...] = YAW_OFFSETS_DEG, timeout_s: float = 25.0, seed: int = 0) -> dict:
+    """Docking runs in the twin onto the true trolley pose; results per run and summarised."""
+    from trolleybot.sim.twin import Command, Twin
+
+    robot_cfg, trolley_cfg, plan_cfg = load_robot(), load_trolley(), load_planning()
+    trolley_pose = Pose2(0.0, 0.0, 0.0)
+    base = load_scene("default")
+    scene = dataclasses.replace(
+        base,
+        name="bench_dock",
+        pillars=(),
+        benches=(),
+        people=(),
+        trolleys=(TrolleyPlacement(Pose2Config((trolley_pose.x, trolley_pose.y), 0.0), "idle", "steel_blue"),),
+        robot_start=Pose2Config((-3.0, 0.0), 0.0),
+        demo_route_m=(),
+    )
+    stage = staging_pose(trolley_pose, robot_cfg, trolley_cfg, plan_cfg)
+    tol = robot_cfg.manipulator.grasp_tolerance_m
+    runs = []
+    with Twin() as twin:
+        twin.camera_enabled = False
+        twin.reset(seed, scene)
+        for lat in offsets_lateral_m:
+            for yaw in offsets_yaw_deg:
+                start = stage.compose(Pose2(0.0, float(lat), math.radians(float(yaw))))
+                twin.place_trolley(0, trolley_pose)
+                twin.place_robot(start)
+                ctrl = MotionController()
+                t, settled, collided = 0.0, 0.0, False
+                t_start = twin.truth().t
+                n_before = len(twin.truth().collisions)
+                twist = (0.0, 0.0)
+                while t < timeout_s:
+                    truth = twin.truth()
+                    target = dock_pose(truth.trolleys[0].pose, robot_cfg, trolley_cfg, plan_cfg)
+                    ctrl.dock((target.x, target.y, target.yaw))
+                    r = truth.robot
+                    cmd = ctrl.step(t, (r.x, r.y, r.yaw), twist)
+                    obs = twin.step(Command(cmd.v, cmd.omega))
+                    twist = obs.odom_twist
+                    t = obs.t - t_start
+                    after = twin.truth()
+                    collided = collided or len(after.collisions) > n_before
+                    err = target.inverse().compose(after.robot)
+                    near = abs(err.x) < tol and abs(err.y) < tol
+                    settled = settled + 0.05 if (near and abs(cmd.v) < 0.01 and abs(cmd.omega) < 0.02) else 0.0
+                    if settled >= 1.0:
+                        break
+                truth = twin.truth()
+                target = dock_pose(truth.trolleys[0].pose, robot_cfg, trolley_cfg, plan_cfg)
+                err = target.inverse().compose(truth.robot)
+                ok = settled >= 1.0 and abs(err.x) <= tol and abs(err.y) <= tol and abs(math.degrees(err.yaw)) <= 1.0 and not collided
+                runs.append({"lateral_offset_m": float(lat), "yaw_offset_deg": float(yaw), "longitudinal_m": err.x, "lateral_m": err.y, "yaw_deg": math.degrees(err.yaw), "time_s": t, "success": bool(ok), "collision": bool(collided)})
+    e = np.array([[abs(r["lateral_m"]), abs(r["longitudinal_m"]), abs(r["yaw_deg"])] for r in runs])
+    summary = {"runs": len(runs), "success_rate": float(np.mean([r["success"] for r in runs]))}
+    for i, name in enumerate(("lateral_m", "longitudinal_m", "yaw_deg")):
+        summary[f"{name}_mean"] = float(e[:, i].mean())
+        summary[f"{name}_p95"] = float(np.percentile(e[:, i], 95))
+        summary[f"{name}_max"] = float(e[:, i].max())
+    summary["time_s_median"] = float(np.median([r["time_s"] for r in runs]))
+    return {"summary": summary, "runs": runs}
+
+
+def run_bench_plan(out: Path, repeats: int = 10) -> dict:
+    t0 = time.perf_counter()
+    plan = bench_plan(repeats)
+    mpc = bench_mpc()
+    chosen = load_planning().state_space
+    report = {
+        "command": command_line(),
+        "machine": machine_info(),
+        "versions": versions("ompl", "casadi", "ruckig", "numpy"),
+        "plan": {"state_space": chosen, "approach_ms_median": plan[chosen]["approach_ms"]["median"], "approach_ms_p90": plan[chosen]["approach_ms"]["p90"], "transport_ms_median": plan[chosen]["transport_ms"]["median"], "transport_ms_p90": plan[chosen]["transport_ms"]["p90"], "by_state_space": plan},
+        "mpc": mpc,
+        "wall_time_s": time.perf_counter() - t0,
+    }
+    write_json(out / "plan.json", report)
+    return report
+
+
+def run_bench_dock(out: Path, seed: int = 0) -> dict:
+    t0 = time.perf_counter()
+    dock = bench_dock_oracle(seed=seed)
+    s = dock["summary"]
+    report = {
+        "command": command_line(),
+        "machine": machine_info(),
+        "versions": versions("casadi", "pybullet", "numpy"),
+        "mode": "oracle (true trolley pose as the dock target; camera off)",
+        "dock": {"success_rate": s["success_rate"], "lateral_m_p95": s["lateral_m_p95"], "longitudinal_m_p95": s["longitudinal_m_p95"], "yaw_deg_p95": s["yaw_deg_p95"], **s},
+        "runs": dock["runs"],
+        "wall_time_s": time.perf_counter() - t0,
+    }
+    write_json(out / "dock.json", report)
+    return report
