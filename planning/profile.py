@@ -70,7 +70,8 @@ def split_segments(poses: np.ndarray, eps_m: float = 1e-4) -> list[tuple[np.ndar
 
 def _rest_to_rest(length: float, v: float, a: float, j: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Samples ``(s, ds/dt)`` at ``dt`` of a jerk-limited move over ``length`` (>= 0)."""
-    from ruckig import InputParameter, Result, Ruckig, Trajectory as RTraj
+    from ruckig import InputParameter, Result, Ruckig
+    from ruckig import Trajectory as RTraj
 
     if length <= 1e-9:
         return np.zeros(1), np.zeros(1)
