@@ -1,0 +1,188 @@
+"""The mission's state machine: pure transition logic, no twin, no ROS.
+
+The executive (the mission loop) does the work of each state and reports what happened as an
+event; ``MissionMachine.handle(t, event)`` returns the next state, applying the recovery rules:
+
+- target lost (approach, refine, dock): search (turn and look), then observe again;
+- path blocked (approach, transport): wait, then plan again;
+- dock out of tolerance or grasp refused: back off to the staging pose and refine again, up to
+  ``max_dock_retries`` times, then give the trolley up (the mission goes on with the next one);
+- a state that outlasts its time limit: abort with the reason;
+- no trolley left to collect: done.
+
+Every transition is kept as an ``Event`` with its time, for the mission report.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+
+class State(str, Enum):
+    OBSERVE = "observe"
+    PLAN = "plan"
+    APPROACH = "approach"
+    REFINE = "refine"
+    DOCK = "dock"
+    GRASP = "grasp"
+    TRANSPORT = "transport"
+    RELEASE = "release"
+    BACK_OFF = "back_off"
+    SEARCH = "search"
+    WAIT = "wait"
+    DONE = "done"
+    ABORTED = "aborted"
+
+
+TERMINAL = (State.DONE, State.ABORTED)
+
+
+@dataclass(frozen=True)
+class MachineConfig:
+    """Recovery limits (seconds of sim time, counts)."""
+
+    max_dock_retries: int = 2
+    max_searches: int = 3  # per trolley, before it is given up
+    max_replans: int = 5  # per leg (approach or transport)
+    timeouts_s: dict[str, float] = field(
+        default_factory=lambda: {
+            "observe": 10.0,
+            "plan": 5.0,
+            "approach": 120.0,
+            "refine": 10.0,
+            "dock": 40.0,
+            "grasp": 20.0,
+            "transport": 180.0,
+            "release": 20.0,
+            "back_off": 20.0,
+            "search": 20.0,
+            "wait": 30.0,
+        }
+    )
+
+
+@dataclass(frozen=True)
+class Event:
+    """One transition: when, from where to where, on what, and why."""
+
+    t: float
+    source: State
+    target: State
+    event: str
+    detail: str = ""
+
+    def as_dict(self) -> dict:
+        return {"t": round(self.t, 3), "from": self.source.value, "to": self.target.value, "event": self.event, "detail": self.detail}
+
+
+# (state, event) -> next state, for the transitions without counters
+TABLE: dict[tuple[State, str], State] = {
+    (State.OBSERVE, "trolley_found"): State.PLAN,
+    (State.OBSERVE, "none_left"): State.DONE,
+    (State.OBSERVE, "nothing_seen"): State.SEARCH,
+    (State.SEARCH, "trolley_found"): State.PLAN,
+    (State.PLAN, "planned"): State.APPROACH,
+    (State.PLAN, "no_path"): State.WAIT,
+    (State.APPROACH, "arrived"): State.REFINE,
+    (State.APPROACH, "path_blocked"): State.WAIT,
+    (State.APPROACH, "target_moved"): State.PLAN,
+    (State.APPROACH, "target_lost"): State.SEARCH,
+    (State.REFINE, "refined"): State.DOCK,
+    (State.REFINE, "target_lost"): State.SEARCH,
+    (State.DOCK, "docked"): State.GRASP,
+    (State.DOCK, "target_lost"): State.SEARCH,
+    (State.GRASP, "held"): State.TRANSPORT,
+    (State.TRANSPORT, "arrived"): State.RELEASE,
+    (State.TRANSPORT, "path_blocked"): State.WAIT,
+    (State.RELEASE, "released"): State.BACK_OFF,
+    (State.BACK_OFF, "backed_off_empty"): State.OBSERVE,
+    (State.BACK_OFF, "backed_off_retry"): State.REFINE,
+}
+
+
+@dataclass
+class MissionMachine:
+    """The state, its clock, the counters and the event log."""
+
+    cfg: MachineConfig = field(default_factory=MachineConfig)
+    state: State = State.OBSERVE
+    entered_t: float = 0.0
+    events: list[Event] = field(default_factory=list)
+    dock_retries: int = 0
+    searches: int = 0
+    replans: int = 0
+    carrying: bool = False  # a trolley is held (transport leg) or being released
+    abort_reason: str = ""
+    given_up: int = 0
+
+    @property
+    def done(self) -> bool:
+        return self.state in TERMINAL
+
+    def _go(self, t: float, target: State, event: str, detail: str = "") -> State:
+        self.events.append(Event(t, self.state, target, event, detail))
+        self.state, self.entered_t = target, t
+        return target
+
+    def tick(self, t: float) -> State:
+        """Check the current state's time limit; aborts when it is exceeded."""
+        if self.done:
+            return self.state
+        limit = self.cfg.timeouts_s.get(self.state.value)
+        if limit is not None and t - self.entered_t > limit:
+            self.abort_reason = f"timeout: {self.state.value} took more than {limit:.0f} s"
+            return self._go(t, State.ABORTED, "timeout", self.abort_reason)
+        return self.state
+
+    def abort(self, t: float, reason: str) -> State:
+        self.abort_reason = reason
+        return self._go(t, State.ABORTED, "abort", reason)
+
+    def handle(self, t: float, event: str, detail: str = "") -> State:
+        """Apply ``event`` (reported by the executive at time ``t``); returns the new state."""
+        if self.done:
+            raise RuntimeError(f"mission already {self.state.value}; got event {event!r}")
+        s = self.state
+        if event in ("dock_out_of_tolerance", "grasp_refused") and s in (State.DOCK, State.GRASP):
+            self.dock_retries += 1
+            if self.dock_retries > self.cfg.max_dock_retries:
+                return self._give_up(t, event, f"{detail}; {self.cfg.max_dock_retries} retries used".strip("; "))
+            return self._go(t, State.BACK_OFF, event, f"retry {self.dock_retries}/{self.cfg.max_dock_retries}: {detail}".rstrip(": "))
+        if event in ("target_lost", "nothing_seen") and (s, event) in TABLE:
+            self.searches += 1
+            if self.searches > self.cfg.max_searches:
+                return self._give_up(t, event, "not found again")
+        if s == State.SEARCH and event == "nothing_seen":
+            self.searches += 1
+            if self.searches > self.cfg.max_searches:
+                return self._give_up(t, event, "searched without finding a trolley")
+            return self._go(t, State.SEARCH, event, detail)
+        if event == "wait_over" and s == State.WAIT:
+            self.replans += 1
+            if self.replans > self.cfg.max_replans:
+                return self.abort(t, f"path still blocked after {self.cfg.max_replans} replans")
+            return self._go(t, State.PLAN, event, "replan the transport leg" if self.carrying else "replan the approach")
+        if (s, event) not in TABLE:
+            raise ValueError(f"event {event!r} is not expected in state {s.value!r}")
+        target = TABLE[(s, event)]
+        if event == "held":
+            self.carrying = True
+            self.replans = 0
+        if event == "released":
+            self.carrying = False
+        if event == "trolley_found":
+            self.searches = 0
+            self.dock_retries = 0
+            self.replans = 0
+        if event == "planned" and self.carrying:
+            target = State.TRANSPORT
+        return self._go(t, target, event, detail)
+
+    def _give_up(self, t: float, event: str, detail: str) -> State:
+        """Leave this trolley: back off if near it, else look for the next one."""
+        self.given_up += 1
+        self.dock_retries = self.searches = self.replans = 0
+        if self.carrying:
+            return self.abort(t, f"lost the held trolley: {detail}")
+        return self._go(t, State.OBSERVE, event, f"trolley given up: {detail}")

@@ -1,0 +1,118 @@
+"""The mission's transition logic, every recovery path, without the twin."""
+
+import pytest
+from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
+
+HAPPY = [
+    ("trolley_found", State.PLAN),
+    ("planned", State.APPROACH),
+    ("arrived", State.REFINE),
+    ("refined", State.DOCK),
+    ("docked", State.GRASP),
+    ("held", State.TRANSPORT),
+    ("arrived", State.RELEASE),
+    ("released", State.BACK_OFF),
+    ("backed_off_empty", State.OBSERVE),
+]
+
+
+def _run(m: MissionMachine, events, t0: float = 0.0) -> float:
+    t = t0
+    for event, want in events:
+        t += 1.0
+        assert m.handle(t, event) == want, (event, m.state)
+    return t
+
+
+def test_one_trolley_happy_path_then_done_and_every_transition_is_logged():
+    m = MissionMachine()
+    t = _run(m, HAPPY)
+    assert m.handle(t + 1, "none_left") == State.DONE and m.done
+    assert [e.event for e in m.events] == [e for e, _ in HAPPY] + ["none_left"]
+    assert all(b.t >= a.t for a, b in zip(m.events, m.events[1:]))
+    assert m.events[0].as_dict() == {"t": 1.0, "from": "observe", "to": "plan", "event": "trolley_found", "detail": ""}
+
+
+def test_transport_replans_go_back_to_transport_not_approach():
+    m = MissionMachine()
+    _run(m, HAPPY[:6])
+    assert m.handle(10, "path_blocked") == State.WAIT
+    assert m.handle(12, "wait_over") == State.PLAN
+    assert m.handle(13, "planned") == State.TRANSPORT
+
+
+def test_target_lost_searches_and_re_observes():
+    m = MissionMachine()
+    _run(m, HAPPY[:2])
+    assert m.handle(5, "target_lost") == State.SEARCH
+    assert m.handle(6, "nothing_seen") == State.SEARCH
+    assert m.handle(7, "trolley_found") == State.PLAN
+
+
+def test_a_trolley_that_stays_lost_is_given_up():
+    m = MissionMachine(MachineConfig(max_searches=2))
+    _run(m, HAPPY[:2])
+    m.handle(5, "target_lost")
+    m.handle(6, "nothing_seen")
+    assert m.handle(7, "nothing_seen") == State.OBSERVE
+    assert m.given_up == 1 and "given up" in m.events[-1].detail
+
+
+def test_path_blocked_waits_then_replans_and_aborts_after_too_many():
+    m = MissionMachine(MachineConfig(max_replans=2))
+    _run(m, HAPPY[:2])
+    for k in range(2):
+        assert m.handle(10 + k, "path_blocked") == State.WAIT
+        assert m.handle(10.5 + k, "wait_over") == State.PLAN
+        assert m.handle(10.7 + k, "planned") == State.APPROACH
+    m.handle(20, "path_blocked")
+    assert m.handle(21, "wait_over") == State.ABORTED
+    assert "blocked" in m.abort_reason
+
+
+def test_no_path_waits_before_replanning():
+    m = MissionMachine()
+    _run(m, HAPPY[:1])
+    assert m.handle(3, "no_path") == State.WAIT
+    assert m.handle(5, "wait_over") == State.PLAN
+
+
+@pytest.mark.parametrize("failure, state_before", [("dock_out_of_tolerance", State.DOCK), ("grasp_refused", State.GRASP)])
+def test_dock_failures_back_off_and_retry_then_give_up(failure, state_before):
+    m = MissionMachine(MachineConfig(max_dock_retries=2))
+    upto = HAPPY[:4] if state_before == State.DOCK else HAPPY[:5]
+    t = _run(m, upto)
+    for k in range(2):
+        assert m.handle(t + 1, failure) == State.BACK_OFF
+        assert m.handle(t + 2, "backed_off_retry") == State.REFINE
+        assert m.handle(t + 3, "refined") == State.DOCK
+        if state_before == State.GRASP:
+            assert m.handle(t + 4, "docked") == State.GRASP
+        t += 5
+    assert m.handle(t + 1, failure) == State.OBSERVE  # third failure: the trolley is given up
+    assert m.given_up == 1
+
+
+def test_a_state_that_takes_too_long_aborts_with_the_reason():
+    m = MissionMachine(MachineConfig(timeouts_s={"observe": 5.0}))
+    assert m.tick(4.0) == State.OBSERVE
+    assert m.tick(5.5) == State.ABORTED
+    assert "observe" in m.abort_reason and m.events[-1].event == "timeout"
+
+
+def test_unexpected_events_are_errors_and_a_finished_mission_takes_none():
+    m = MissionMachine()
+    with pytest.raises(ValueError, match="not expected in state 'observe'"):
+        m.handle(1, "docked")
+    m.handle(2, "none_left")
+    with pytest.raises(RuntimeError, match="already done"):
+        m.handle(3, "trolley_found")
+
+
+def test_losing_the_held_trolley_aborts():
+    m = MissionMachine(MachineConfig(max_dock_retries=0))
+    _run(m, HAPPY[:6])
+    m.carrying = True
+    m.state = State.GRASP  # a grasp that slips while leaving
+    assert m.handle(20, "grasp_refused") == State.ABORTED
+    assert "held trolley" in m.abort_reason
