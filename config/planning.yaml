@@ -4,8 +4,8 @@ dock_gap_m: 0.05             # robot front to trolley rear frame when docked (th
 clearance_margin_m: 0.05     # added to every footprint disc
 state_space: reeds_shepp     # se2 | reeds_shepp (bench plan measures both)
 turning_radius_m: 0.25       # Reeds-Shepp curves; the robot can also turn in place
-planner: rrt_connect         # rrt_connect | bit_star | prm_star
+planner: rrt_connect         # rrt_connect | bit_star | prm_star (bench plan measures them; see README)
 time_limit_s: 1.0            # planning time per request before PlannerTimedOut
 simplify_time_s: 0.05        # path shortcutting after the first solution
 waypoint_spacing_m: 0.05     # spacing of the interpolated path handed to control
-corral_slot_gap_m: 0.08      # between trolleys parked in the corral
+corral_slot_gap_m: 0.12      # between parked trolleys and from the rails (more than the clearance margin)

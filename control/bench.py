@@ -22,12 +22,7 @@ from trolleybot.control.controller import MotionController
 from trolleybot.control.mpc import MpcConfig
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import Planner
-from trolleybot.planning.poses import (
-    corral_slots,
-    dock_pose,
-    release_pose,
-    staging_pose,
-)
+from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.world import WorldMap, trolley_obstacle
 
 from trolleybot.frames import Pose2
@@ -48,29 +43,29 @@ def _stats(xs: list[float], scale: float = 1.0) -> dict:
 
 
 def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
-    """Planning times (ms) for approach and transport plans, per state space."""
-    from ompl import util as ou
-
+    """Planning times (ms) for approach and transport plans, per state space and planner."""
     scene = load_scene(scene_name)
     robot, trolley, cfg = load_robot(), load_trolley(), load_planning()
     start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
     poses = [Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw) for t in scene.trolleys]
     slots = corral_slots(scene, trolley, cfg)
     out = {}
-    for space in ("reeds_shepp", "se2"):
-        c = dataclasses.replace(cfg, state_space=space)
+    for space, planner_name in (("reeds_shepp", "rrt_connect"), ("se2", "rrt_connect"), ("reeds_shepp", "bit_star"), ("se2", "bit_star")):
+        c = dataclasses.replace(cfg, state_space=space, planner=planner_name)
         approach, transport, lengths = [], [], []
         for r in range(repeats):
-            ou.RNG.setSeed(1000 + r)
             for i, p in enumerate(poses):
                 others = [trolley_obstacle(q, trolley) for j, q in enumerate(poses) if j != i]
                 planner = Planner(WorldMap(scene, others), c)
                 path = planner.plan(start, staging_pose(p, robot, trolley, c), robot_footprint(robot))
                 approach.append(path.planning_time_s)
                 lengths.append(path.length_m)
-                path = planner.plan(dock_pose(p, robot, trolley, c), release_pose(slots[i % len(slots)], robot, trolley, c), transport_footprint(robot, trolley, c.dock_gap_m))
+                slot = slots[i % len(slots)]
+                # into the corral: a straight drive along its lane, from outside its opening
+                finish = slot.inverse().compose(corral_entry(scene)).x * -1 + 0.5
+                path = planner.plan(dock_pose(p, robot, trolley, c), release_pose(slot, robot, trolley, c), transport_footprint(robot, trolley, c.dock_gap_m), straight_finish_m=finish)
                 transport.append(path.planning_time_s)
-        out[space] = {"approach_ms": _stats(approach, 1000), "transport_ms": _stats(transport, 1000), "approach_length_m_median": float(np.median(lengths))}
+        out[f"{space}/{planner_name}"] = {"approach_ms": _stats(approach, 1000), "transport_ms": _stats(transport, 1000), "approach_length_m_median": float(np.median(lengths))}
     return out
 
 
@@ -169,12 +164,13 @@ def run_bench_plan(out: Path, repeats: int = 10) -> dict:
     t0 = time.perf_counter()
     plan = bench_plan(repeats)
     mpc = bench_mpc()
-    chosen = load_planning().state_space
+    cfg = load_planning()
+    chosen = f"{cfg.state_space}/{cfg.planner}"
     report = {
         "command": command_line(),
         "machine": machine_info(),
         "versions": versions("ompl", "casadi", "ruckig", "numpy"),
-        "plan": {"state_space": chosen, "approach_ms_median": plan[chosen]["approach_ms"]["median"], "approach_ms_p90": plan[chosen]["approach_ms"]["p90"], "transport_ms_median": plan[chosen]["transport_ms"]["median"], "transport_ms_p90": plan[chosen]["transport_ms"]["p90"], "by_state_space": plan},
+        "plan": {"configured": chosen, "approach_ms_median": plan[chosen]["approach_ms"]["median"], "approach_ms_p90": plan[chosen]["approach_ms"]["p90"], "transport_ms_median": plan[chosen]["transport_ms"]["median"], "transport_ms_p90": plan[chosen]["transport_ms"]["p90"], "by_choice": plan},
         "mpc": mpc,
         "wall_time_s": time.perf_counter() - t0,
     }

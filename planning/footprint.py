@@ -1,8 +1,11 @@
-"""Footprints as disc covers in base_link: the robot alone, and the robot with a grasped trolley.
+"""Footprints in base_link: the robot alone, and the robot with a grasped trolley.
 
-A rectangle is covered by a row of equal discs along its long axis, so a footprint check against
-the world's distance field is one lookup per disc. The cover is conservative by construction (every
-point of the rectangle lies in some disc) and overshoots the sides by a couple of centimetres.
+A footprint is a set of points on the outlines and centre lines of its rectangles, about 5 cm
+apart. A pose is free when every point is farther than the clearance margin from the nearest
+obstacle in the world's distance field; with the points that close and every obstacle wider than
+the point spacing, nothing can slip between them. (Disc covers were tried first: a single row of
+discs that covers a rectangle's width overshoots its ends by 0.6 half-widths, which kept a held
+trolley from the back row of the corral.)
 """
 
 from __future__ import annotations
@@ -15,46 +18,43 @@ import numpy as np
 from trolleybot.frames import Pose2
 from trolleybot.settings import RobotConfig, TrolleyConfig
 
+SPACING_M = 0.05
+
 
 @dataclass(frozen=True)
 class Footprint:
-    """Discs in base_link: ``centres (N, 2)`` m and ``radii (N,)`` m."""
+    """Points ``(N, 2)`` in base_link (m) and the narrowest half width of the shape (m)."""
 
     name: str
-    centres: np.ndarray
-    radii: np.ndarray
+    points: np.ndarray
+    half_width_m: float
 
     def in_map(self, pose: Pose2) -> np.ndarray:
-        """Disc centres ``(N, 2)`` in the map for the robot at ``pose``."""
-        return pose.transform_points(self.centres)
+        """The points ``(N, 2)`` in the map for the robot at ``pose``."""
+        return pose.transform_points(self.points)
 
     def __add__(self, other: Footprint) -> Footprint:
-        return Footprint(f"{self.name}+{other.name}", np.vstack((self.centres, other.centres)), np.concatenate((self.radii, other.radii)))
+        return Footprint(f"{self.name}+{other.name}", np.vstack((self.points, other.points)), min(self.half_width_m, other.half_width_m))
 
 
-def cover_rectangle(name: str, x_range: tuple[float, float], half_width: float, spacing_factor: float = 1.0) -> Footprint:
-    """Discs covering ``x in x_range, |y| <= half_width`` (base_link, metres).
-
-    The disc radius is 1.12 x the half width, so consecutive discs may be ``2 sqrt(r^2 - w^2)``
-    apart and still cover the full width between them.
-    """
+def rectangle(name: str, x_range: tuple[float, float], half_width: float, spacing: float = SPACING_M) -> Footprint:
+    """Outline and centre line of ``x in x_range, |y| <= half_width`` (base_link, metres)."""
     x0, x1 = x_range
     if not x1 > x0 or not half_width > 0:
         raise ValueError(f"footprint {name}: need x1 > x0 and half_width > 0, got {x_range}, {half_width}")
-    r = 1.12 * half_width
-    half_chord = math.sqrt(r**2 - half_width**2)
-    first, last = x0 + half_chord, x1 - half_chord
-    n = max(1, math.ceil((last - first) / (2 * half_chord * spacing_factor)) + 1)
-    xs = np.linspace(first, last, n) if n > 1 else np.array([(x0 + x1) / 2])
-    if n == 1:
-        r = math.hypot(max(x1 - xs[0], xs[0] - x0), half_width)
-    return Footprint(name, np.column_stack((xs, np.zeros(n))), np.full(n, r))
+    nx = max(2, math.ceil((x1 - x0) / spacing) + 1)
+    ny = max(2, math.ceil(2 * half_width / spacing) + 1)
+    xs = np.linspace(x0, x1, nx)
+    ys = np.linspace(-half_width, half_width, ny)
+    pts = [np.column_stack((xs, np.full(nx, y))) for y in (-half_width, 0.0, half_width)]
+    pts += [np.column_stack((np.full(ny, x), ys)) for x in (x0, x1)]
+    return Footprint(name, np.unique(np.vstack(pts).round(6), axis=0), half_width)
 
 
 def robot_footprint(robot: RobotConfig) -> Footprint:
     """The robot's body (base_link at the axle centre, the body centred on it)."""
     hl = robot.base.length_m / 2
-    return cover_rectangle("robot", (-hl, hl), robot.base.width_m / 2)
+    return rectangle("robot", (-hl, hl), robot.base.width_m / 2)
 
 
 def trolley_offset_when_held(robot: RobotConfig, trolley: TrolleyConfig, gap_m: float) -> float:
@@ -65,5 +65,4 @@ def trolley_offset_when_held(robot: RobotConfig, trolley: TrolleyConfig, gap_m: 
 def transport_footprint(robot: RobotConfig, trolley: TrolleyConfig, gap_m: float) -> Footprint:
     """Robot plus the trolley it holds in front of it."""
     x = trolley_offset_when_held(robot, trolley, gap_m)
-    t = cover_rectangle("trolley", (x - trolley.length_m / 2, x + trolley.length_m / 2), trolley.width_m / 2)
-    return robot_footprint(robot) + t
+    return robot_footprint(robot) + rectangle("trolley", (x - trolley.length_m / 2, x + trolley.length_m / 2), trolley.width_m / 2)

@@ -88,17 +88,33 @@ class Planner:
     def is_free(self, pose: Pose2, footprint: Footprint) -> bool:
         """Whether ``footprint`` at ``pose`` (map) clears every obstacle by the margin."""
         d = self.world.clearance(footprint.in_map(pose))
-        return bool(np.all(d > footprint.radii + self.cfg.clearance_margin_m))
+        return bool(np.all(d > self.cfg.clearance_margin_m))
 
-    def plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None = None) -> Path:
-        from ompl import base as ob
-        from ompl import geometric as og
-
+    def plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None = None, straight_finish_m: float = 0.0) -> Path:
+        """A path from ``start`` to ``goal``; with ``straight_finish_m`` the last stretch is a
+        straight drive along the goal's heading (into a corral lane, onto a dock), which a sampling
+        planner finds hard in a narrow passage and a straight line solves exactly."""
         t0 = time.perf_counter()
         if not self.is_free(start, footprint):
             raise StartOccupied(f"start ({start.x:.2f}, {start.y:.2f}, {math.degrees(start.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
         if not self.is_free(goal, footprint):
             raise GoalOccupied(f"goal ({goal.x:.2f}, {goal.y:.2f}, {math.degrees(goal.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
+        if straight_finish_m > 0:
+            n = max(2, math.ceil(straight_finish_m / self.cfg.waypoint_spacing_m) + 1)
+            line = [goal.compose(Pose2(-straight_finish_m * (1 - k / (n - 1)), 0.0, 0.0)) for k in range(n)]
+            blocked = [p for p in line if not self.is_free(p, footprint)]
+            if blocked:
+                raise GoalOccupied(f"the straight {straight_finish_m:.2f} m finish into the goal is blocked for the {footprint.name} footprint at ({blocked[0].x:.2f}, {blocked[0].y:.2f})")
+            head = self._plan(start, line[0], footprint, time_limit_s, t0)
+            tail = np.array([[p.x, p.y, p.yaw] for p in line[1:]])
+            poses = np.vstack((head.poses, tail))
+            return Path(poses, head.length_m + straight_finish_m, time.perf_counter() - t0, footprint.name)
+        return self._plan(start, goal, footprint, time_limit_s, t0)
+
+    def _plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None, t0: float) -> Path:
+        from ompl import base as ob
+        from ompl import geometric as og
+
         if not self._connected(start, goal, footprint):
             raise NoPathFound(f"no corridor wide enough for the {footprint.name} footprint joins start and goal")
         space = ob.ReedsSheppStateSpace(self.cfg.turning_radius_m) if self.cfg.state_space == "reeds_shepp" else ob.SE2StateSpace()
@@ -110,12 +126,12 @@ class Planner:
         bounds.setHigh(1, sy / 2)
         space.setBounds(bounds)
         si = ob.SpaceInformation(space)
-        margin = footprint.radii + self.cfg.clearance_margin_m
-        centres = footprint.centres
+        margin = self.cfg.clearance_margin_m
+        points = footprint.points
 
         def valid(state) -> bool:
             p = Pose2(state.getX(), state.getY(), state.getYaw())
-            return bool(np.all(self.world.clearance(p.transform_points(centres)) > margin))
+            return bool(np.all(self.world.clearance(p.transform_points(points)) > margin))
 
         si.setStateValidityChecker(valid)
         # check motions every ~2.5 cm of the space's extent
@@ -151,7 +167,7 @@ class Planner:
         A necessary condition: every pose of a path has its origin at least that far from all
         obstacles, so if no such corridor joins start and goal, no path exists.
         """
-        inscribed = float(np.min(footprint.radii)) / 1.12 + self.cfg.clearance_margin_m
+        inscribed = footprint.half_width_m + self.cfg.clearance_margin_m
         free = (self.world.distance > inscribed).astype(np.uint8)
         r = self.world.cfg.resolution_m
         cs = np.floor((np.array([start.x, start.y]) - self.world.origin) / r).astype(int)

@@ -49,6 +49,12 @@ def corral_slots(scene: SceneConfig, trolley: TrolleyConfig, cfg: PlanningConfig
     return slots
 
 
+def corral_entry(scene: SceneConfig) -> Pose2:
+    """The centre of the corral's opening, facing in."""
+    c = scene.corral
+    return Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
+
+
 def release_pose(slot: Pose2, robot: RobotConfig, trolley: TrolleyConfig, cfg: PlanningConfig) -> Pose2:
     """Where the robot stands to leave a held trolley at ``slot``."""
     return robot_pose_behind(slot, robot, trolley, cfg.dock_gap_m)

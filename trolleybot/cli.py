@@ -216,7 +216,7 @@ def _cmd_bench_plan(args: argparse.Namespace) -> int:
     from trolleybot.control.bench import run_bench_plan
 
     report = run_bench_plan(Path(args.out), args.repeats)
-    print(json.dumps({"plan": {k: v for k, v in report["plan"].items() if k != "by_state_space"}, "mpc": report["mpc"]}, indent=2))
+    print(json.dumps({"plan": {k: v for k, v in report["plan"].items() if k != "by_choice"}, "mpc": report["mpc"]}, indent=2))
     print(f"wrote {Path(args.out) / 'plan.json'}")
     return 0
 

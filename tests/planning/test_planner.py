@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from trolleybot.frames import Pose2
-from trolleybot.planning.footprint import cover_rectangle, robot_footprint, transport_footprint
+from trolleybot.planning.footprint import rectangle, robot_footprint, transport_footprint
 from trolleybot.planning.planner import GoalOccupied, NoPathFound, Planner, PlannerTimedOut, StartOccupied
 from trolleybot.planning.poses import corral_slots, dock_pose, staging_pose
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
@@ -69,18 +69,20 @@ def test_transport_footprint_keeps_the_trolley_off_a_pillar_the_robot_alone_clea
     assert not planner.is_free(pose, loaded)
     path = planner.plan(Pose2(-2.5, 0.0, 0.0), Pose2(2.5, 0.0, 0.0), loaded)
     _path_is_free(planner, path, loaded)
-    offsets = loaded.centres
     for x, y, yaw in path.poses:
-        pts = Pose2(x, y, yaw).transform_points(offsets)
-        assert np.all(np.hypot(pts[:, 0], pts[:, 1]) > 0.3 + loaded.radii)
+        pts = Pose2(x, y, yaw).transform_points(loaded.points)
+        assert np.all(np.hypot(pts[:, 0], pts[:, 1]) > 0.3 + CFG.clearance_margin_m)
 
 
-def test_disc_cover_contains_the_whole_rectangle():
-    fp = cover_rectangle("box", (-0.3, 0.5), 0.2)
-    xs, ys = np.meshgrid(np.linspace(-0.3, 0.5, 41), np.linspace(-0.2, 0.2, 21))
-    pts = np.column_stack((xs.ravel(), ys.ravel()))
-    d = np.hypot(pts[:, None, 0] - fp.centres[None, :, 0], pts[:, None, 1] - fp.centres[None, :, 1])
-    assert np.all((d <= fp.radii[None, :] + 1e-9).any(axis=1))
+def test_footprint_points_outline_the_rectangle_densely():
+    fp = rectangle("box", (-0.3, 0.5), 0.2)
+    assert fp.points[:, 0].min() == -0.3 and fp.points[:, 0].max() == 0.5
+    assert np.abs(fp.points[:, 1]).max() == 0.2
+    # every point of the outline is within half the spacing of a footprint point
+    t = np.linspace(0, 1, 200)
+    outline = np.vstack([np.column_stack((-0.3 + 0.8 * t, np.full_like(t, y))) for y in (-0.2, 0.2)] + [np.column_stack((np.full_like(t, x), -0.2 + 0.4 * t)) for x in (-0.3, 0.5)])
+    d = np.hypot(outline[:, None, 0] - fp.points[None, :, 0], outline[:, None, 1] - fp.points[None, :, 1]).min(axis=1)
+    assert d.max() <= 0.026
 
 
 def test_staging_and_dock_poses_sit_on_the_trolley_axis_behind_its_rear():
