@@ -112,6 +112,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
         stages=tuple(int(s) for s in args.stages.split(",")),
         limit_train=args.limit_train,
         ablation=args.ablation,
+        warm_start=args.warm_start,
+        lr=args.lr,
     )
     summary = train(cfg, resume=args.resume, progress=not args.quiet)
     best = summary["best"]
@@ -279,6 +281,8 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--stage2-epochs", type=int, default=3, help="most epochs of stage 2, yaw (default: 3)")
     tr.add_argument("--stages", default="1,2", help="stages to run (default: 1,2)")
     tr.add_argument("--init", default=None, help="stage-1 checkpoint to start stage 2 from (ablations)")
+    tr.add_argument("--warm-start", default=None, help="start stage 1 from this checkpoint's weights with a fresh schedule (train longer)")
+    tr.add_argument("--lr", type=float, default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")
     tr.add_argument("--ablation", action="store_true", help="stage 2 also trains the other variants' orientation branches (ablation)")
     tr.add_argument("--limit-train", type=int, default=None, help="use only the first N training images")
     tr.add_argument("--seed", type=int, default=0)

@@ -54,6 +54,7 @@ class TrainConfig:
     init: str | None = None  # stage-1 checkpoint to start stage 2 from (skips stage 1)
     stages: tuple[int, ...] = (1, 2)
     ablation: bool = False  # stage 2 also trains every other registered variant's orientation branch
+    warm_start: str | None = None  # start stage 1 from this checkpoint's weights (a fresh schedule: longer training)
     loss: LossWeights = field(default_factory=LossWeights)
 
 
@@ -237,6 +238,10 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
         ema.module.load_state_dict(ck["ema"])
         state = ck["state"]
         optimizer_state = ck["optimizer"]
+    elif cfg.warm_start:
+        ck = torch.load(cfg.warm_start, map_location="cpu", weights_only=False)
+        model.load_state_dict(ck["ema"])
+        ema = EMA(model, cfg.ema_decay, updates=10_000)  # the weights are trained: no EMA warm-up
     if state["stage_index"] > 0:
         return state["history"]  # stage 1 finished before
     params = _stage1_parameters(model)
