@@ -14,6 +14,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+from trolleybot.perception.coco import read_coco
 from trolleybot.perception.geometry import (
     FloorCamera,
     GeometryError,
@@ -50,20 +51,6 @@ RUNTIME_SCORE = 0.25  # precision / recall / PCK / AAE are taken at the runtime'
 def visibility_group(v: float) -> str:
     """The paper's visibility bins."""
     return "vis_gt80" if v > 0.8 else "vis_40_80" if v >= 0.4 else "vis_lt40"
-
-
-def _read_coco(data: Path, split: str) -> tuple[list[dict], list[list[dict]]]:
-    import json
-
-    path = data / "annotations" / f"{split}.json"
-    if not path.exists():
-        raise FileNotFoundError(f"{path}: no {split} split (render the dataset first)")
-    coco = json.loads(path.read_text())
-    records = sorted(coco["images"], key=lambda r: r["id"])
-    by_id: dict[int, list[dict]] = {r["id"]: [] for r in records}
-    for a in coco["annotations"]:
-        by_id[a["image_id"]].append(a)
-    return records, [by_id[r["id"]] for r in records]
 
 
 def camera_frame_yaw(model: UmcpOnnx, det: RawDetections, kpts_image: np.ndarray, camera: FloorCamera, prior: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -146,7 +133,7 @@ def latency(model: UmcpOnnx, runs: int = 100) -> dict:
 def evaluate_model(model_path: Path, data: Path, split: str = "test", threads: int = 2, limit: int | None = None) -> dict:
     """All tables for one model: detection, keypoints and yaw by group, complexity."""
     model = UmcpOnnx(model_path, threads=threads)
-    records, anns = _read_coco(data, split)
+    records, anns = read_coco(data, split)
     if limit is not None:
         records, anns = records[:limit], anns[:limit]
     prior = np.array([k.offset_m for k in load_trolley().keypoints])

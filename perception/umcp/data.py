@@ -12,7 +12,6 @@ augmentation would favour one side of the yaw-target ablation.
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +19,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 import torch
+from trolleybot.perception.coco import read_coco
 from trolleybot.perception.letterbox import Letterbox, letterbox_image
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
 
@@ -66,22 +66,6 @@ class Split:
             pick(self.annotations),
             self.letterbox,
         )
-
-
-def read_coco(data_dir: Path, split: str) -> tuple[list[dict], list[list[dict]]]:
-    """Image records (sorted by id) and each image's annotations."""
-    path = Path(data_dir) / "annotations" / f"{split}.json"
-    if not path.exists():
-        raise FileNotFoundError(f"{path}: no annotations for split {split!r} (render the dataset first)")
-    coco = json.loads(path.read_text())
-    names = coco["categories"][0]["keypoints"]
-    if list(names) != list(KEYPOINT_NAMES):
-        raise ValueError(f"{path}: keypoints {names} differ from the model's {list(KEYPOINT_NAMES)}")
-    records = sorted(coco["images"], key=lambda r: r["id"])
-    by_image: dict[int, list[dict]] = {r["id"]: [] for r in records}
-    for a in coco["annotations"]:
-        by_image[a["image_id"]].append(a)
-    return records, [by_image[r["id"]] for r in records]
 
 
 def load_split(data_dir: Path, split: str, input_hw: tuple[int, int], limit: int | None = None) -> Split:

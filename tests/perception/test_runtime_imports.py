@@ -9,6 +9,13 @@ RUNTIME_MODULES = [
     "trolleybot.perception.yaw_bins",
     "trolleybot.perception.geometry",
     "trolleybot.perception.metrics",
+    "trolleybot.perception.coco",
+    "trolleybot.perception.detector",
+    "trolleybot.perception.localise",
+    "trolleybot.perception.rear_plane",
+    "trolleybot.perception.tracker",
+    "trolleybot.perception.perceive",
+    "trolleybot.perception.model_card",
     "trolleybot.perception.onnx_model",
     "trolleybot.perception.evaluate",
 ]
