@@ -99,7 +99,7 @@ def run_model(model: UmcpOnnx, data: Path, records: list[dict], anns: list[list[
             boxes,
             det.scores,
             kpts,
-            np.nan_to_num(yaw, nan=1e9),  # no yaw: scored as far off as can be
+            yaw,  # NaN where the geometry gave no yaw: scored 180 deg off
             gt_boxes,
             np.array([a["keypoints"] for a in a_list], float).reshape(-1, 6, 3),
             np.array([a["yaw_deg"] for a in a_list], float),

@@ -130,7 +130,8 @@ def _group_metrics(results: list[ImageResult], matches: list[np.ndarray], g: str
                 d = np.hypot(*(r.pred_keypoints[i, :, :2] - r.gt_keypoints[j50, :, :2]).T)
                 pck_hits += int((d[vis] <= 0.01 * r.diagonal_px).sum())
                 pck_total += int(vis.sum())
-                yaw_err.append(float(angular_error_deg(r.pred_yaw_deg[i], r.gt_yaw_deg[j50])))
+                e = float(angular_error_deg(r.pred_yaw_deg[i], r.gt_yaw_deg[j50]))
+                yaw_err.append(e if np.isfinite(e) else 180.0)  # no yaw at all: as far off as can be
     s = np.array(scores)
     tp = np.array(tps).reshape(-1, len(IOU_THRESHOLDS))
     aps = [average_precision(tp[:, t], s, n_gt) for t in range(len(IOU_THRESHOLDS))]

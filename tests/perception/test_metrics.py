@@ -92,3 +92,8 @@ def test_a_false_positive_lowers_precision_and_a_miss_lowers_recall():
     r = evaluate([img, miss], [], 0.25)["overall"]
     assert r["precision"] == pytest.approx(0.5)
     assert r["recall"] == pytest.approx(0.5)
+
+
+def test_a_detection_without_yaw_counts_as_180_degrees_off():
+    r = evaluate([_image(0.0, float("nan"), 10.0)], [], 0.25)
+    assert r["overall"]["aae_deg"] == pytest.approx(180.0)
