@@ -96,10 +96,14 @@ def centre_from_keypoints(
     w = np.clip(w, 0.0, None)
     if w.sum() <= 0:
         raise GeometryError("no visible keypoint meets its plane in front of the camera")
+    return _centre(points, w, prior, yaw_rad), int((w > 0).sum())
+
+
+def _centre(points: np.ndarray, w: np.ndarray, prior: np.ndarray, yaw_rad: float) -> np.ndarray:
+    """Weighted mean of ``x_i - R(yaw) p_i`` over keypoints already on their planes."""
     c, s = math.cos(yaw_rad), math.sin(yaw_rad)
     offsets = prior[:, :2] @ np.array([[c, s], [-s, c]])  # rows: R(yaw) p_i
-    estimates = points[:, :2] - offsets
-    return (w[:, None] * estimates).sum(0) / w.sum(), int((w > 0).sum())
+    return (w[:, None] * (points[:, :2] - offsets)).sum(0) / w.sum()
 
 
 def camera_yaw_from_observation(
@@ -125,5 +129,6 @@ def camera_yaw_from_observation(
         # the viewing ray runs from the point below the optical centre to the trolley's origin
         bearing = math.degrees(math.atan2(centre[1] - cam.t[1], centre[0] - cam.t[0]))
         yaw = float(wrap_deg(observation_deg + bearing))
-        centre, _ = centre_from_keypoints(cam, uv, w, prior, math.radians(yaw))
+        # the rays do not depend on the yaw: intersect once, re-weigh the offsets only
+        centre = _centre(points, w, prior, math.radians(yaw))
     return yaw, centre

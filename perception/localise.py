@@ -11,6 +11,7 @@ basket) in base_link, with a covariance.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -71,8 +72,15 @@ def floor_camera(camera: PinholeCamera) -> FloorCamera:
     return FloorCamera(camera.K, T[:3, :3], T[:3, 3])
 
 
+@functools.lru_cache(maxsize=1)
+def default_trolley() -> TrolleyConfig:
+    """The packaged trolley config, parsed once."""
+    # parsed once: validating the YAML costs milliseconds, and this runs for every detection
+    return load_trolley()
+
+
 def _prior(trolley: TrolleyConfig | None) -> np.ndarray:
-    cfg = trolley or load_trolley()
+    cfg = trolley or default_trolley()
     return np.array([k.offset_m for k in cfg.keypoints], np.float64)
 
 

@@ -20,10 +20,10 @@ from dataclasses import dataclass, replace
 import cv2
 import numpy as np
 from trolleybot.perception.detector import Detection, ImageError
-from trolleybot.perception.localise import TrolleyPose
+from trolleybot.perception.localise import TrolleyPose, default_trolley
 
 from trolleybot.camera_model import PinholeCamera
-from trolleybot.settings import TrolleyConfig, load_trolley
+from trolleybot.settings import TrolleyConfig
 
 
 @dataclass(frozen=True)
@@ -137,7 +137,7 @@ def refine_rear_plane(
 ) -> RearPlaneResult:
     """Refine ``pose`` (base_link) on the rear panel seen in ``depth (H, W)`` metres (NaN = no return)."""
     check_depth(depth, camera)
-    trolley = trolley or load_trolley()
+    trolley = trolley or default_trolley()
 
     def keep(reason: str, ratio: float = 0.0, n: int = 0) -> RearPlaneResult:
         return RearPlaneResult(pose, False, reason, ratio, n)
