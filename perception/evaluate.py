@@ -20,7 +20,7 @@ from trolleybot.perception.geometry import (
     GeometryError,
     camera_yaw_from_observation,
 )
-from trolleybot.perception.metrics import ImageResult, evaluate
+from trolleybot.perception.metrics import ImageResult, evaluate, visibility_group
 from trolleybot.perception.onnx_model import UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, RawDetections, postprocess
 from trolleybot.perception.yaw_bins import angular_error_deg
@@ -46,11 +46,6 @@ GROUP_LABELS = {
 }
 EVAL_NMS = NmsConfig(score_threshold=0.001, iou_threshold=0.6, max_detections=20)
 RUNTIME_SCORE = 0.25  # precision / recall / PCK / AAE are taken at the runtime's threshold
-
-
-def visibility_group(v: float) -> str:
-    """The paper's visibility bins."""
-    return "vis_gt80" if v > 0.8 else "vis_40_80" if v >= 0.4 else "vis_lt40"
 
 
 def camera_frame_yaw(model: UmcpOnnx, det: RawDetections, kpts_image: np.ndarray, camera: FloorCamera, prior: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

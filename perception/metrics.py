@@ -24,6 +24,11 @@ from trolleybot.perception.yaw_bins import angular_error_deg
 IOU_THRESHOLDS = np.round(np.arange(0.5, 0.951, 0.05), 2)
 
 
+def visibility_group(v: float) -> str:
+    """The paper's visibility bins: > 80 %, 40-80 %, < 40 %."""
+    return "vis_gt80" if v > 0.8 else "vis_40_80" if v >= 0.4 else "vis_lt40"
+
+
 def match_image(pred_boxes: np.ndarray, pred_scores: np.ndarray, gt_boxes: np.ndarray, thresholds: np.ndarray = IOU_THRESHOLDS) -> np.ndarray:
     """Greedy COCO matching of one image's predictions to its trolleys.
 

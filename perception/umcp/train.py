@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from trolleybot.perception.metrics import ImageResult, evaluate
+from trolleybot.perception.metrics import ImageResult, evaluate, visibility_group
 from trolleybot.perception.postprocess import NmsConfig, postprocess
 from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_batch
 from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
@@ -136,11 +136,6 @@ def image_results(split: Split, detections: list, yaw_target: str) -> list[Image
             )
         )
     return results
-
-
-def visibility_group(v: float) -> str:
-    """The paper's visibility bins."""
-    return "vis_gt80" if v > 0.8 else "vis_40_80" if v >= 0.4 else "vis_lt40"
 
 
 GROUPS = ["vis_gt80", "vis_40_80", "vis_lt40", "count_1", "count_2", "count_3", "idle", "occupied"]
