@@ -22,7 +22,13 @@ from trolleybot.control.controller import MotionController
 from trolleybot.control.mpc import MpcConfig
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import Planner
-from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
+from trolleybot.planning.poses import (
+    corral_entry,
+    corral_slots,
+    dock_pose,
+    release_pose,
+    staging_pose,
+)
 from trolleybot.planning.world import WorldMap, trolley_obstacle
 
 from trolleybot.frames import Pose2

@@ -20,7 +20,7 @@ from trolleybot.perception.geometry import (
     GeometryError,
     camera_yaw_from_observation,
 )
-from trolleybot.perception.metrics import ImageResult, evaluate, visibility_group
+from trolleybot.perception.metrics import ImageResult, evaluate, match_image
 from trolleybot.perception.onnx_model import UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, RawDetections, postprocess
 from trolleybot.perception.yaw_bins import angular_error_deg
@@ -89,24 +89,11 @@ def run_model(model: UmcpOnnx, data: Path, records: list[dict], anns: list[list[
         if keep.any():
             sub = RawDetections(det.boxes[keep], det.scores[keep], det.keypoints[keep], det.yaw_probs[keep], det.yaw_deg[keep], det.yaw_sigma_deg[keep])
             yaw[keep], obs[keep] = camera_frame_yaw(model, sub, kpts[keep], camera, prior)
-        gt_boxes = np.array([[a["bbox"][0], a["bbox"][1], a["bbox"][0] + a["bbox"][2], a["bbox"][1] + a["bbox"][3]] for a in a_list], float).reshape(-1, 4)
-        result = ImageResult(
-            boxes,
-            det.scores,
-            kpts,
-            yaw,  # NaN where the geometry gave no yaw: scored 180 deg off
-            gt_boxes,
-            np.array([a["keypoints"] for a in a_list], float).reshape(-1, 6, 3),
-            np.array([a["yaw_deg"] for a in a_list], float),
-            [{visibility_group(a["visibility"]), a["state"]} for a in a_list],
-            {f"count_{len(a_list)}"},
-            math.hypot(rec["width"], rec["height"]),
-        )
+        # NaN yaw where the geometry gave none: scored 180 deg off
+        result = ImageResult.from_labels(rec, a_list, "yaw_deg", boxes, det.scores, kpts, yaw)
         results.append(result)
         if model.yaw_target == "observation" and len(det):
-            from trolleybot.perception.metrics import match_image
-
-            m = match_image(boxes, det.scores, gt_boxes)[0]
+            m = match_image(boxes, det.scores, result.gt_boxes)[0]
             for i in np.flatnonzero(keep & (m >= 0)):
                 obs_err.append(float(angular_error_deg(obs[i], a_list[m[i]]["observation_angle_deg"])))
     return results, obs_err, times

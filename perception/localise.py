@@ -23,6 +23,7 @@ from trolleybot.perception.geometry import (
     GeometryError,
     camera_yaw_from_observation,
     centre_from_keypoints,
+    intersect_planes,
 )
 
 from trolleybot.camera_model import PinholeCamera
@@ -93,17 +94,21 @@ def localise(detections: list[Detection], camera: PinholeCamera, trolley: Trolle
         w = np.where(det.keypoint_conf >= cfg.min_keypoint_conf, det.keypoint_conf, 0.0)
         if not np.isfinite(det.keypoints).all() or w.sum() <= 0:
             continue
+        points, valid = intersect_planes(cam, det.keypoints, prior[:, 2])
+        w = np.where(valid, w, 0.0)
         try:
             if det.yaw_target == "observation":
-                yaw_deg, _ = camera_yaw_from_observation(cam, det.yaw_deg, det.keypoints, w, prior)
+                # the iteration ends on the centre for its own yaw
+                yaw_deg, centre = camera_yaw_from_observation(cam, det.yaw_deg, det.keypoints, w, prior)
+                yaw = math.radians(yaw_deg)
             else:
-                yaw_deg = det.yaw_deg + math.degrees(_camera_heading(camera))
-            yaw = math.radians(yaw_deg)
-            centre, used = centre_from_keypoints(cam, det.keypoints, w, prior, yaw)
+                yaw = math.radians(det.yaw_deg + math.degrees(_camera_heading(camera)))
+                centre, _ = centre_from_keypoints(cam, det.keypoints, w, prior, yaw)
         except GeometryError:
             continue
+        used = int((w > 0).sum())
         cov = np.zeros((3, 3))
-        cov[:2, :2] = _spread(cam, det.keypoints, w, prior, yaw, centre) + cfg.position_floor_m**2 * np.eye(2)
+        cov[:2, :2] = _spread(points, w, prior, yaw, centre) + cfg.position_floor_m**2 * np.eye(2)
         cov[2, 2] = math.radians(det.yaw_sigma_deg) ** 2 + math.radians(cfg.yaw_floor_deg) ** 2
         poses.append(TrolleyPose(float(centre[0]), float(centre[1]), math.atan2(math.sin(yaw), math.cos(yaw)), cov, "umcp", used, det.score))
     return poses
@@ -115,12 +120,10 @@ def _camera_heading(camera: PinholeCamera) -> float:
     return math.atan2(fwd[1], fwd[0])
 
 
-def _spread(cam: FloorCamera, uv: np.ndarray, w: np.ndarray, prior: np.ndarray, yaw: float, centre: np.ndarray) -> np.ndarray:
-    """Covariance of the centre from the scatter of the per-keypoint estimates (m^2)."""
-    from trolleybot.perception.geometry import intersect_planes
-
-    points, valid = intersect_planes(cam, uv, prior[:, 2])
-    keep = valid & (w > 0)
+def _spread(points: np.ndarray, w: np.ndarray, prior: np.ndarray, yaw: float, centre: np.ndarray) -> np.ndarray:
+    """Covariance of the centre from the scatter of the per-keypoint estimates (m^2); ``points``
+    are the keypoints on their planes, ``w`` zero where a keypoint is not used."""
+    keep = w > 0
     if keep.sum() < 2:
         return np.eye(2) * 0.05**2  # one keypoint: no scatter to measure, assume 5 cm
     c, s = math.cos(yaw), math.sin(yaw)

@@ -15,6 +15,7 @@ telling which trolley it would have been).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,6 +98,23 @@ class ImageResult:
     gt_groups: list[set[str]]
     image_groups: set[str]
     diagonal_px: float
+
+    @classmethod
+    def from_labels(cls, record: dict, anns: list[dict], yaw_key: str, boxes: np.ndarray, scores: np.ndarray, keypoints: np.ndarray, yaw_deg: np.ndarray) -> ImageResult:
+        """Predictions (image pixels) with the COCO labels of their image; ``yaw_key`` picks the
+        labelled yaw to compare with (``yaw_deg`` or ``observation_angle_deg``)."""
+        return cls(
+            boxes,
+            scores,
+            keypoints,
+            yaw_deg,
+            np.array([[a["bbox"][0], a["bbox"][1], a["bbox"][0] + a["bbox"][2], a["bbox"][1] + a["bbox"][3]] for a in anns], float).reshape(-1, 4),
+            np.array([a["keypoints"] for a in anns], float).reshape(-1, 6, 3),
+            np.array([a[yaw_key] for a in anns], float),
+            [{visibility_group(a["visibility"]), a["state"]} for a in anns],
+            {f"count_{len(anns)}"},
+            math.hypot(record["width"], record["height"]),
+        )
 
 
 def evaluate(results: list[ImageResult], groups: list[str], score_threshold: float) -> dict[str, dict]:

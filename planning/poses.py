@@ -8,8 +8,6 @@
 
 from __future__ import annotations
 
-import math
-
 from trolleybot.planning.footprint import trolley_offset_when_held
 
 from trolleybot.frames import Pose2
@@ -59,7 +57,3 @@ def release_pose(slot: Pose2, robot: RobotConfig, trolley: TrolleyConfig, cfg: P
     """Where the robot stands to leave a held trolley at ``slot``."""
     return robot_pose_behind(slot, robot, trolley, cfg.dock_gap_m)
 
-
-def heading_error(a: float, b: float) -> float:
-    """Wrapped ``a - b`` (rad)."""
-    return math.atan2(math.sin(a - b), math.cos(a - b))

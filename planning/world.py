@@ -112,6 +112,3 @@ class WorldMap:
         # the field is measured between cell centres: take half a cell off to stay conservative
         return np.maximum(out - 0.5 * self.cfg.resolution_m, 0.0)
 
-    def in_bounds(self, xy: np.ndarray) -> bool:
-        sx, sy = self.scene.hall.size_m
-        return bool(abs(xy[0]) < sx / 2 and abs(xy[1]) < sy / 2)

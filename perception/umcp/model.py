@@ -15,7 +15,7 @@ Variants (the ablations of the paper plus the yaw-target choice) are registered 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import torch
 from torch import nn
@@ -273,7 +273,3 @@ def build_model(name: str = "umcp", image_hw: tuple[int, int] = (288, 384), widt
     """A freshly initialised network of the registered variant ``name``."""
     return UMCP(get_variant(name), widths or Widths(), image_hw)
 
-
-def with_sigma(variant: Variant, sigma_deg: float) -> Variant:
-    """``variant`` with another circular-Gaussian width."""
-    return replace(variant, yaw_sigma_deg=sigma_deg)

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from trolleybot.perception.metrics import ImageResult, evaluate, visibility_group
+from trolleybot.perception.metrics import ImageResult, evaluate
 from trolleybot.perception.postprocess import NmsConfig, postprocess
 from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_batch
 from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
@@ -118,23 +118,8 @@ def image_results(split: Split, detections: list, yaw_target: str) -> list[Image
         rec, anns = split.records[i], split.annotations[i]
         boxes = np.concatenate((lb.edges_to_image(det.boxes[:, :2]), lb.edges_to_image(det.boxes[:, 2:])), 1) if len(det) else np.zeros((0, 4))
         kpts = lb.points_to_image(det.keypoints[..., :2]) if len(det) else np.zeros((0, 6, 2))
-        gt_boxes = np.array([[a["bbox"][0], a["bbox"][1], a["bbox"][0] + a["bbox"][2], a["bbox"][1] + a["bbox"][3]] for a in anns]).reshape(-1, 4)
-        gt_kpts = np.array([a["keypoints"] for a in anns], float).reshape(-1, 6, 3)
         key = "observation_angle_deg" if yaw_target == "observation" else "yaw_deg"
-        results.append(
-            ImageResult(
-                boxes,
-                det.scores,
-                kpts,
-                det.yaw_deg,
-                gt_boxes,
-                gt_kpts,
-                np.array([a[key] for a in anns], float),
-                [{visibility_group(a["visibility"]), a["state"]} for a in anns],
-                {f"count_{len(anns)}"},
-                math.hypot(rec["width"], rec["height"]),
-            )
-        )
+        results.append(ImageResult.from_labels(rec, anns, key, boxes, det.scores, kpts, det.yaw_deg))
     return results
 
 
