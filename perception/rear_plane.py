@@ -41,6 +41,8 @@ class RearPlaneConfig:
     max_tilt_deg: float = 12.0  # the panel is vertical: a fitted normal tilted more is not it
     max_yaw_change_deg: float = 25.0  # disagreement with the keypoint yaw beyond which we distrust the fit
     full_width_fraction: float = 0.9  # inliers spanning at least this much of the panel width fix the lateral position
+    passes: int = 3  # fits, each on the region predicted from the previous fit's pose
+    converged_m: float = 0.005  # stop iterating once a pass moves the pose less than this
     seed: int = 0
 
 
@@ -135,12 +137,42 @@ def refine_rear_plane(
     trolley: TrolleyConfig | None = None,
     cfg: RearPlaneConfig = RearPlaneConfig(),
 ) -> RearPlaneResult:
-    """Refine ``pose`` (base_link) on the rear panel seen in ``depth (H, W)`` metres (NaN = no return)."""
+    """Refine ``pose`` (base_link) on the rear panel seen in ``depth (H, W)`` metres (NaN = no return).
+
+    The panel region comes from the pose; a keypoint pose 20-30 cm off puts it partly beside
+    the panel, so the fit is repeated on the region of its own result (up to ``cfg.passes``
+    times) until it moves less than ``cfg.converged_m``. The keypoint yaw stays the reference
+    for the plausibility check on every pass.
+    """
     check_depth(depth, camera)
     trolley = trolley or default_trolley()
+    result = _refine_once(depth, detection, pose, pose, camera, trolley, cfg)
+    for _ in range(cfg.passes - 1):
+        if not result.used:
+            break
+        again = _refine_once(depth, detection, result.pose, pose, camera, trolley, cfg)
+        if not again.used:
+            break
+        moved = float(np.hypot(again.pose.x_m - result.pose.x_m, again.pose.y_m - result.pose.y_m))
+        result = again
+        if moved < cfg.converged_m:
+            break
+    return result
+
+
+def _refine_once(
+    depth: np.ndarray,
+    detection: Detection,
+    pose: TrolleyPose,
+    keypoint_pose: TrolleyPose,
+    camera: PinholeCamera,
+    trolley: TrolleyConfig,
+    cfg: RearPlaneConfig,
+) -> RearPlaneResult:
+    """One fit on the panel region that ``pose`` predicts; declines keep ``keypoint_pose``."""
 
     def keep(reason: str, ratio: float = 0.0, n: int = 0) -> RearPlaneResult:
-        return RearPlaneResult(pose, False, reason, ratio, n)
+        return RearPlaneResult(keypoint_pose, False, reason, ratio, n)
 
     cam_xy = camera.optical2base[:2, 3]
     rng_m = float(np.hypot(*(pose.xy - cam_xy)))
@@ -183,7 +215,7 @@ def refine_rear_plane(
         n2 = -n2
     d2 = float(pts[inl, :2].mean(0) @ n2)
     yaw = math.atan2(n2[1], n2[0])
-    dyaw = math.degrees(abs(math.atan2(math.sin(yaw - pose.yaw_rad), math.cos(yaw - pose.yaw_rad))))
+    dyaw = math.degrees(abs(math.atan2(math.sin(yaw - keypoint_pose.yaw_rad), math.cos(yaw - keypoint_pose.yaw_rad))))
     if dyaw > cfg.max_yaw_change_deg:
         return keep(f"plane yaw differs from the keypoint yaw by {dyaw:.1f} deg", ratio, len(pts))
     face_x = trolley.panel_rear_face_x_m()
@@ -198,10 +230,19 @@ def refine_rear_plane(
     if cfg.full_width_fraction * width <= hi - lo <= 1.3 * width:
         centre = centre + ((lo + hi) / 2 - centre @ along) * along
         lateral = True
-    cov = pose.covariance.copy()
+    else:
+        # the region caught one side of the panel: an end of the inliers well inside the region
+        # is a real edge, so put the next pass's region on the panel that edge implies
+        c = float(centre @ along)
+        reach = cfg.widen * trolley.panel_half_width_m - 0.03
+        if hi < c + reach and lo <= c - reach:
+            centre = centre + (hi - trolley.panel_half_width_m - c) * along
+        elif lo > c - reach and hi >= c + reach:
+            centre = centre + (lo + trolley.panel_half_width_m - c) * along
+    cov = keypoint_pose.covariance.copy()
     sigma_n = 0.003 + 0.002 * rng_m  # metres along the normal; the fit averages thousands of points
     rot = np.column_stack((n2, along))
-    pos_cov = rot @ np.diag([sigma_n**2, (0.005 if lateral else math.sqrt(pose.covariance[:2, :2].max())) ** 2]) @ rot.T
+    pos_cov = rot @ np.diag([sigma_n**2, (0.005 if lateral else math.sqrt(keypoint_pose.covariance[:2, :2].max())) ** 2]) @ rot.T
     cov[:2, :2] = pos_cov
     cov[2, 2] = math.radians(0.3) ** 2
     refined = replace(pose, x_m=float(centre[0]), y_m=float(centre[1]), yaw_rad=yaw, covariance=cov, method="rear_plane")

@@ -72,6 +72,16 @@ def test_refines_a_perturbed_pose_to_2_cm_and_1_deg(twin, distance, lateral, yaw
     assert abs(math.degrees(math.atan2(math.sin(p.yaw_rad - truth.yaw), math.cos(p.yaw_rad - truth.yaw)))) < 1.0
 
 
+@pytest.mark.parametrize("dx, dy, dyaw", [(0.15, 0.22, 6.0), (-0.2, -0.25, -10.0)])
+def test_a_pose_20_to_30_cm_off_converges_over_passes(twin, dx, dy, dyaw):
+    # the region of the first pass catches one side of the panel; later passes centre it
+    image, det, truth = _view(twin, 1.0, 0.05, 5.0)
+    result = refine_rear_plane(image.depth, det, _pose(truth, dx, dy, dyaw), twin.camera_model)
+    assert result.used, result.reason
+    assert result.lateral_from_plane
+    assert math.hypot(result.pose.x_m - truth.x, result.pose.y_m - truth.y) < 0.02
+
+
 def test_keeps_the_keypoint_pose_when_the_depth_is_useless(twin):
     image, det, truth = _view(twin, 1.0, 0.0, 0.0)
     start = _pose(truth)
