@@ -4,6 +4,8 @@ The executive (the mission loop) does the work of each state and reports what ha
 event; ``MissionMachine.handle(t, event)`` returns the next state, applying the recovery rules:
 
 - target lost (approach, refine, dock): search (turn and look), then observe again;
+- target moved (approach; refine that sees no rear panel): plan again to a new staging pose, up
+  to ``max_replans`` times, then give the trolley up;
 - path blocked (approach, transport): wait, then plan again;
 - dock out of tolerance or grasp refused: back off to the staging pose and refine again, up to
   ``max_dock_retries`` times, then give the trolley up (the mission goes on with the next one);
@@ -89,6 +91,7 @@ TABLE: dict[tuple[State, str], State] = {
     (State.APPROACH, "target_moved"): State.PLAN,
     (State.APPROACH, "target_lost"): State.SEARCH,
     (State.REFINE, "refined"): State.DOCK,
+    (State.REFINE, "target_moved"): State.PLAN,
     (State.REFINE, "target_lost"): State.SEARCH,
     (State.DOCK, "docked"): State.GRASP,
     (State.DOCK, "target_lost"): State.SEARCH,
@@ -158,6 +161,10 @@ class MissionMachine:
             if self.searches > self.cfg.max_searches:
                 return self._give_up(t, event, "searched without finding a trolley")
             return self._go(t, State.SEARCH, event, detail)
+        if event == "target_moved" and (s, event) in TABLE:
+            self.replans += 1
+            if self.replans > self.cfg.max_replans:
+                return self._give_up(t, event, f"target kept moving: {self.cfg.max_replans} replans used")
         if event == "wait_over" and s == State.WAIT:
             self.replans += 1
             if self.replans > self.cfg.max_replans:

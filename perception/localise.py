@@ -37,6 +37,7 @@ class LocaliseConfig:
 
     min_keypoint_conf: float = 0.5  # [0, 1]; below this a keypoint is treated as not visible
     position_floor_m: float = 0.02  # standard deviation added to every position estimate
+    position_per_m: float = 0.04  # and this much per metre of range (bench localise: MAE ~4 % of range)
     yaw_floor_deg: float = 1.0  # standard deviation added to every yaw estimate
 
 
@@ -108,7 +109,8 @@ def localise(detections: list[Detection], camera: PinholeCamera, trolley: Trolle
             continue
         used = int((w > 0).sum())
         cov = np.zeros((3, 3))
-        cov[:2, :2] = _spread(points, w, prior, yaw, centre) + cfg.position_floor_m**2 * np.eye(2)
+        sigma = cfg.position_floor_m + cfg.position_per_m * float(np.hypot(*(centre[:2] - cam.t[:2])))
+        cov[:2, :2] = _spread(points, w, prior, yaw, centre) + sigma**2 * np.eye(2)
         cov[2, 2] = math.radians(det.yaw_sigma_deg) ** 2 + math.radians(cfg.yaw_floor_deg) ** 2
         poses.append(TrolleyPose(float(centre[0]), float(centre[1]), math.atan2(math.sin(yaw), math.cos(yaw)), cov, "umcp", used, det.score))
     return poses

@@ -28,6 +28,7 @@ class TrackerConfig:
     gate_chi2: float = 11.34  # 99 % for 3 degrees of freedom
     confirm_hits: int = 2
     max_age_s: float = 5.0
+    merge_m: float = 0.35  # two tracks this close are one trolley: the one with fewer hits goes
 
 
 @dataclass
@@ -110,7 +111,17 @@ class Tracker:
                 self.tracks.append(Track(self._next_id, z.copy(), r.copy(), 1, t, poses[j].method, self.cfg.confirm_hits <= 1))
                 self._next_id += 1
         self.tracks = [tr for tr in self.tracks if t - tr.last_t <= self.cfg.max_age_s]
+        self._merge()
         return self.confirmed()
+
+    def _merge(self) -> None:
+        """Drop a track that sits on a better one (a trolley seen at first with a biased pose
+        can start a second track before the two estimates meet)."""
+        keep: list[Track] = []
+        for tr in sorted(self.tracks, key=lambda k: (-k.hits, k.id)):
+            if all(math.hypot(*(tr.mean[:2] - k.mean[:2])) > self.cfg.merge_m for k in keep):
+                keep.append(tr)
+        self.tracks = sorted(keep, key=lambda k: k.id)
 
     def confirmed(self) -> list[Track]:
         return [tr for tr in self.tracks if tr.confirmed]

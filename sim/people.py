@@ -1,4 +1,9 @@
-"""People in the hall: kinematic bodies that stand or walk a closed loop of waypoints."""
+"""People in the hall: kinematic bodies that stand or walk a closed loop of waypoints.
+
+A walking person keeps to their loop but, like people do, stops rather than walk into the robot
+(or the trolley it holds) and goes on once the way is clear; a robot that drives into a person
+still collides.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +17,7 @@ from trolleybot.settings import PersonConfig
 from trolleybot.sim.bullet import set_base_frame, static_body
 
 BODY_RADIUS_M = 0.22  # shoulders, for collision and planning
+YIELD_GAP_M = 0.35  # a person stops when their next step would come this close to a blocker
 
 
 class SimPerson:
@@ -47,17 +53,33 @@ class SimPerson:
         ]
         self.body = static_body(client, parts)
         self.hold: Pose2 | None = None  # a pose that overrides walking (tests, dataset staging)
+        self.walked_m = 0.0  # distance along the loop so far
         self.points = np.array(cfg.waypoints_m, dtype=float)
         if len(self.points) > 1:
             loop = np.vstack([self.points, self.points[:1]])
             seg = np.linalg.norm(np.diff(loop, axis=0), axis=1)
             self._loop, self._cum = loop, np.concatenate([[0.0], np.cumsum(seg)])
-        self.place(0.0)
+        self.place()
 
-    def pose_at(self, t: float) -> Pose2:
-        """Pose (world) at time ``t`` (s), facing the walking direction (or the held pose)."""
+    def advance(self, dt: float, blockers: list[tuple[float, float, float]] = ()) -> None:
+        """Walk ``dt`` s on, unless the step would close in on a blocker ``(x, y, radius)`` (m)."""
+        if self.hold is not None or len(self.points) == 1 or self.cfg.speed_m_s == 0:
+            return
+        here = self.pose()
+        ahead = self._pose_at_distance(self.walked_m + self.cfg.speed_m_s * dt)
+        for bx, by, r in blockers:
+            d_next = math.hypot(ahead.x - bx, ahead.y - by)
+            if d_next < BODY_RADIUS_M + r + YIELD_GAP_M and d_next < math.hypot(here.x - bx, here.y - by):
+                return
+        self.walked_m += self.cfg.speed_m_s * dt
+
+    def pose(self) -> Pose2:
+        """Pose (world) now, facing the walking direction (or the held pose)."""
         if self.hold is not None:
             return self.hold
+        return self._pose_at_distance(self.walked_m)
+
+    def _pose_at_distance(self, walked_m: float) -> Pose2:
         if len(self.points) == 1 or self.cfg.speed_m_s == 0:
             p = self.points[0]
             if len(self.points) > 1:
@@ -65,7 +87,7 @@ class SimPerson:
                 return Pose2(float(p[0]), float(p[1]), math.atan2(d[1], d[0]))
             return Pose2(float(p[0]), float(p[1]), 0.0)
         total = self._cum[-1]
-        s = (self.cfg.speed_m_s * t) % total
+        s = walked_m % total
         i = int(np.searchsorted(self._cum, s, side="right") - 1)
         i = min(i, len(self._loop) - 2)
         a, b = self._loop[i], self._loop[i + 1]
@@ -73,6 +95,6 @@ class SimPerson:
         p = a + frac * (b - a)
         return Pose2(float(p[0]), float(p[1]), math.atan2(b[1] - a[1], b[0] - a[0]))
 
-    def place(self, t: float) -> None:
-        pose = self.hold or self.pose_at(t)
+    def place(self) -> None:
+        pose = self.pose()
         set_base_frame(self.client, self.body, transform_from(rotation_z(pose.yaw), np.array([pose.x, pose.y, 0.0])))

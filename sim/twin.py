@@ -270,11 +270,22 @@ class Twin:
         ep.steps += 1
         ep.t = ep.steps * self.control_dt
         for person in ep.people:
-            person.place(ep.t)
+            person.advance(self.control_dt, self._blockers(ep))
+            person.place()
         ep.robot.update_odometry(self.control_dt)
         self._update_grasp(ep)
         self._update_collisions(ep)
         return self._observe(render=self.camera_enabled and ep.steps % self.camera_every == 0)
+
+    def _blockers(self, ep: _Episode) -> list[tuple[float, float, float]]:
+        """What people stop for: the robot and the trolley it holds, as discs (x, y, radius) in m."""
+        b = self.robot_cfg.base
+        p = ep.robot.pose()
+        out = [(p.x, p.y, 0.5 * math.hypot(b.length_m, b.width_m))]
+        if ep.held is not None:
+            t = ep.trolleys[ep.held].truth().pose
+            out.append((t.x, t.y, 0.5 * math.hypot(self.trolley_cfg.length_m, self.trolley_cfg.width_m)))
+        return out
 
     def _observe(self, render: bool) -> Observation:
         ep = self._episode()
@@ -355,7 +366,7 @@ class Twin:
             ep.robot.pose(),
             ep.odom_origin,
             tuple(t.truth() for t in ep.trolleys),
-            tuple(p.pose_at(ep.t) for p in ep.people),
+            tuple(p.pose() for p in ep.people),
             ep.held,
             tuple(ep.collisions),
         )
@@ -393,7 +404,7 @@ class Twin:
         """Hold person ``index`` at ``pose`` (``None``: back to walking its waypoints)."""
         ep = self._episode()
         ep.people[index].hold = pose
-        ep.people[index].place(ep.t)
+        ep.people[index].place()
 
     def hide_bodies(self, bodies: list[int]) -> dict[int, np.ndarray]:
         """Move ``bodies`` far below the floor; returns their poses for :meth:`restore_bodies`."""

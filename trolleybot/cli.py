@@ -23,6 +23,7 @@ The PyBullet digital twin runs headless; every command writes its results under 
 
 EPILOG = """\
 examples:
+  trolleybot mission --out out/mission       collect the default scene's trolleys (UMCP in the loop)
   trolleybot demo --out out/demo             drive the default scene, save frames and a plot
   trolleybot dataset render --out data/trolleys --count 12000 --workers 2
   trolleybot dataset show data/trolleys --n 16
@@ -43,6 +44,23 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         f"{summary['odometry_error_m'] * 100:.1f} cm, {summary['collisions']} collisions; wrote {args.out}/"
     )
     return 0 if summary["waypoints_reached"] == summary["waypoints"] else 1
+
+
+def _cmd_mission(args: argparse.Namespace) -> int:
+    from trolleybot.sim.mission import run_mission
+
+    report = run_mission(Path(args.out), args.scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet)
+    for t in report["trolleys"]:
+        e = t["dock_error"]
+        err = f"dock {e['lateral_m'] * 100:+.1f} cm lateral, {e['longitudinal_m'] * 100:+.1f} cm longitudinal, {e['yaw_deg']:+.2f} deg" if e else "not docked"
+        print(f"  trolley {t['index']} ({t['variant']}): {'delivered' if t['success'] else 'NOT delivered'}; {err}")
+    print(
+        f"mission {report['outcome']}: {report['delivered']}/{report['trolleys_in_scene']} delivered, {len(report['collisions'])} collisions, "
+        f"{report['sim_time_s']:.1f} s sim / {report['wall_time_s']:.1f} s wall; wrote {args.out}/mission.json"
+        + (f"\nabort reason: {report['abort_reason']}" if report["abort_reason"] else "")
+    )
+    ok = report["delivered"] == report["trolleys_in_scene"] and not report["collisions"]
+    return 0 if ok else 1
 
 
 def _cmd_bench_sim(args: argparse.Namespace) -> int:
@@ -242,6 +260,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"trolleybot {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    mission = sub.add_parser("mission", help="collect every trolley of a scene in the twin, UMCP perception in the loop; write mission.json, a trajectory plot and camera snapshots")
+    mission.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default, embedded in the package)")
+    mission.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    mission.add_argument("--out", default="out/mission", help="report folder (default: out/mission)")
+    mission.add_argument("--model", default=None, help="ONNX model with its card beside it (default: the shipped models/umcp.onnx)")
+    mission.add_argument("--max-sim-s", type=float, default=900.0, help="abort after this much sim time (default: 900)")
+    mission.add_argument("--quiet", action="store_true", help="no live progress line")
+    mission.set_defaults(func=_cmd_mission)
 
     demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
     demo.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default)")

@@ -116,3 +116,18 @@ def test_losing_the_held_trolley_aborts():
     m.state = State.GRASP  # a grasp that slips while leaving
     assert m.handle(20, "grasp_refused") == State.ABORTED
     assert "held trolley" in m.abort_reason
+
+
+@pytest.mark.parametrize("state_events", [HAPPY[:2], HAPPY[:3]])
+def test_target_moved_replans_then_gives_the_trolley_up(state_events):
+    # approach: the estimate moved; refine: no rear panel seen from the staging pose
+    m = MissionMachine(MachineConfig(max_replans=2))
+    t = _run(m, state_events)
+    before = m.state
+    for k in range(2):
+        assert m.handle(t + 1 + 3 * k, "target_moved") == State.PLAN
+        m.handle(t + 2 + 3 * k, "planned")
+        if before == State.REFINE:
+            m.handle(t + 3 + 3 * k, "arrived")
+    assert m.handle(t + 10, "target_moved") == State.OBSERVE
+    assert m.given_up == 1 and "kept moving" in m.events[-1].detail

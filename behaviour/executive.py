@@ -1,0 +1,579 @@
+"""The mission executive: does the work of each state and reports events to the state machine.
+
+One ``MissionExecutive.step(robot, percept)`` per control period: it takes what the robot
+senses (odometry, joints, the grasp switch) and, on camera frames, what perception made of them
+(``Percept``, base_link), and returns the command to send. It never sees ground truth: the only
+thing it is told about the world is the scene's map (hall, furniture, corral) and the robot's
+start pose in it, from which odometry carries on (map -> odom is fixed).
+
+Per state (``state_machine.py`` holds the transitions and recovery rules):
+
+- observe / search: stand, then turn a full circle while the tracker collects trolleys; take
+  the nearest one not already in the corral;
+- plan: an OMPL path to the staging pose behind the target (or, holding a trolley, to a free
+  corral slot), time-parameterised by Ruckig;
+- approach / transport: MPC path tracking; stop when depth shows something on the path ahead,
+  re-plan when the target's estimate has moved;
+- refine: stand at the staging pose and average rear-plane fits of the target;
+- dock: MPC docking onto the refined pose, refreshed by rear-plane fits while the panel is far
+  enough for depth;
+- grasp: reach to the grasp bar (Ruckig joint moves) and close; the grasp switch says whether it
+  holds;
+- release, back off: open, retract, reverse to the staging distance.
+
+Any exception inside a step stops the robot (zero twist, manipulator held) and aborts the mission
+with the reason: nothing is left moving.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
+from trolleybot.control.controller import MotionController, Twist
+from trolleybot.control.manipulator import JointMove, plan_move
+from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.perception.localise import TrolleyPose
+from trolleybot.perception.pipeline import Percept
+from trolleybot.perception.tracker import Tracker, TrackerConfig
+from trolleybot.planning.footprint import robot_footprint, transport_footprint, trolley_offset_when_held
+from trolleybot.planning.planner import Planner, PlanningError
+from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
+from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
+from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
+from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """What the robot senses now.
+
+    Attributes
+    ----------
+    t : s
+    odom : base_link in odom (odom = base_link at the start)
+    twist : (v m/s, omega rad/s) measured
+    joints : (lift, reach, gripper) m, measured
+    grasp : the grasp switch: ``open``, ``closing``, ``holding`` or ``refused``
+    """
+
+    t: float
+    odom: Pose2
+    twist: tuple[float, float]
+    joints: tuple[float, float, float]
+    grasp: str
+
+
+@dataclass(frozen=True)
+class RobotCommand:
+    """Twist in base_link (m/s, rad/s) and manipulator position targets (m; None keeps them)."""
+
+    v: float = 0.0
+    omega: float = 0.0
+    joints: tuple[float, float, float] | None = None
+
+
+@dataclass(frozen=True)
+class ExecutiveConfig:
+    """How the executive does each state (SI units)."""
+
+    observe_still_s: float = 1.0  # stand and look before turning
+    scan_rate_rad_s: float = 0.6  # turning in place while scanning for trolleys
+    approach_limits: ProfileLimits = ProfileLimits(0.5, 0.4, 2.0, 0.9, 1.5, 6.0)
+    transport_limits: ProfileLimits = ProfileLimits(0.35, 0.25, 1.5, 0.6, 1.0, 4.0)
+    back_off_limits: ProfileLimits = ProfileLimits(0.2, 0.2, 1.0, 0.5, 1.0, 4.0)
+    replan_shift_m: float = 0.4  # the target's staging pose moved this much: plan again
+    replan_turn_deg: float = 25.0
+    replan_min_distance_m: float = 1.2  # closer than this the dock corrects instead
+    block_lookahead_m: float = 1.0  # path ahead checked against depth obstacles
+    block_margin_m: float = 0.08  # around the footprint
+    obstacle_max_age_s: float = 0.35  # depth points older than this are not trusted
+    wait_s: float = 2.0  # in wait, before planning again
+    arrive_tolerance_m: float = 0.15  # end of a tracked path: close enough to the goal
+    arrive_extra_s: float = 4.0  # after the reference ends, time to catch up with it
+    refine_samples: int = 5  # rear-plane fits averaged at the staging pose
+    refine_restage_s: float = 3.0  # no fit this long: plan a new staging pose
+    refine_match_m: float = 0.5  # a fit belongs to the target within this distance
+    dock_refresh_min_m: float = 0.45  # camera to panel: closer, depth is too near to fit
+    dock_tolerance_m: float = 0.008  # odometry against the refined dock pose, to grasp
+    dock_tolerance_deg: float = 0.6
+    dock_settle_s: float = 0.5
+    grasp_lateral_max_m: float = 0.012  # grasp bar off the gripper axis beyond this: do not try
+    grasp_settle_s: float = 1.0  # after closing, time for the switch to say holding
+    back_off_m: float = 0.75  # from the dock gap back to the staging distance
+    corral_margin_m: float = 0.3  # trolleys this close to the corral count as delivered
+    min_score: float = 0.5  # detections below this do not reach the tracker
+    min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
+    tracker: TrackerConfig = TrackerConfig(max_age_s=60.0)
+    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 30.0}))
+
+
+@dataclass
+class _Scan:
+    """A turn in place while looking: still first, then a full circle."""
+
+    t0: float
+    last_yaw: float | None = None
+    turned: float = 0.0
+
+
+class MissionExecutive:
+    """Runs one mission: collect every trolley it finds and bring it to the corral.
+
+    Parameters
+    ----------
+    scene : the map (hall, furniture, corral); its trolleys and people are not read
+    start : the robot's start pose in the map
+    control_dt_s : the control period, s
+    """
+
+    def __init__(self, scene: SceneConfig, start: Pose2, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, control_dt_s: float, cfg: ExecutiveConfig = ExecutiveConfig()) -> None:  # noqa: B008
+        self.scene, self.start, self.dt = scene, start, control_dt_s
+        self.robot_cfg, self.trolley_cfg, self.plan_cfg, self.cfg = robot, trolley, planning, cfg
+        self.machine = MissionMachine(cfg.machine)
+        self.tracker = Tracker(cfg.tracker)
+        self._static_map = WorldMap(scene)
+        self.controller = MotionController()
+        self.slots = corral_slots(scene, trolley, planning)
+        self.slots_used = 0
+        self.delivered: list[Pose2] = []  # corral slots filled, map
+        self.given_up: list[Pose2] = []
+        self.target_id: int | None = None
+        self.target: Pose2 | None = None  # trolley pose, map (best estimate)
+        self.plan_goal: Pose2 | None = None
+        self.trajectory: Trajectory | None = None
+        self.dock_samples: list[np.ndarray] = []
+        self.obstacles_map = np.zeros((0, 2))
+        self.obstacles_t = -math.inf
+        self.last_percept_t = -math.inf
+        self.last_error = ""
+        self._state_seen: tuple[State, int] | None = None
+        self._scan: _Scan | None = None
+        self._move: tuple[JointMove, float] | None = None
+        self._phase = ""
+        self._phase_t = 0.0
+        self._settled = 0.0
+        self._retry = False
+        self._arrive_t: float | None = None
+        self._last_pose, self._last_t, self._follow_t0 = start, 0.0, 0.0
+        self._joints = (robot.manipulator.lift_range_m[0], robot.manipulator.reach_range_m[0], robot.manipulator.gripper_open_m)
+
+    # -- public -----------------------------------------------------------------------------
+
+    @property
+    def state(self) -> State:
+        return self.machine.state
+
+    @property
+    def done(self) -> bool:
+        return self.machine.done
+
+    def pose_in_map(self, odom: Pose2) -> Pose2:
+        return self.start.compose(odom)
+
+    def wants_network(self) -> bool:
+        """Whether this state uses trolley detections (the network may be skipped otherwise)."""
+        return self.state in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.REFINE, State.DOCK, State.WAIT) and not self.machine.carrying
+
+    def step(self, robot: RobotState, percept: Percept | None) -> RobotCommand:
+        """The command for this control period; a failure stops the robot and aborts."""
+        if self.done:
+            return RobotCommand(0.0, 0.0, None)
+        try:
+            pose = self.pose_in_map(robot.odom)
+            if percept is not None:
+                self._take_in(percept, robot, pose)
+            if self.machine.tick(robot.t) in (State.DONE, State.ABORTED):
+                return self._halt()
+            return self._dispatch(robot, pose)
+        except Exception as e:  # noqa: BLE001 - the control path: whatever failed, stop and say why
+            self.last_error = f"{type(e).__name__}: {e}"
+            self.machine.abort(robot.t, f"executive failed in {self.state.value}: {self.last_error}")
+            return self._halt()
+
+    # -- perception -------------------------------------------------------------------------
+
+    def _take_in(self, percept: Percept, robot: RobotState, pose: Pose2) -> None:
+        self.last_percept_t = percept.t
+        self.obstacles_map = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
+        self.obstacles_t = percept.t
+        if not self.wants_network():
+            return
+        poses = [p for p in percept.poses if p.score >= self.cfg.min_score and self._plausible(p, pose)]
+        if self.target is not None and self.state in (State.DOCK, State.REFINE):
+            # at the trolley: its fits go to the dock estimate, and close-range keypoint poses
+            # (wheels out of view) would only start stray tracks
+            self._collect_fit(poses, pose)
+            return
+        self.tracker.update(percept.t, poses, robot.odom)
+
+    def _plausible(self, p: TrolleyPose, pose: Pose2) -> bool:
+        """A trolley stands inside the hall, clear of walls and furniture, and is not the held one."""
+        if self._is_held(p):
+            return False
+        xy = pose.transform_points(np.array([[p.x_m, p.y_m]]))
+        return bool(self._static_map.clearance(xy)[0] > self.cfg.min_wall_clearance_m)
+
+    def _is_held(self, p: TrolleyPose) -> bool:
+        if not self.machine.carrying:
+            return False
+        x = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
+        return math.hypot(p.x_m - x, p.y_m) < 0.5
+
+    def _collect_fit(self, poses: list[TrolleyPose], pose: Pose2) -> None:
+        """Keep rear-plane fits of the target taken from far enough for depth."""
+        cam_x = self.robot_cfg.camera_mount.x_m
+        face = -self.trolley_cfg.panel_rear_face_x_m()
+        for p in poses:
+            if p.method != "rear_plane":
+                continue
+            in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
+            if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) > self.cfg.refine_match_m:
+                continue
+            if math.hypot(p.x_m - cam_x, p.y_m) - face < self.cfg.dock_refresh_min_m:
+                continue
+            self.dock_samples.append(in_map.as_array())
+
+    def _track_pose(self, track) -> Pose2:
+        return self.start.compose(track.pose)
+
+    def _candidates(self) -> list[tuple[int, Pose2]]:
+        out = []
+        c = self.scene.corral
+        corral = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
+        m = self.cfg.corral_margin_m
+        for tr in self.tracker.confirmed():
+            p = self._track_pose(tr)
+            q = corral.inverse().compose(p)
+            if -m <= q.x <= c.depth_m + m and abs(q.y) <= c.width_m / 2 + m:
+                continue
+            if any(math.hypot(p.x - g.x, p.y - g.y) < 0.6 for g in self.given_up):
+                continue
+            out.append((tr.id, p))
+        return out
+
+    def _target_track(self):
+        for tr in self.tracker.confirmed():
+            if tr.id == self.target_id:
+                return tr
+        return None
+
+    # -- states -----------------------------------------------------------------------------
+
+    def _entered(self) -> bool:
+        """True on the first step in a state (a re-entry into the same state counts)."""
+        key = (self.state, len(self.machine.events))
+        if key != self._state_seen:
+            self._state_seen = key
+            self._phase, self._settled, self._arrive_t = "", 0.0, None
+            return True
+        return False
+
+    def _dispatch(self, robot: RobotState, pose: Pose2) -> RobotCommand:
+        new = self._entered()
+        s = self.state
+        handler = {
+            State.OBSERVE: self._observe,
+            State.SEARCH: self._observe,
+            State.PLAN: self._plan,
+            State.APPROACH: self._follow,
+            State.TRANSPORT: self._follow,
+            State.WAIT: self._wait,
+            State.REFINE: self._refine,
+            State.DOCK: self._dock,
+            State.GRASP: self._grasp,
+            State.RELEASE: self._release,
+            State.BACK_OFF: self._back_off,
+        }[s]
+        return handler(robot, pose, new)
+
+    def _halt(self) -> RobotCommand:
+        self.controller.stop()
+        return RobotCommand(0.0, 0.0, None)
+
+    def _observe(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        if new:
+            self._scan = _Scan(robot.t)
+            self.controller.stop()
+        scan = self._scan
+        if robot.t - scan.t0 < self.cfg.observe_still_s:
+            return RobotCommand()
+        if scan.last_yaw is not None:
+            scan.turned += abs(float(wrap_angle(pose.yaw - scan.last_yaw)))
+        scan.last_yaw = pose.yaw
+        if scan.turned < 2 * math.pi:
+            return RobotCommand(0.0, self.cfg.scan_rate_rad_s)
+        found = self._candidates()
+        if found:
+            tid, p = min(found, key=lambda c: math.hypot(c[1].x - pose.x, c[1].y - pose.y))
+            self.target_id, self.target = tid, p
+            self.machine.handle(robot.t, "trolley_found", f"track {tid} at ({p.x:.2f}, {p.y:.2f}) m, yaw {math.degrees(p.yaw):.0f} deg")
+        elif self.state == State.OBSERVE:
+            self.machine.handle(robot.t, "none_left", f"{len(self.delivered)} delivered")
+        else:
+            self.machine.handle(robot.t, "nothing_seen", "full turn without a trolley")
+        return RobotCommand()
+
+    def _world(self, with_target: bool) -> WorldMap:
+        """The map plus trolleys from the tracker and fresh depth obstacles."""
+        obstacles: list[Rect | Disc] = []
+        rects = []
+        held = None
+        if self.machine.carrying:
+            x = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
+            held = self._last_pose.compose(Pose2(x, 0.0, 0.0))
+        for tr in self.tracker.confirmed():
+            if tr.id == self.target_id and not with_target:
+                continue
+            p = self._track_pose(tr)
+            if held is not None and math.hypot(p.x - held.x, p.y - held.y) < 0.8:
+                continue  # the trolley in the gripper (its track may have a new id by now)
+            rects.append(p)
+            obstacles.append(trolley_obstacle(p, self.trolley_cfg))
+        base = self._static_map
+        pts = self.obstacles_map
+        if len(pts) and self.machine.entered_t - self.obstacles_t < 1.0:
+            # depth points not explained by the map or the trolleys (people, mostly), thinned
+            free = base.clearance(pts) > 0.15
+            for p in rects:
+                q = p.inverse().transform_points(pts)
+                free &= ~((np.abs(q[:, 0]) < self.trolley_cfg.length_m / 2 + 0.15) & (np.abs(q[:, 1]) < self.trolley_cfg.width_m / 2 + 0.15))
+            if self.machine.carrying:
+                q = self._held_frame_points(pts)
+                free &= ~q
+            cells = np.unique(np.round(pts[free] / 0.15).astype(int), axis=0) * 0.15
+            obstacles += [Disc((float(x), float(y)), 0.12) for x, y in cells]
+        return WorldMap(self.scene, obstacles)
+
+    def _held_frame_points(self, pts: np.ndarray, pose: Pose2 | None = None) -> np.ndarray:
+        """Mask of map points on the trolley the robot holds (at ``pose``, default: last known)."""
+        pose = pose or self._last_pose
+        x = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
+        q = pose.inverse().transform_points(pts)
+        return (np.abs(q[:, 0] - x) < self.trolley_cfg.length_m / 2 + 0.05) & (np.abs(q[:, 1]) < self.trolley_cfg.width_m / 2 + 0.05)
+
+    def _plan(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        self._last_pose = pose
+        try:
+            self.trajectory, self.plan_goal = self._make_plan(pose)
+        except PlanningError as e:
+            self.machine.handle(robot.t, "no_path", str(e))
+            return self._halt()
+        self._start_follow(robot.t)
+        goal = self.plan_goal
+        self.machine.handle(robot.t, "planned", f"{'transport' if self.machine.carrying else 'approach'} to ({goal.x:.2f}, {goal.y:.2f}) m, {self.trajectory.duration_s:.1f} s")
+        return RobotCommand()
+
+    def _make_plan(self, pose: Pose2) -> tuple[Trajectory, Pose2]:
+        dt = self.dt
+        if self.machine.carrying:
+            if self.slots_used >= len(self.slots):
+                raise PlanningError(f"the corral is full ({len(self.slots)} slots)")
+            slot = self.slots[self.slots_used]
+            goal = release_pose(slot, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+            finish = slot.inverse().compose(corral_entry(self.scene)).x * -1 + 0.5
+            planner = Planner(self._world(with_target=False), self.plan_cfg)
+            path = planner.plan(pose, goal, transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m), straight_finish_m=finish)
+            return time_parameterise(path.poses, self.cfg.transport_limits, dt), goal
+        goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        planner = Planner(self._world(with_target=True), self.plan_cfg)
+        path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
+        return time_parameterise(path.poses, self.cfg.approach_limits, dt), goal
+
+    def _start_follow(self, t: float) -> None:
+        self.controller.follow(self.trajectory, t)
+        self._follow_t0 = t
+
+    def _blocked(self, pose: Pose2, t_rel: float) -> bool:
+        """Whether fresh depth obstacles lie on the path ahead (within the lookahead)."""
+        if self._last_t - self.obstacles_t > self.cfg.obstacle_max_age_s or not len(self.obstacles_map):
+            return False
+        tr = self.trajectory
+        pts = self.obstacles_map
+        b = self.robot_cfg.base
+        m = self.cfg.block_margin_m
+        x_lo, x_hi, hw = -b.length_m / 2 - m, b.length_m / 2 + m, b.width_m / 2 + m
+        if self.machine.carrying:
+            pts = pts[~self._held_frame_points(pts, pose)]
+            x_hi = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m) + self.trolley_cfg.length_m / 2 + m
+            hw = max(hw, self.trolley_cfg.width_m / 2 + m)
+        if not len(pts):
+            return False
+        k0 = int(np.searchsorted(tr.t, t_rel))
+        if k0 >= len(tr.t):
+            return False
+        ahead = tr.poses[k0:]
+        travelled = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(ahead[:, :2], axis=0).T))))
+        ahead = ahead[travelled <= self.cfg.block_lookahead_m][::4]
+        for x, y, yaw in np.vstack((pose.as_array()[None], ahead)):
+            q = Pose2(float(x), float(y), float(yaw)).inverse().transform_points(pts)
+            if np.any((q[:, 0] > x_lo) & (q[:, 0] < x_hi) & (np.abs(q[:, 1]) < hw)):
+                return True
+        return False
+
+    def _follow(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        self._last_pose, self._last_t = pose, robot.t
+        if new and self.state == State.TRANSPORT and self.trajectory is None:
+            # straight from the grasp: plan the transport leg here (after a wait, plan did it)
+            try:
+                self.trajectory, self.plan_goal = self._make_plan(pose)
+            except PlanningError as e:
+                self.machine.handle(robot.t, "path_blocked", str(e))
+                return self._halt()
+            self._start_follow(robot.t)
+        t_rel = robot.t - self._follow_t0
+        if self._blocked(pose, t_rel):
+            self.machine.handle(robot.t, "path_blocked", "an obstacle in depth on the path ahead")
+            return self._halt()
+        if self.state == State.APPROACH:
+            tr = self._target_track()
+            if tr is not None:
+                self.target = self._track_pose(tr)
+                goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+                shift = math.hypot(goal.x - self.plan_goal.x, goal.y - self.plan_goal.y)
+                turn = abs(math.degrees(float(wrap_angle(goal.yaw - self.plan_goal.yaw))))
+                far = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y) > self.cfg.replan_min_distance_m
+                if far and (shift > self.cfg.replan_shift_m or turn > self.cfg.replan_turn_deg):
+                    self.machine.handle(robot.t, "target_moved", f"staging pose moved {shift:.2f} m, {turn:.0f} deg")
+                    return self._halt()
+        cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
+        if self.controller.tracking_done(robot.t):
+            if self._arrive_t is None:
+                self._arrive_t = robot.t
+            err = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y)
+            if err < self.cfg.arrive_tolerance_m or robot.t - self._arrive_t > self.cfg.arrive_extra_s:
+                self.trajectory = None
+                self.machine.handle(robot.t, "arrived", f"{err:.3f} m from the goal")
+                return self._halt()
+        return RobotCommand(cmd.v, cmd.omega)
+
+    def _wait(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        if new:
+            self.controller.stop()
+        if robot.t - self.machine.entered_t >= self.cfg.wait_s:
+            self.machine.handle(robot.t, "wait_over")
+        return RobotCommand()
+
+    def _refine(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        if new:
+            self.controller.stop()
+            self.dock_samples = []
+        if len(self.dock_samples) >= self.cfg.refine_samples:
+            self.target = self._mean_sample()
+            self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, trolley at ({self.target.x:.3f}, {self.target.y:.3f}) m, {math.degrees(self.target.yaw):.1f} deg")
+            return RobotCommand()
+        if robot.t - self.machine.entered_t > self.cfg.refine_restage_s:
+            tr = self._target_track()
+            if tr is None or robot.t - tr.last_t > self.cfg.refine_restage_s:
+                self.machine.handle(robot.t, "target_lost", "no detection of the target at the staging pose")
+            else:
+                self.target = self._track_pose(tr)
+                self.machine.handle(robot.t, "target_moved", "no rear-plane fit from here: new staging pose from the keypoint estimate")
+        return RobotCommand()
+
+    def _mean_sample(self) -> Pose2:
+        a = np.array(self.dock_samples[-20:])
+        yaw = math.atan2(np.sin(a[:, 2]).mean(), np.cos(a[:, 2]).mean())
+        return Pose2(float(np.median(a[:, 0])), float(np.median(a[:, 1])), yaw)
+
+    def _dock(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        if new:
+            self.controller.stop()
+        if self.dock_samples:
+            self.target = self._mean_sample()
+        goal = dock_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        self.controller.dock((goal.x, goal.y, goal.yaw))
+        cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
+        still = abs(cmd.v) < 0.01 and abs(cmd.omega) < 0.02 and abs(robot.twist[0]) < 0.01
+        self._settled = self._settled + self.dt if still else 0.0
+        if self._settled >= self.cfg.dock_settle_s:
+            err = goal.inverse().compose(pose)
+            detail = f"{err.x * 1000:+.1f} mm along, {err.y * 1000:+.1f} mm across, {math.degrees(err.yaw):+.2f} deg (odometry)"
+            self.controller.stop()
+            ok = abs(err.x) <= self.cfg.dock_tolerance_m and abs(err.y) <= self.cfg.dock_tolerance_m and abs(math.degrees(err.yaw)) <= self.cfg.dock_tolerance_deg
+            self.machine.handle(robot.t, "docked" if ok else "dock_out_of_tolerance", detail)
+            self._retry = not ok
+            return RobotCommand()
+        return RobotCommand(cmd.v, cmd.omega)
+
+    # -- manipulator ------------------------------------------------------------------------
+
+    def _joint_command(self, robot: RobotState, target: tuple[float, float, float]) -> tuple[tuple[float, float, float], bool]:
+        """Position targets along a Ruckig move to ``target``; True once the move has ended."""
+        if self._move is None or self._move[0].target != target:
+            self._move = (plan_move(robot.joints, target, self.robot_cfg.manipulator), robot.t)
+        move, t0 = self._move
+        self._joints = move.at(robot.t - t0)
+        return self._joints, robot.t - t0 >= move.duration_s
+
+    def _grasp(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        m = self.robot_cfg.manipulator
+        if new:
+            self._move = None
+            bar = pose.inverse().compose(self.target).transform_points(np.array([self.trolley_cfg.grasp_feature_m[:2]]))[0]
+            reach = bar[0] - self.robot_cfg.base.length_m / 2 - m.finger_length_m
+            lift = self.trolley_cfg.grasp_feature_m[2]
+            if abs(bar[1]) > self.cfg.grasp_lateral_max_m or not m.reach_range_m[0] <= reach <= m.reach_range_m[1]:
+                self._retry = True
+                self.machine.handle(robot.t, "grasp_refused", f"grasp bar at {bar[0]:.3f} m ahead, {bar[1] * 1000:+.1f} mm across: out of the gripper's reach")
+                return RobotCommand(joints=self._joints)
+            self._grasp_open = (float(np.clip(lift, *m.lift_range_m)), float(reach), m.gripper_open_m)
+            self._phase = "reach"
+        if self._phase == "reach":
+            joints, finished = self._joint_command(robot, self._grasp_open)
+            if finished:
+                self._phase, self._phase_t = "close", robot.t
+            return RobotCommand(joints=joints)
+        closed = (self._grasp_open[0], self._grasp_open[1], 0.0)
+        joints, finished = self._joint_command(robot, closed)
+        if robot.grasp == "holding":
+            self.machine.handle(robot.t, "held", f"reach {closed[1] * 1000:.0f} mm")
+        elif robot.grasp == "refused" or (finished and robot.t - self._phase_t > self.cfg.grasp_settle_s + self._move[0].duration_s):
+            self._retry = True
+            self.machine.handle(robot.t, "grasp_refused", "the gripper closed on nothing")
+        return RobotCommand(joints=joints)
+
+    def _release(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        m = self.robot_cfg.manipulator
+        if new:
+            self._move = None
+            self.controller.stop()
+            self._open_target = (float(self._joints[0]), m.reach_range_m[0], m.gripper_open_m)  # fixed for the whole move
+        joints, finished = self._joint_command(robot, self._open_target)
+        if finished and robot.grasp == "open":
+            self.delivered.append(self.slots[self.slots_used])
+            self.slots_used += 1
+            self.target_id = self.target = None
+            self.machine.handle(robot.t, "released", f"slot {self.slots_used} of {len(self.slots)}")
+        return RobotCommand(joints=joints)
+
+    def _back_off(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        m = self.robot_cfg.manipulator
+        if new:
+            self._move = None
+            self._phase = "retract"
+            self.controller.stop()
+            self._open_target = (float(self._joints[0]), m.reach_range_m[0], m.gripper_open_m)
+        if self._phase == "retract":
+            joints, finished = self._joint_command(robot, self._open_target)
+            if finished and robot.grasp == "open":
+                back = pose.compose(Pose2(-self.cfg.back_off_m, 0.0, 0.0))
+                line = np.array([pose.compose(Pose2(-self.cfg.back_off_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
+                self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), back
+                self._start_follow(robot.t)
+                self._phase = "reverse"
+            return RobotCommand(joints=joints)
+        cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
+        if self.controller.tracking_done(robot.t):
+            if self._arrive_t is None:
+                self._arrive_t = robot.t
+            err = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y)
+            if err < 0.05 or robot.t - self._arrive_t > 2.0:
+                self.controller.stop()
+                retry, self._retry = self._retry, False
+                self.machine.handle(robot.t, "backed_off_retry" if retry else "backed_off_empty", f"{err:.3f} m from the back-off pose")
+                return RobotCommand()
+        return RobotCommand(cmd.v, cmd.omega)

@@ -1,0 +1,309 @@
+"""`trolleybot mission`: a collection mission in the twin with perception in the loop.
+
+The loop: the twin renders the camera at its rate; ``Perception`` runs the UMCP model (and depth
+obstacles) on each frame; the ``MissionExecutive`` turns what the robot senses into a command;
+the twin steps. Ground truth is read here only after the fact, for the report: docking errors
+against the true trolley pose, collisions, the true trajectory.
+
+Faults (tests, scenario suites) are injected here, never announced to the executive: camera
+dropouts, a trolley nudged during the approach, a person stepping into the path.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from trolleybot.behaviour.executive import ExecutiveConfig, MissionExecutive, RobotState
+from trolleybot.behaviour.state_machine import State
+from trolleybot.frames import Pose2
+from trolleybot.perception.detector import Detector, ImageError, default_model
+from trolleybot.perception.perceive import annotate, to_json
+from trolleybot.perception.pipeline import Percept, Perception
+from trolleybot.planning.poses import dock_pose
+from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.settings import SceneConfig, load_mission, load_planning, load_scene
+from trolleybot.sim.robot import JointTargets
+from trolleybot.sim.topdown import plot_topdown
+from trolleybot.sim.twin import Command, Twin
+
+
+@dataclass(frozen=True)
+class Dropout:
+    """No camera frames reach perception from ``start_s`` for ``duration_s`` (sim time)."""
+
+    start_s: float
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class Nudge:
+    """Push the target trolley by ``(dx, dy)`` m, ``dyaw_deg`` once the approach has run ``after_s``."""
+
+    after_s: float
+    dx_m: float
+    dy_m: float
+    dyaw_deg: float = 0.0
+
+
+@dataclass(frozen=True)
+class PersonInPath:
+    """Person ``index`` steps onto the approach path ``ahead_m`` in front of the robot for ``hold_s``."""
+
+    index: int
+    after_s: float
+    ahead_m: float = 1.2
+    hold_s: float = 6.0
+
+
+@dataclass(frozen=True)
+class Faults:
+    dropouts: tuple[Dropout, ...] = ()
+    nudge: Nudge | None = None
+    person: PersonInPath | None = None
+
+
+@dataclass
+class _TrolleyRecord:
+    index: int
+    found_t: float
+    docked_t: float | None = None
+    delivered_t: float | None = None
+    dock_error: dict | None = None
+    dock_attempts: int = 0
+
+
+@dataclass
+class _FaultState:
+    approach_t0: float | None = None
+    nudged: bool = False
+    person_t0: float | None = None
+    person_done: bool = False
+    log: list[dict] = field(default_factory=list)
+
+
+def run_mission(
+    out: Path,
+    scene: SceneConfig | str = "default",
+    seed: int = 0,
+    model: Path | None = None,
+    max_sim_s: float = 600.0,
+    faults: Faults = Faults(),  # noqa: B008
+    progress: bool = True,
+    executive: ExecutiveConfig = ExecutiveConfig(),  # noqa: B008
+) -> dict:
+    """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    scene = load_scene(scene) if isinstance(scene, str) else scene
+    wall0 = time.perf_counter()
+    live = progress and sys.stdout.isatty()  # the per-step line only on a terminal; events always
+    detector = Detector(model)
+    timing = load_mission().timing
+    with Twin() as twin:
+        obs = twin.reset(seed, scene)
+        start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
+        perception = Perception(detector, twin.camera_model)
+        mission = MissionExecutive(scene, start, twin.robot_cfg, twin.trolley_cfg, load_planning(), 1.0 / timing.control_rate_hz, executive)
+        plan_cfg = load_planning()
+        records: dict[int, _TrolleyRecord] = {}
+        current: _TrolleyRecord | None = None
+        fs = _FaultState()
+        gt_path, odom_path = [], []
+        people_paths: list[list[tuple[float, float]]] = [[] for _ in scene.people]
+        snaps: list[str] = []
+        frames = rejected = dropped = 0
+        net_ms: list[float] = []
+        seen_events = 0
+        last_percept: Percept | None = None
+        while not mission.done and obs.t < max_sim_s:
+            percept = None
+            if obs.image is not None:
+                if any(d.start_s <= obs.t < d.start_s + d.duration_s for d in faults.dropouts):
+                    dropped += 1
+                else:
+                    try:
+                        percept = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network())
+                        frames += 1
+                        if "inference" in percept.timings_ms:
+                            net_ms.append(percept.timings_ms["total"])
+                        last_percept = percept
+                    except ImageError as e:  # a bad frame is skipped and counted, never acted on
+                        rejected += 1
+                        print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
+            j = obs.joints
+            robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
+            cmd = mission.step(robot, percept)
+            joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
+            obs = twin.step(Command(cmd.v, cmd.omega, joints))
+            truth = twin.truth()
+            gt_path.append(truth.robot.as_array())
+            odom_path.append(start.compose(obs.odom).as_array())
+            for i, p in enumerate(truth.people):
+                people_paths[i].append((p.x, p.y))
+            _inject(twin, mission, faults, fs, obs.t)
+            # events of this step: progress line, records, snapshots
+            for ev in mission.machine.events[seen_events:]:
+                if progress:
+                    line = f"[{ev.t:7.2f} s] {ev.source.value:>9} -> {ev.target.value:<9} {ev.event}: {ev.detail}"
+                    print(("\r" + line[:150].ljust(150)) if live else line, flush=True)
+                if ev.event == "trolley_found":
+                    current = None
+                    _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
+                if ev.event == "refined":
+                    _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
+                if ev.event in ("docked", "dock_out_of_tolerance"):
+                    truth = twin.truth()
+                    idx, err = _dock_error(twin, truth, plan_cfg)
+                    current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(mission)))
+                    current.dock_attempts += 1
+                    if ev.event == "docked":
+                        current.docked_t, current.dock_error = ev.t, err
+                if ev.event == "released" and current is not None:
+                    current.delivered_t = ev.t
+                    current = None
+            seen_events = len(mission.machine.events)
+            if live:
+                print(f"\r[{obs.t:7.2f} s] {mission.state.value:<9} delivered {len(mission.delivered)}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
+        if not mission.done:
+            mission.machine.abort(obs.t, f"sim time limit {max_sim_s:.0f} s reached")
+        for _ in range(10):  # come to rest
+            obs = twin.step(Command(0.0, 0.0))
+        truth = twin.truth()
+        if live:
+            print()
+        wall = time.perf_counter() - wall0
+        trolleys = []
+        for i, t in enumerate(truth.trolleys):
+            r = records.get(i)
+            trolleys.append(
+                {
+                    "index": i,
+                    "variant": t.variant,
+                    "state": t.state,
+                    "success": bool(r and r.delivered_t is not None),
+                    "dock_error": r.dock_error if r else None,
+                    "dock_attempts": r.dock_attempts if r else 0,
+                    "time_to_dock_s": (r.docked_t - r.found_t) if r and r.docked_t is not None else None,
+                    "time_to_deliver_s": (r.delivered_t - r.found_t) if r and r.delivered_t is not None else None,
+                    "final_pose": {"x_m": t.pose.x, "y_m": t.pose.y, "yaw_deg": math.degrees(t.pose.yaw)},
+                }
+            )
+        plot_topdown(
+            out / "trajectory.png",
+            scene,
+            twin.robot_cfg,
+            twin.trolley_cfg,
+            [t.pose for t in truth.trolleys],
+            np.array(gt_path),
+            np.array(odom_path),
+            [np.array(p) for p in people_paths if p],
+            title=f"trolleybot mission: scene '{scene.name}', seed {seed}: {sum(t['success'] for t in trolleys)}/{len(trolleys)} delivered",
+        )
+        report = {
+            "command": command_line(),
+            "machine": machine_info(),
+            "versions": versions("onnxruntime", "pybullet", "ompl", "casadi", "ruckig", "numpy"),
+            "scene": scene.name,
+            "seed": seed,
+            "renderer": twin.renderer,
+            "model": str(model or default_model()),
+            "outcome": mission.state.value,
+            "abort_reason": mission.machine.abort_reason,
+            "delivered": sum(t["success"] for t in trolleys),
+            "trolleys_in_scene": len(trolleys),
+            "trolleys": trolleys,
+            "collisions": [{"t": c.t, "kind": c.kind, "body": c.body} for c in truth.collisions],
+            "sim_time_s": obs.t,
+            "wall_time_s": wall,
+            "perception": {
+                "frames": frames,
+                "frames_rejected": rejected,
+                "frames_dropped_by_fault": dropped,
+                "network_frames": len(net_ms),
+                "frame_ms_median": float(np.median(net_ms)) if net_ms else None,
+            },
+            "faults": fs.log,
+            "events": [e.as_dict() for e in mission.machine.events],
+            "snapshots": snaps,
+        }
+    write_json(out / "mission.json", report)
+    return report
+
+
+def _found_time(mission: MissionExecutive) -> float:
+    for ev in reversed(mission.machine.events):
+        if ev.event == "trolley_found":
+            return ev.t
+    return 0.0
+
+
+def _dock_error(twin: Twin, truth, plan_cfg) -> tuple[int, dict]:
+    """The trolley docked at (nearest to the robot's front) and the robot's error in its dock frame."""
+    best, best_err = 0, None
+    for t in truth.trolleys:
+        target = dock_pose(t.pose, twin.robot_cfg, twin.trolley_cfg, plan_cfg)
+        err = target.inverse().compose(truth.robot)
+        if best_err is None or math.hypot(err.x, err.y) < math.hypot(best_err.x, best_err.y):
+            best, best_err = t.index, err
+    return best, {"lateral_m": best_err.y, "longitudinal_m": best_err.x, "yaw_deg": math.degrees(best_err.yaw)}
+
+
+def _snapshot(out: Path, name: str, image, percept: Percept | None, snaps: list[str]) -> None:
+    if image is None or percept is None:
+        return
+    records = to_json(list(percept.detections), list(percept.poses), [None] * len(percept.poses))
+    path = out / f"camera_{name}.png"
+    cv2.imwrite(str(path), annotate(image.rgb, records))
+    snaps.append(path.name)
+
+
+def _inject(twin: Twin, mission: MissionExecutive, faults: Faults, fs: _FaultState, t: float) -> None:
+    """Apply the configured faults at their moment (sim side only)."""
+    approaching = mission.state == State.APPROACH
+    if approaching and fs.approach_t0 is None:
+        fs.approach_t0 = t
+    n = faults.nudge
+    if n is not None and not fs.nudged and fs.approach_t0 is not None and t - fs.approach_t0 >= n.after_s and approaching:
+        truth = twin.truth()
+        # the target: the trolley nearest to the executive's estimate
+        est = mission.target
+        i = min(range(len(truth.trolleys)), key=lambda k: math.hypot(truth.trolleys[k].pose.x - est.x, truth.trolleys[k].pose.y - est.y))
+        p = truth.trolleys[i].pose
+        moved = Pose2(p.x + n.dx_m, p.y + n.dy_m, p.yaw + math.radians(n.dyaw_deg))
+        twin.place_trolley(i, moved)
+        fs.nudged = True
+        fs.log.append({"t": t, "fault": "nudge", "trolley": i, "to": [moved.x, moved.y, math.degrees(moved.yaw)]})
+    pf = faults.person
+    if pf is not None and not fs.person_done and fs.approach_t0 is not None:
+        if fs.person_t0 is None and approaching and t - fs.approach_t0 >= pf.after_s:
+            robot = twin.truth().robot
+            spot = _on_path_ahead(mission, robot, pf.ahead_m)
+            twin.place_person(pf.index, spot)
+            fs.person_t0 = t
+            fs.log.append({"t": t, "fault": "person_in_path", "person": pf.index, "at": [spot.x, spot.y]})
+        elif fs.person_t0 is not None and t - fs.person_t0 >= pf.hold_s:
+            far = Pose2(-100.0, -100.0, 0.0)  # walks off
+            twin.place_person(pf.index, far)
+            fs.person_done = True
+            fs.log.append({"t": t, "fault": "person_left", "person": pf.index})
+
+
+def _on_path_ahead(mission: MissionExecutive, robot: Pose2, ahead_m: float) -> Pose2:
+    """A point on the executive's current path about ``ahead_m`` ahead of the robot (map)."""
+    tr = mission.trajectory
+    if tr is None:
+        return robot.compose(Pose2(ahead_m, 0.0, 0.0))
+    d = np.hypot(tr.poses[:, 0] - robot.x, tr.poses[:, 1] - robot.y)
+    k = int(np.argmin(d))
+    travelled = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(tr.poses[k:, :2], axis=0).T))))
+    j = k + int(np.searchsorted(travelled, ahead_m))
+    j = min(j, len(tr.poses) - 1)
+    x, y, yaw = tr.poses[j]
+    return Pose2(float(x), float(y), float(yaw))
