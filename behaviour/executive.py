@@ -97,6 +97,7 @@ class ExecutiveConfig:
     refine_samples: int = 5  # rear-plane fits averaged at the staging pose
     refine_restage_s: float = 3.0  # no fit this long: plan a new staging pose
     refine_match_m: float = 0.5  # a fit belongs to the target within this distance
+    target_match_m: float = 1.0  # a track this close to the target's estimate is the target
     dock_refresh_min_m: float = 0.45  # camera to panel: closer, depth is too near to fit
     dock_tolerance_m: float = 0.008  # odometry against the refined dock pose, to grasp
     dock_tolerance_deg: float = 0.6
@@ -107,7 +108,7 @@ class ExecutiveConfig:
     corral_margin_m: float = 0.3  # trolleys this close to the corral count as delivered
     min_score: float = 0.5  # detections below this do not reach the tracker
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
-    tracker: TrackerConfig = TrackerConfig(max_age_s=60.0)
+    tracker: TrackerConfig = TrackerConfig(max_age_s=60.0, confirm_hits=3)
     machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 30.0}))
 
 
@@ -256,10 +257,20 @@ class MissionExecutive:
         return out
 
     def _target_track(self):
+        """The target's track: by id, else the confirmed track nearest its last estimate (tracks
+        merge and restart, so the id of a trolley may change while we drive to it)."""
+        near, best = None, self.cfg.target_match_m
         for tr in self.tracker.confirmed():
             if tr.id == self.target_id:
                 return tr
-        return None
+            if self.target is not None:
+                p = self._track_pose(tr)
+                d = math.hypot(p.x - self.target.x, p.y - self.target.y)
+                if d < best:
+                    near, best = tr, d
+        if near is not None:
+            self.target_id = near.id
+        return near
 
     # -- states -----------------------------------------------------------------------------
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -59,8 +60,8 @@ def check_rgb(image: np.ndarray) -> None:
 
 
 def default_model() -> Path:
-    """``models/umcp.onnx`` of the source tree (the shipped model)."""
-    return Path(__file__).resolve().parents[1] / "models" / "umcp.onnx"
+    """The shipped model, ``models/umcp.onnx`` (package data of ``trolleybot.models``)."""
+    return Path(str(resources.files("trolleybot.models"))) / "umcp.onnx"
 
 
 class Detector:

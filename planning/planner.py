@@ -77,6 +77,14 @@ def _quiet_ompl() -> None:
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
 
+def seed_planners(seed: int) -> None:
+    """Seed OMPL's random sampling for this process (it takes effect before the first plan only;
+    path shortcutting is time-limited, so plans repeat exactly only on an idle machine)."""
+    from ompl import util as ou
+
+    ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)
+
+
 class Planner:
     """Plans for one world and config; footprints are passed per request."""
 

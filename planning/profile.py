@@ -1,9 +1,15 @@
-"""Time-parameterising a path with jerk-limited (Ruckig) velocity profiles.
+"""Time-parameterising a path: jerk-limited (Ruckig) profiles, curvature-limited speed on curves.
 
 A planned path may reverse (Reeds-Shepp cusps); it is split where the direction of travel flips and
 each piece gets a rest-to-rest profile along its arc length. Pure turns in place (SE(2) vertices)
 get an angular profile of their own. The result is the reference the MPC tracks: poses and body
 velocities at the control period.
+
+A piece with curves must keep ``v * curvature <= omega_max`` where it bends. One speed cap for the
+whole piece (the tightest curve's) made a Reeds-Shepp path of 0.25 m arcs crawl at 0.15-0.2 m/s
+along its straights too, and a 6 m transport took 46 s. A curved piece therefore gets the
+time-optimal speed under the pointwise cap and the acceleration limit (a forward and a backward
+pass over the arc length); straight pieces and turns in place keep Ruckig's jerk-limited profile.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ class ProfileLimits:
     omega_max_rad_s: float
     alpha_max_rad_s2: float
     jerk_angular_rad_s3: float
+    v_reverse_max_m_s: float = 0.25  # reversing is slower (the MPC allows -0.3 m/s)
 
 
 @dataclass(frozen=True)
@@ -90,6 +97,32 @@ def _rest_to_rest(length: float, v: float, a: float, j: float, dt: float) -> tup
     return np.array([s[0][0] for s in samples]), np.array([s[1][0] for s in samples])
 
 
+def _curvature_limited(arc: np.ndarray, curvature: np.ndarray, v_max: float, limits: ProfileLimits, dt: float, step_m: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
+    """Samples ``(s, ds/dt)`` at ``dt`` of the fastest rest-to-rest speed along ``arc (N,)`` with
+    ``|v| <= min(v_max, omega_max / curvature)`` (``curvature (N-1,)`` per segment, 1/m) and
+    ``|dv/dt| <= a_max``."""
+    length = float(arc[-1])
+    if length <= 1e-9:
+        return np.zeros(1), np.zeros(1)
+    grid = np.linspace(0.0, length, max(2, math.ceil(length / step_m) + 1))
+    h = grid[1] - grid[0]
+    seg_of = np.clip(np.searchsorted(arc, grid, side="right") - 1, 0, len(curvature) - 1)
+    kappa = curvature[seg_of]
+    cap = np.minimum(v_max, limits.omega_max_rad_s / np.maximum(kappa, 1e-9))
+    v = cap.copy()
+    v[0] = v[-1] = 0.0
+    a = limits.a_max_m_s2
+    for i in range(1, len(v)):  # accelerate no faster than a_max
+        v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2 * a * h))
+    for i in range(len(v) - 2, -1, -1):  # and brake in time for every slower stretch ahead
+        v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2 * a * h))
+    # time at each grid point: trapezoidal in 1/v, exact for constant acceleration
+    dts = 2 * h / np.maximum(v[1:] + v[:-1], 1e-9)
+    t = np.concatenate(([0.0], np.cumsum(dts)))
+    ts = np.append(np.arange(0.0, t[-1], dt), t[-1])
+    return np.interp(ts, t, grid), np.interp(ts, t, v)
+
+
 def time_parameterise(poses: np.ndarray, limits: ProfileLimits, dt: float) -> Trajectory:
     """Reference poses and velocities every ``dt`` s along ``poses (N, 3)``."""
     poses = np.asarray(poses, np.float64)
@@ -109,9 +142,12 @@ def time_parameterise(poses: np.ndarray, limits: ProfileLimits, dt: float) -> Tr
             arc = np.concatenate(([0.0], np.cumsum(seg)))
             # turning rate limits the speed on tight curves: cap v so that v * curvature <= omega_max
             dyaw = np.abs(_wrap(np.diff(piece[:, 2])))
-            curvature = np.max(dyaw / np.maximum(seg, 1e-6)) if len(seg) else 0.0
-            v_cap = min(limits.v_max_m_s, limits.omega_max_rad_s / curvature) if curvature > 1e-6 else limits.v_max_m_s
-            s, ds = _rest_to_rest(float(arc[-1]), v_cap, limits.a_max_m_s2, limits.j_max_m_s3, dt)
+            curvature = dyaw / np.maximum(seg, 1e-6) if len(seg) else np.zeros(0)
+            v_max = limits.v_max_m_s if direction > 0 else min(limits.v_max_m_s, limits.v_reverse_max_m_s)
+            if len(seg) and curvature.max() * v_max > limits.omega_max_rad_s:
+                s, ds = _curvature_limited(arc, curvature, v_max, limits, dt)
+            else:
+                s, ds = _rest_to_rest(float(arc[-1]), v_max, limits.a_max_m_s2, limits.j_max_m_s3, dt)
             x = np.interp(s, arc, piece[:, 0])
             y = np.interp(s, arc, piece[:, 1])
             yaw = np.interp(s, arc, np.unwrap(piece[:, 2]))

@@ -11,6 +11,7 @@ dropouts, a trolley nudged during the approach, a person stepping into the path.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
 import time
@@ -26,9 +27,11 @@ from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detector, ImageError, default_model
 from trolleybot.perception.perceive import annotate, to_json
 from trolleybot.perception.pipeline import Percept, Perception
+from trolleybot.planning.planner import seed_planners
 from trolleybot.planning.poses import dock_pose
 from trolleybot.report import command_line, machine_info, versions, write_json
 from trolleybot.settings import SceneConfig, load_mission, load_planning, load_scene
+from trolleybot.sim.bag import MissionBag
 from trolleybot.sim.robot import JointTargets
 from trolleybot.sim.topdown import plot_topdown
 from trolleybot.sim.twin import Command, Twin
@@ -97,8 +100,15 @@ def run_mission(
     faults: Faults = Faults(),  # noqa: B008
     progress: bool = True,
     executive: ExecutiveConfig = ExecutiveConfig(),  # noqa: B008
+    stop_event: str | None = None,
+    bag: bool = True,
 ) -> dict:
-    """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``."""
+    """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``.
+
+    ``stop_event`` ends the run after the first event of that name (tests that need only the
+    docking, say); the outcome is then ``stopped``. ``bag`` records the run as a ROS 2 bag
+    (MCAP) in ``out/bag`` (see ``bag.py`` for its topics).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     scene = load_scene(scene) if isinstance(scene, str) else scene
@@ -106,6 +116,7 @@ def run_mission(
     live = progress and sys.stdout.isatty()  # the per-step line only on a terminal; events always
     detector = Detector(model)
     timing = load_mission().timing
+    seed_planners(seed)
     with Twin() as twin:
         obs = twin.reset(seed, scene)
         start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
@@ -122,56 +133,70 @@ def run_mission(
         net_ms: list[float] = []
         seen_events = 0
         last_percept: Percept | None = None
-        while not mission.done and obs.t < max_sim_s:
-            percept = None
-            if obs.image is not None:
-                if any(d.start_s <= obs.t < d.start_s + d.duration_s for d in faults.dropouts):
-                    dropped += 1
-                else:
-                    try:
-                        percept = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network())
-                        frames += 1
-                        if "inference" in percept.timings_ms:
-                            net_ms.append(percept.timings_ms["total"])
-                        last_percept = percept
-                    except ImageError as e:  # a bad frame is skipped and counted, never acted on
-                        rejected += 1
-                        print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
-            j = obs.joints
-            robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
-            cmd = mission.step(robot, percept)
-            joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
-            obs = twin.step(Command(cmd.v, cmd.omega, joints))
-            truth = twin.truth()
-            gt_path.append(truth.robot.as_array())
-            odom_path.append(start.compose(obs.odom).as_array())
-            for i, p in enumerate(truth.people):
-                people_paths[i].append((p.x, p.y))
-            _inject(twin, mission, faults, fs, obs.t)
-            # events of this step: progress line, records, snapshots
-            for ev in mission.machine.events[seen_events:]:
-                if progress:
-                    line = f"[{ev.t:7.2f} s] {ev.source.value:>9} -> {ev.target.value:<9} {ev.event}: {ev.detail}"
-                    print(("\r" + line[:150].ljust(150)) if live else line, flush=True)
-                if ev.event == "trolley_found":
-                    current = None
-                    _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
-                if ev.event == "refined":
-                    _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
-                if ev.event in ("docked", "dock_out_of_tolerance"):
-                    truth = twin.truth()
-                    idx, err = _dock_error(twin, truth, plan_cfg)
-                    current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(mission)))
-                    current.dock_attempts += 1
-                    if ev.event == "docked":
-                        current.docked_t, current.dock_error = ev.t, err
-                if ev.event == "released" and current is not None:
-                    current.delivered_t = ev.t
-                    current = None
-            seen_events = len(mission.machine.events)
-            if live:
-                print(f"\r[{obs.t:7.2f} s] {mission.state.value:<9} delivered {len(mission.delivered)}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
-        if not mission.done:
+        stopped = False
+        with MissionBag(out / "bag") if bag else contextlib.nullcontext() as recorder:
+            while not mission.done and not stopped and obs.t < max_sim_s:
+                percept = None
+                if obs.image is not None:
+                    if any(d.start_s <= obs.t < d.start_s + d.duration_s for d in faults.dropouts):
+                        dropped += 1
+                    else:
+                        try:
+                            percept = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network())
+                            frames += 1
+                            if "inference" in percept.timings_ms:
+                                net_ms.append(percept.timings_ms["total"])
+                            last_percept = percept
+                        except ImageError as e:  # a bad frame is skipped and counted, never acted on
+                            rejected += 1
+                            print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
+                j = obs.joints
+                robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
+                cmd = mission.step(robot, percept)
+                joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
+                if recorder is not None:
+                    recorder.odom(robot.t, robot.odom, robot.twist)
+                    recorder.cmd_vel(robot.t, cmd.v, cmd.omega)
+                    if obs.image is not None:
+                        recorder.image(robot.t, obs.image.rgb)
+                    if percept is not None:
+                        recorder.trolleys(robot.t, [tr.pose for tr in mission.tracker.confirmed()])
+                obs = twin.step(Command(cmd.v, cmd.omega, joints))
+                truth = twin.truth()
+                if recorder is not None:
+                    recorder.ground_truth(obs.t, truth.robot)
+                gt_path.append(truth.robot.as_array())
+                odom_path.append(start.compose(obs.odom).as_array())
+                for i, p in enumerate(truth.people):
+                    people_paths[i].append((p.x, p.y))
+                _inject(twin, mission, faults, fs, obs.t)
+                # events of this step: progress line, records, snapshots
+                for ev in mission.machine.events[seen_events:]:
+                    if recorder is not None:
+                        recorder.event(ev.t, ev.as_dict())
+                    if progress:
+                        line = f"[{ev.t:7.2f} s] {ev.source.value:>9} -> {ev.target.value:<9} {ev.event}: {ev.detail}"
+                        print(("\r" + line[:150].ljust(150)) if live else line, flush=True)
+                    if ev.event == "trolley_found":
+                        current = None
+                        _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
+                    if ev.event == "refined":
+                        _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
+                    if ev.event in ("docked", "dock_out_of_tolerance"):
+                        truth = twin.truth()
+                        idx, err = _dock_error(twin, truth, plan_cfg)
+                        current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(mission)))
+                        current.dock_attempts += 1
+                        if ev.event == "docked":
+                            current.docked_t, current.dock_error = ev.t, err
+                    if ev.event == "released" and current is not None:
+                        current.delivered_t = ev.t
+                        current = None
+                    stopped = stopped or ev.event == stop_event
+                seen_events = len(mission.machine.events)
+                if live:
+                    print(f"\r[{obs.t:7.2f} s] {mission.state.value:<9} delivered {len(mission.delivered)}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
+        if not mission.done and not stopped:
             mission.machine.abort(obs.t, f"sim time limit {max_sim_s:.0f} s reached")
         for _ in range(10):  # come to rest
             obs = twin.step(Command(0.0, 0.0))
@@ -214,7 +239,7 @@ def run_mission(
             "seed": seed,
             "renderer": twin.renderer,
             "model": str(model or default_model()),
-            "outcome": mission.state.value,
+            "outcome": "stopped" if stopped and not mission.done else mission.state.value,
             "abort_reason": mission.machine.abort_reason,
             "delivered": sum(t["success"] for t in trolleys),
             "trolleys_in_scene": len(trolleys),
@@ -232,6 +257,7 @@ def run_mission(
             "faults": fs.log,
             "events": [e.as_dict() for e in mission.machine.events],
             "snapshots": snaps,
+            "bag": "bag" if bag else None,
         }
     write_json(out / "mission.json", report)
     return report

@@ -33,6 +33,7 @@ def test_a_reversing_piece_has_negative_speed_and_the_cusp_is_a_stop():
     assert [d for _, d in pieces] == [1, -1]
     tr = time_parameterise(np.vstack((fwd, back)), LIM, DT)
     assert tr.v.min() < -0.1 and tr.v.max() > 0.1
+    assert tr.v.min() >= -LIM.v_reverse_max_m_s - 1e-9  # reversing keeps to its own, lower limit
     cusp = np.argmin(np.abs(tr.poses[:, 0] - 1.0))
     assert abs(tr.v[cusp]) < 1e-6
     assert tr.poses[-1, 0] == pytest.approx(0.2)
@@ -48,3 +49,20 @@ def test_a_turn_in_place_is_an_angular_profile():
 def test_bad_paths_are_rejected():
     with pytest.raises(ValueError, match=r"\(N >= 2, 3\)"):
         time_parameterise(np.zeros((1, 3)), LIM, DT)
+
+
+def test_a_curve_slows_the_reference_only_where_it_bends():
+    # 2 m straight, a quarter circle of 0.25 m radius, 2 m straight
+    straight = _line(0.0, 2.0, 0.0, 41)
+    phi = np.linspace(0.0, math.pi / 2, 25)[1:]
+    arc = np.column_stack((2.0 + 0.25 * np.sin(phi), 0.25 - 0.25 * np.cos(phi), phi))
+    out = np.column_stack((np.full(40, 2.25), 0.25 + np.linspace(0.05, 2.0, 40), np.full(40, math.pi / 2)))
+    tr = time_parameterise(np.vstack((straight, arc, out)), LIM, DT)
+    assert tr.v.max() == pytest.approx(LIM.v_max_m_s, abs=0.01)  # the straights run at full speed
+    on_arc = (tr.poses[:, 0] > 2.02) & (tr.poses[:, 1] < 0.23)
+    assert tr.v[on_arc].max() <= LIM.omega_max_rad_s * 0.25 + 0.02  # v * curvature <= omega_max there
+    assert np.abs(np.diff(tr.v) / DT).max() <= LIM.a_max_m_s2 + 0.05
+    assert tr.v[0] == 0 and abs(tr.v[-1]) < 1e-9
+    assert np.allclose(tr.poses[-1, :2], [2.25, 2.25], atol=1e-6)
+    # one cap for the whole piece (the old way) would take at least this long
+    assert tr.duration_s < (4.0 + math.pi / 8) / (LIM.omega_max_rad_s * 0.25)

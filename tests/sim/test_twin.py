@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from twin_scenes import ROBOT_START, scene_with
 
-from trolleybot.frames import wrap_angle
+from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.settings import load_robot
 from trolleybot.sim.labels import OCCLUDED, VISIBLE
 from trolleybot.sim.robot import JointTargets
@@ -262,3 +262,18 @@ def test_trolley_casters_roll_and_swivel(twin):
     s1 = twin.client.getJointState(body, swivel)[0]
     assert abs(float(wrap_angle(s1 - s0))) > math.radians(10)
     assert twin.truth().collisions == ()
+
+
+def test_a_walking_person_stops_for_the_robot_and_walks_on_once_it_is_gone(twin):
+    start = scene_with().robot_start.xy_m
+    walker = dataclasses.replace(scene_with(people=[(0.0, 0.0)]).people[0], waypoints_m=((start[0] + 3.0, start[1]), (start[0] - 3.0, start[1])), speed_m_s=1.0)
+    twin.reset(0, dataclasses.replace(scene_with(), people=(walker,)))
+    for _ in range(80):  # 4 s: would reach and pass the robot at 3 m
+        twin.step(Command())
+    p = twin.truth().people[0]
+    assert p.x - start[0] > 0.5  # stopped short, on the near side
+    assert twin.truth().collisions == ()
+    twin.place_robot(Pose2(start[0], start[1] + 3.0, 0.0))  # out of the way
+    for _ in range(40):
+        twin.step(Command())
+    assert twin.truth().people[0].x < start[0]

@@ -108,6 +108,8 @@ def test_non_editable_install_carries_packages_and_yaml(tmp_path):
         assert (site / "trolleybot" / area / "__init__.py").is_file()
     for name in ("robot.yaml", "camera.yaml", "trolley.yaml", "mission.yaml", "scenes/default.yaml"):
         assert (site / "trolleybot" / "config_files" / name).is_file(), name
+    for name in ("umcp.onnx", "umcp.md"):  # the shipped model travels with the package
+        assert (site / "trolleybot" / "models" / name).is_file(), name
 
     # -S keeps the venv's .pth files (and so the editable finder) out; the venv's site-packages
     # still provides numpy, pybullet and yaml, after the install under test.
