@@ -81,6 +81,7 @@ class ExecutiveConfig:
     """How the executive does each state (SI units)."""
 
     observe_still_s: float = 1.0  # stand and look before turning
+    coarse_network_period_s: float = 0.2  # network rate while scanning and approaching (refine, dock: every frame)
     scan_rate_rad_s: float = 0.6  # turning in place while scanning for trolleys
     approach_limits: ProfileLimits = ProfileLimits(0.5, 0.4, 2.0, 0.9, 1.5, 6.0)
     transport_limits: ProfileLimits = ProfileLimits(0.35, 0.25, 1.5, 0.6, 1.0, 4.0)
@@ -107,8 +108,11 @@ class ExecutiveConfig:
     back_off_m: float = 0.75  # from the dock gap back to the staging distance
     corral_margin_m: float = 0.3  # trolleys this close to the corral count as delivered
     min_score: float = 0.5  # detections below this do not reach the tracker
+    trolley_inflate_m: tuple[float, float] = (0.15, 0.45)  # tracked trolleys grow by 2 sigma, within these bounds
+    min_track_score: float = 0.7  # a trolley to collect: its detections scored this on average
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
-    tracker: TrackerConfig = TrackerConfig(max_age_s=60.0, confirm_hits=3)
+    # trolleys stand still, but far views are biased: the process noise lets closer views win
+    tracker: TrackerConfig = TrackerConfig(position_noise_m_per_sqrt_s=0.1, yaw_noise_deg_per_sqrt_s=5.0, max_age_s=60.0, confirm_hits=3, merge_m=0.45)
     machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 30.0}))
 
 
@@ -159,6 +163,9 @@ class MissionExecutive:
         self._settled = 0.0
         self._retry = False
         self._arrive_t: float | None = None
+        self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
+        self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
+        self._net_t = -math.inf  # last frame the network ran on  # joint targets of the current grasp / opening move
         self._last_pose, self._last_t, self._follow_t0 = start, 0.0, 0.0
         self._joints = (robot.manipulator.lift_range_m[0], robot.manipulator.reach_range_m[0], robot.manipulator.gripper_open_m)
 
@@ -175,9 +182,19 @@ class MissionExecutive:
     def pose_in_map(self, odom: Pose2) -> Pose2:
         return self.start.compose(odom)
 
-    def wants_network(self) -> bool:
-        """Whether this state uses trolley detections (the network may be skipped otherwise)."""
-        return self.state in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.REFINE, State.DOCK, State.WAIT) and not self.machine.carrying
+    def wants_network(self, t: float) -> bool:
+        """Whether the frame at ``t`` should go through the network.
+
+        Refine and dock use every frame; scanning and approaching track trolleys at
+        ``coarse_network_period_s``; holding a trolley, nothing is detected (depth obstacles only).
+        """
+        if self.machine.carrying:
+            return False
+        if self.state in (State.REFINE, State.DOCK):
+            return True
+        if self.state in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.WAIT):
+            return t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
+        return False
 
     def step(self, robot: RobotState, percept: Percept | None) -> RobotCommand:
         """The command for this control period; a failure stops the robot and aborts."""
@@ -201,13 +218,22 @@ class MissionExecutive:
         self.last_percept_t = percept.t
         self.obstacles_map = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
         self.obstacles_t = percept.t
-        if not self.wants_network():
+        if not percept.network:
             return
-        poses = [p for p in percept.poses if p.score >= self.cfg.min_score and self._plausible(p, pose)]
+        self._net_t = percept.t
+        keep = [k for k, p in enumerate(percept.poses) if p.score >= self.cfg.min_score and self._plausible(p, pose)]
+        poses = [percept.poses[k] for k in keep]
         if self.target is not None and self.state in (State.DOCK, State.REFINE):
             # at the trolley: its fits go to the dock estimate, and close-range keypoint poses
             # (wheels out of view) would only start stray tracks
             self._collect_fit(poses, pose)
+            for k in keep:
+                p = percept.poses[k]
+                in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
+                if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) < self.cfg.target_match_m:
+                    self._seen_t, self._seen_pose = percept.t, in_map
+                    if k < len(percept.rear_plane) and percept.rear_plane[k]:
+                        self._rear_reason = percept.rear_plane[k]
             return
         self.tracker.update(percept.t, poses, robot.odom)
 
@@ -243,18 +269,20 @@ class MissionExecutive:
 
     def _candidates(self) -> list[tuple[int, Pose2]]:
         out = []
-        c = self.scene.corral
-        corral = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
-        m = self.cfg.corral_margin_m
         for tr in self.tracker.confirmed():
             p = self._track_pose(tr)
-            q = corral.inverse().compose(p)
-            if -m <= q.x <= c.depth_m + m and abs(q.y) <= c.width_m / 2 + m:
+            if self._in_corral(p) or tr.score < self.cfg.min_track_score:
                 continue
             if any(math.hypot(p.x - g.x, p.y - g.y) < 0.6 for g in self.given_up):
                 continue
             out.append((tr.id, p))
         return out
+
+    def _in_corral(self, p: Pose2) -> bool:
+        c = self.scene.corral
+        q = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw).inverse().compose(p)
+        m = self.cfg.corral_margin_m
+        return -m <= q.x <= c.depth_m + m and abs(q.y) <= c.width_m / 2 + m
 
     def _target_track(self):
         """The target's track: by id, else the confirmed track nearest its last estimate (tracks
@@ -342,8 +370,16 @@ class MissionExecutive:
             p = self._track_pose(tr)
             if held is not None and math.hypot(p.x - held.x, p.y - held.y) < 0.8:
                 continue  # the trolley in the gripper (its track may have a new id by now)
+            if self._in_corral(p) and any(math.hypot(p.x - d.x, p.y - d.y) < 0.5 for d in self.delivered):
+                continue  # one we left there: its slot pose (below) is exact, a far view of it is not
             rects.append(p)
-            obstacles.append(trolley_obstacle(p, self.trolley_cfg))
+            # a trolley is where the track says within its uncertainty: keep clear of all of it
+            sigma = math.sqrt(float(np.linalg.eigvalsh(tr.covariance[:2, :2]).max()))
+            grow = float(np.clip(2.0 * sigma, self.cfg.trolley_inflate_m[0], self.cfg.trolley_inflate_m[1]))
+            obstacles.append(Rect(p, self.trolley_cfg.length_m + 2 * grow, self.trolley_cfg.width_m + 2 * grow))
+        for d in self.delivered:
+            rects.append(d)
+            obstacles.append(trolley_obstacle(d, self.trolley_cfg))
         base = self._static_map
         pts = self.obstacles_map
         if len(pts) and self.machine.entered_t - self.obstacles_t < 1.0:
@@ -472,17 +508,17 @@ class MissionExecutive:
         if new:
             self.controller.stop()
             self.dock_samples = []
+            self._seen_t, self._seen_pose, self._rear_reason = -math.inf, self.target, "no fit tried"
         if len(self.dock_samples) >= self.cfg.refine_samples:
             self.target = self._mean_sample()
             self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, trolley at ({self.target.x:.3f}, {self.target.y:.3f}) m, {math.degrees(self.target.yaw):.1f} deg")
             return RobotCommand()
         if robot.t - self.machine.entered_t > self.cfg.refine_restage_s:
-            tr = self._target_track()
-            if tr is None or robot.t - tr.last_t > self.cfg.refine_restage_s:
+            if robot.t - self._seen_t > 1.0:
                 self.machine.handle(robot.t, "target_lost", "no detection of the target at the staging pose")
             else:
-                self.target = self._track_pose(tr)
-                self.machine.handle(robot.t, "target_moved", "no rear-plane fit from here: new staging pose from the keypoint estimate")
+                self.target = self._seen_pose
+                self.machine.handle(robot.t, "target_moved", f"no rear-plane fit from here ({self._rear_reason}): new staging pose from the keypoint estimate")
         return RobotCommand()
 
     def _mean_sample(self) -> Pose2:
@@ -541,6 +577,9 @@ class MissionExecutive:
         closed = (self._grasp_open[0], self._grasp_open[1], 0.0)
         joints, finished = self._joint_command(robot, closed)
         if robot.grasp == "holding":
+            # the trolley leaves with us: its tracks would otherwise stay where it stood
+            here = self.start.inverse().compose(self.target)
+            self.tracker.forget_near(np.array([here.x, here.y]), self.cfg.target_match_m)
             self.machine.handle(robot.t, "held", f"reach {closed[1] * 1000:.0f} mm")
         elif robot.grasp == "refused" or (finished and robot.t - self._phase_t > self.cfg.grasp_settle_s + self._move[0].duration_s):
             self._retry = True

@@ -37,7 +37,7 @@ class LocaliseConfig:
 
     min_keypoint_conf: float = 0.5  # [0, 1]; below this a keypoint is treated as not visible
     position_floor_m: float = 0.02  # standard deviation added to every position estimate
-    position_per_m: float = 0.04  # and this much per metre of range (bench localise: MAE ~4 % of range)
+    position_per_m: float = 0.05  # and this much per metre of range (bench localise: errors 3-6 % of range)
     yaw_floor_deg: float = 1.0  # standard deviation added to every yaw estimate
 
 

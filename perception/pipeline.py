@@ -29,6 +29,8 @@ class Percept:
     poses : one per localised trolley; ``method`` says ``"rear_plane"`` where the depth fit held
     detections : the detections the poses came from, same order
     obstacles : (N, 2) depth points standing on the floor, x, y in metres
+    rear_plane : per pose, why the rear-plane fit was not used (empty when it was)
+    network : whether the network ran on this frame (else only obstacles were computed)
     timings_ms : stage -> milliseconds
     """
 
@@ -36,6 +38,8 @@ class Percept:
     poses: tuple[TrolleyPose, ...]
     detections: tuple[Detection, ...]
     obstacles: np.ndarray
+    rear_plane: tuple[str, ...] = ()
+    network: bool = True
     timings_ms: dict[str, float] = field(default_factory=dict)
 
 
@@ -65,6 +69,7 @@ class Perception:
         timings["obstacles"] = (time.perf_counter() - t0) * 1e3
         poses: list[TrolleyPose] = []
         dets: list[Detection] = []
+        reasons: list[str] = []
         if detect:
             stages: dict[str, float] = {}
             found = self.detector.detect(rgb, stages)
@@ -80,5 +85,6 @@ class Perception:
                 timings["rear_plane"] = timings.get("rear_plane", 0.0) + (time.perf_counter() - t1) * 1e3
                 poses.append(r.pose)
                 dets.append(d)
+                reasons.append(r.reason)
         timings["total"] = (time.perf_counter() - t0) * 1e3
-        return Percept(t, tuple(poses), tuple(dets), obstacles, timings)
+        return Percept(t, tuple(poses), tuple(dets), obstacles, tuple(reasons), detect, timings)

@@ -129,6 +129,9 @@ def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np
     return n, best
 
 
+FACING_AWAY = "the rear panel does not face the camera"
+
+
 def refine_rear_plane(
     depth: np.ndarray,
     detection: Detection,
@@ -147,6 +150,14 @@ def refine_rear_plane(
     check_depth(depth, camera)
     trolley = trolley or default_trolley()
     result = _refine_once(depth, detection, pose, pose, camera, trolley, cfg)
+    if not result.used and result.reason == FACING_AWAY:
+        # the network's yaw is sometimes half a turn off (front and rear look alike from afar):
+        # a panel that fits with the flipped yaw settles which side we are looking at
+        flipped = replace(pose, yaw_rad=math.atan2(-math.sin(pose.yaw_rad), -math.cos(pose.yaw_rad)))
+        again = _refine_once(depth, detection, flipped, flipped, camera, trolley, cfg)
+        if not again.used:
+            return result
+        result, pose = again, flipped
     for _ in range(cfg.passes - 1):
         if not result.used:
             break
@@ -181,7 +192,7 @@ def _refine_once(
     # the panel faces the camera only when we look at the trolley's rear
     heading = np.array([math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)])
     if heading @ (pose.xy - cam_xy) <= 0.2 * rng_m:
-        return keep("the rear panel does not face the camera")
+        return keep(FACING_AWAY)
     corners = _to_base(pose, panel_corners(trolley, cfg.shrink_height, cfg.widen))
     uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
     if not in_front.all():

@@ -43,6 +43,7 @@ class Track:
     hits : measurements taken in
     last_t : time of the last measurement, s
     method : the last measurement's method
+    score : mean detection score of the measurements taken in
     """
 
     id: int
@@ -52,6 +53,7 @@ class Track:
     last_t: float
     method: str
     confirmed: bool = False
+    score: float = 0.0
 
     @property
     def pose(self) -> Pose2:
@@ -105,28 +107,49 @@ class Tracker:
                 continue
             used_t.add(i)
             used_m.add(j)
-            self._correct(self.tracks[i], *meas[j], t, poses[j].method)
+            self._correct(self.tracks[i], *meas[j], t, poses[j].method, poses[j].score)
         for j, (z, r) in enumerate(meas):
             if j not in used_m:
-                self.tracks.append(Track(self._next_id, z.copy(), r.copy(), 1, t, poses[j].method, self.cfg.confirm_hits <= 1))
+                self.tracks.append(Track(self._next_id, z.copy(), r.copy(), 1, t, poses[j].method, self.cfg.confirm_hits <= 1, poses[j].score))
                 self._next_id += 1
         self.tracks = [tr for tr in self.tracks if t - tr.last_t <= self.cfg.max_age_s]
         self._merge()
         return self.confirmed()
 
     def _merge(self) -> None:
-        """Drop a track that sits on a better one (a trolley seen at first with a biased pose
-        can start a second track before the two estimates meet)."""
-        keep: list[Track] = []
-        for tr in sorted(self.tracks, key=lambda k: (-k.hits, k.id)):
-            if all(math.hypot(*(tr.mean[:2] - k.mean[:2])) > self.cfg.merge_m for k in keep):
-                keep.append(tr)
-        self.tracks = sorted(keep, key=lambda k: k.id)
+        """Merge tracks that sit on one trolley into one.
+
+        Far views of a trolley are biased the same way frame after frame, so a track built from
+        them is surer of itself than it should be, and closer views, which disagree, start a
+        second track. The merged track keeps the state of the one with the more precise
+        position (the closer views) and the identity (id, hits, confirmation) of the older one,
+        so the mission's target keeps its id while its estimate improves.
+        """
+        out: list[Track] = []
+        for tr in sorted(self.tracks, key=lambda k: k.id):
+            twin = next((k for k in out if math.hypot(*(tr.mean[:2] - k.mean[:2])) <= self.cfg.merge_m), None)
+            if twin is None:
+                out.append(tr)
+                continue
+            if np.trace(tr.covariance[:2, :2]) < np.trace(twin.covariance[:2, :2]):
+                twin.mean, twin.covariance, twin.method = tr.mean, tr.covariance, tr.method
+            twin.score = (twin.score * twin.hits + tr.score * tr.hits) / (twin.hits + tr.hits)
+            twin.hits += tr.hits
+            twin.last_t = max(twin.last_t, tr.last_t)
+            twin.confirmed = twin.confirmed or tr.confirmed or twin.hits >= self.cfg.confirm_hits
+        self.tracks = out
+
+    def forget_near(self, xy_odom: np.ndarray, radius_m: float) -> list[int]:
+        """Drop the tracks within ``radius_m`` of ``xy_odom (2,)``: a trolley the robot picked up
+        is no longer where it was seen. Returns the dropped ids."""
+        gone = [tr.id for tr in self.tracks if math.hypot(*(tr.mean[:2] - np.asarray(xy_odom))) <= radius_m]
+        self.tracks = [tr for tr in self.tracks if tr.id not in gone]
+        return gone
 
     def confirmed(self) -> list[Track]:
         return [tr for tr in self.tracks if tr.confirmed]
 
-    def _correct(self, tr: Track, z: np.ndarray, r: np.ndarray, t: float, method: str) -> None:
+    def _correct(self, tr: Track, z: np.ndarray, r: np.ndarray, t: float, method: str, score: float) -> None:
         innov = z - tr.mean
         innov[2] = _wrap(innov[2])
         S = tr.covariance + r
@@ -134,6 +157,7 @@ class Tracker:
         tr.mean = tr.mean + K @ innov
         tr.mean[2] = _wrap(tr.mean[2])
         tr.covariance = (np.eye(3) - K) @ tr.covariance
+        tr.score += (score - tr.score) / (tr.hits + 1)
         tr.hits += 1
         tr.last_t = t
         tr.method = method

@@ -142,7 +142,7 @@ def run_mission(
                         dropped += 1
                     else:
                         try:
-                            percept = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network())
+                            percept = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network(obs.t))
                             frames += 1
                             if "inference" in percept.timings_ms:
                                 net_ms.append(percept.timings_ms["total"])
@@ -180,7 +180,7 @@ def run_mission(
                     if ev.event == "trolley_found":
                         current = None
                         _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
-                    if ev.event == "refined":
+                    if ev.event in ("refined", "target_lost"):
                         _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
                     if ev.event in ("docked", "dock_out_of_tolerance"):
                         truth = twin.truth()
@@ -245,6 +245,8 @@ def run_mission(
             "trolleys_in_scene": len(trolleys),
             "trolleys": trolleys,
             "collisions": [{"t": c.t, "kind": c.kind, "body": c.body} for c in truth.collisions],
+            "odometry_error_m": math.hypot(*(np.array(odom_path[-1][:2]) - np.array(gt_path[-1][:2]))) if gt_path else 0.0,
+            "odometry_yaw_error_deg": abs(math.degrees(math.atan2(math.sin(odom_path[-1][2] - gt_path[-1][2]), math.cos(odom_path[-1][2] - gt_path[-1][2])))) if gt_path else 0.0,
             "sim_time_s": obs.t,
             "wall_time_s": wall,
             "perception": {

@@ -90,8 +90,22 @@ def test_keeps_the_keypoint_pose_when_the_depth_is_useless(twin):
     assert result.pose == start
     far = refine_rear_plane(image.depth, det, _pose(Pose2(4.0, 0.0, 0.0)), twin.camera_model)
     assert not far.used and "beyond" in far.reason
-    front = refine_rear_plane(image.depth, det, _pose(truth, dyaw_deg=180.0), twin.camera_model)
-    assert not front.used and "face" in front.reason
+
+
+def test_a_half_turn_yaw_error_is_settled_by_the_panel(twin):
+    # the network's yaw can be 180 deg off; the panel fits only one way round
+    image, det, truth = _view(twin, 1.0, 0.05, 10.0)
+    result = refine_rear_plane(image.depth, det, _pose(truth, 0.03, 0.02, 180.0), twin.camera_model)
+    assert result.used, result.reason
+    assert math.hypot(result.pose.x_m - truth.x, result.pose.y_m - truth.y) < 0.02
+    assert abs(math.degrees(math.atan2(math.sin(result.pose.yaw_rad - truth.yaw), math.cos(result.pose.yaw_rad - truth.yaw)))) < 1.0
+
+
+def test_a_trolley_seen_from_the_front_is_not_fitted(twin):
+    image, det, truth = _view(twin, 1.0, 0.0, 180.0)
+    for dyaw in (0.0, 180.0):
+        result = refine_rear_plane(image.depth, det, _pose(truth, dyaw_deg=dyaw), twin.camera_model)
+        assert not result.used, (dyaw, result.pose)
 
 
 def test_depth_of_the_wrong_kind_is_an_error(twin):

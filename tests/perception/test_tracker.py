@@ -7,7 +7,7 @@ import pytest
 
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
-from trolleybot.perception.tracker import Tracker, pose_to_odom
+from trolleybot.perception.tracker import Tracker, TrackerConfig, pose_to_odom
 
 
 def _m(x, y, yaw=0.0, sigma=0.05):
@@ -62,3 +62,25 @@ def test_pose_to_odom_rotates_position_yaw_and_covariance():
     z, r = pose_to_odom(TrolleyPose(1.0, 0.0, 0.0, np.diag([0.04, 0.01, 0.001]), "umcp", 6, 1.0), Pose2(1.0, 2.0, math.pi / 2))
     assert np.allclose(z, [1.0, 3.0, math.pi / 2])
     assert np.allclose(np.diag(r), [0.01, 0.04, 0.001])
+
+
+def test_forget_near_drops_the_tracks_of_a_trolley_picked_up():
+    tr = Tracker(TrackerConfig(confirm_hits=1))
+    base = Pose2(0.0, 0.0, 0.0)
+    tr.update(0.0, [_m(2.0, 0.0), _m(5.0, 1.0)], base)
+    assert len(tr.confirmed()) == 2
+    gone = tr.forget_near(np.array([2.1, 0.0]), 0.5)
+    assert len(gone) == 1 and [t.pose.x for t in tr.confirmed()] == [pytest.approx(5.0)]
+
+
+def test_two_tracks_of_one_trolley_merge_keeping_the_old_id_and_the_precise_state():
+    tr = Tracker(TrackerConfig(confirm_hits=1, gate_chi2=1.0))
+    base = Pose2(0.0, 0.0, 0.0)
+    for k in range(3):  # far, biased views
+        tr.update(0.1 * k, [_m(3.0, 0.0, sigma=0.05)], base)
+    # a close, precise view of the same trolley: outside the gate, so it starts a track, which merges
+    tr.update(0.4, [_m(3.25, 0.1, sigma=0.005)], base)
+    assert len(tr.tracks) == 1
+    merged = tr.tracks[0]
+    assert merged.id == 1 and merged.confirmed and merged.hits == 4
+    assert merged.mean[0] == pytest.approx(3.25)
