@@ -109,6 +109,9 @@ class ExecutiveConfig:
     corral_margin_m: float = 0.3  # trolleys this close to the corral count as delivered
     min_score: float = 0.5  # detections below this do not reach the tracker
     trolley_inflate_m: tuple[float, float] = (0.15, 0.45)  # tracked trolleys grow by 2 sigma, within these bounds
+    unseen_s: float = 1.5  # a track in plain view and not detected this long is dropped
+    unseen_range_m: tuple[float, float] = (1.2, 6.0)  # "plain view": this range from the camera
+    unseen_bearing_deg: float = 20.0  # and within this bearing (the image's half width is 27 deg)
     min_track_score: float = 0.7  # a trolley to collect: its detections scored this on average
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
     # trolleys stand still, but far views are biased: the process noise lets closer views win
@@ -226,16 +229,34 @@ class MissionExecutive:
         if self.target is not None and self.state in (State.DOCK, State.REFINE):
             # at the trolley: its fits go to the dock estimate, and close-range keypoint poses
             # (wheels out of view) would only start stray tracks
-            self._collect_fit(poses, pose)
             for k in keep:
                 p = percept.poses[k]
                 in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
-                if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) < self.cfg.target_match_m:
-                    self._seen_t, self._seen_pose = percept.t, in_map
-                    if k < len(percept.rear_plane) and percept.rear_plane[k]:
-                        self._rear_reason = percept.rear_plane[k]
+                if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) >= self.cfg.target_match_m:
+                    continue
+                self._seen_t, self._seen_pose = percept.t, in_map
+                fit = percept.rear_plane[k] if k < len(percept.rear_plane) else None
+                if fit is not None and fit.used and fit.lateral_from_plane:
+                    self._collect_fit(p, in_map)
+                elif fit is not None:
+                    self._rear_reason = fit.reason or "the panel's edges were not both seen"
             return
         self.tracker.update(percept.t, poses, robot.odom)
+        self._forget_unseen(percept.t, robot.odom)
+
+    def _forget_unseen(self, t: float, odom: Pose2) -> None:
+        """Drop tracks that stand in plain view but have not been detected for a while: the
+        trolley was moved (or never was one). A person in front of it only delays its return."""
+        cam = self.robot_cfg.camera_mount
+        lo, hi = self.cfg.unseen_range_m
+        gone = []
+        for tr in self.tracker.confirmed():
+            q = odom.inverse().transform_points(tr.mean[None, :2])[0] - (cam.x_m, cam.y_m)
+            bearing = abs(math.degrees(math.atan2(q[1], q[0])))
+            if lo <= math.hypot(*q) <= hi and bearing <= self.cfg.unseen_bearing_deg and t - tr.last_t > self.cfg.unseen_s:
+                gone.append(tr.id)
+        if gone:
+            self.tracker.forget(gone)
 
     def _plausible(self, p: TrolleyPose, pose: Pose2) -> bool:
         """A trolley stands inside the hall, clear of walls and furniture, and is not the held one."""
@@ -250,19 +271,15 @@ class MissionExecutive:
         x = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
         return math.hypot(p.x_m - x, p.y_m) < 0.5
 
-    def _collect_fit(self, poses: list[TrolleyPose], pose: Pose2) -> None:
-        """Keep rear-plane fits of the target taken from far enough for depth."""
+    def _collect_fit(self, p: TrolleyPose, in_map: Pose2) -> None:
+        """Keep a rear-plane fit of the target (both panel edges seen) taken from far enough for depth."""
         cam_x = self.robot_cfg.camera_mount.x_m
         face = -self.trolley_cfg.panel_rear_face_x_m()
-        for p in poses:
-            if p.method != "rear_plane":
-                continue
-            in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
-            if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) > self.cfg.refine_match_m:
-                continue
-            if math.hypot(p.x_m - cam_x, p.y_m) - face < self.cfg.dock_refresh_min_m:
-                continue
-            self.dock_samples.append(in_map.as_array())
+        if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) > self.cfg.refine_match_m:
+            return
+        if math.hypot(p.x_m - cam_x, p.y_m) - face < self.cfg.dock_refresh_min_m:
+            return
+        self.dock_samples.append(in_map.as_array())
 
     def _track_pose(self, track) -> Pose2:
         return self.start.compose(track.pose)
@@ -463,7 +480,7 @@ class MissionExecutive:
 
     def _follow(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         self._last_pose, self._last_t = pose, robot.t
-        if new and self.state == State.TRANSPORT and self.trajectory is None:
+        if new and self.state == State.TRANSPORT and self.machine.events[-1].event == "held":
             # straight from the grasp: plan the transport leg here (after a wait, plan did it)
             try:
                 self.trajectory, self.plan_goal = self._make_plan(pose)

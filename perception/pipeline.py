@@ -16,7 +16,7 @@ from trolleybot.camera_model import PinholeCamera
 from trolleybot.perception.detector import Detection, Detector, ImageError
 from trolleybot.perception.localise import TrolleyPose, localise
 from trolleybot.perception.obstacles import ObstacleConfig, depth_obstacles
-from trolleybot.perception.rear_plane import RearPlaneConfig, check_depth, refine_rear_plane
+from trolleybot.perception.rear_plane import RearPlaneConfig, RearPlaneResult, check_depth, refine_rear_plane
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ class Percept:
     poses : one per localised trolley; ``method`` says ``"rear_plane"`` where the depth fit held
     detections : the detections the poses came from, same order
     obstacles : (N, 2) depth points standing on the floor, x, y in metres
-    rear_plane : per pose, why the rear-plane fit was not used (empty when it was)
+    rear_plane : per pose, its rear-plane result (``used``, ``reason``, ``lateral_from_plane``)
     network : whether the network ran on this frame (else only obstacles were computed)
     timings_ms : stage -> milliseconds
     """
@@ -38,7 +38,7 @@ class Percept:
     poses: tuple[TrolleyPose, ...]
     detections: tuple[Detection, ...]
     obstacles: np.ndarray
-    rear_plane: tuple[str, ...] = ()
+    rear_plane: tuple[RearPlaneResult, ...] = ()
     network: bool = True
     timings_ms: dict[str, float] = field(default_factory=dict)
 
@@ -69,7 +69,7 @@ class Perception:
         timings["obstacles"] = (time.perf_counter() - t0) * 1e3
         poses: list[TrolleyPose] = []
         dets: list[Detection] = []
-        reasons: list[str] = []
+        reasons: list[RearPlaneResult] = []
         if detect:
             stages: dict[str, float] = {}
             found = self.detector.detect(rgb, stages)
@@ -85,6 +85,6 @@ class Perception:
                 timings["rear_plane"] = timings.get("rear_plane", 0.0) + (time.perf_counter() - t1) * 1e3
                 poses.append(r.pose)
                 dets.append(d)
-                reasons.append(r.reason)
+                reasons.append(r)
         timings["total"] = (time.perf_counter() - t0) * 1e3
         return Percept(t, tuple(poses), tuple(dets), obstacles, tuple(reasons), detect, timings)

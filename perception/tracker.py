@@ -28,7 +28,8 @@ class TrackerConfig:
     gate_chi2: float = 11.34  # 99 % for 3 degrees of freedom
     confirm_hits: int = 2
     max_age_s: float = 5.0
-    merge_m: float = 0.35  # two tracks this close are one trolley: the one with fewer hits goes
+    merge_m: float = 0.35  # two tracks this close are one trolley (see ``_merge``)
+    yaw_ambiguous_methods: tuple[str, ...] = ("umcp", "epnp")  # their yaw may be half a turn off
 
 
 @dataclass
@@ -91,12 +92,12 @@ class Tracker:
         q = np.diag([self.cfg.position_noise_m_per_sqrt_s**2, self.cfg.position_noise_m_per_sqrt_s**2, math.radians(self.cfg.yaw_noise_deg_per_sqrt_s) ** 2]) * dt
         for tr in self.tracks:
             tr.covariance = tr.covariance + q
-        meas = [pose_to_odom(p, base_in_odom) for p in poses if np.isfinite([p.x_m, p.y_m, p.yaw_rad]).all()]
+        poses = [p for p in poses if np.isfinite([p.x_m, p.y_m, p.yaw_rad]).all()]
+        meas = [pose_to_odom(p, base_in_odom) for p in poses]
         pairs = []
         for j, (z, r) in enumerate(meas):
             for i, tr in enumerate(self.tracks):
-                innov = z - tr.mean
-                innov[2] = _wrap(innov[2])
+                innov = self._innovation(z, tr, poses[j].method)
                 S = tr.covariance + r
                 d2 = float(innov @ np.linalg.solve(S, innov))
                 if d2 <= self.cfg.gate_chi2:
@@ -142,16 +143,27 @@ class Tracker:
     def forget_near(self, xy_odom: np.ndarray, radius_m: float) -> list[int]:
         """Drop the tracks within ``radius_m`` of ``xy_odom (2,)``: a trolley the robot picked up
         is no longer where it was seen. Returns the dropped ids."""
-        gone = [tr.id for tr in self.tracks if math.hypot(*(tr.mean[:2] - np.asarray(xy_odom))) <= radius_m]
-        self.tracks = [tr for tr in self.tracks if tr.id not in gone]
-        return gone
+        return self.forget([tr.id for tr in self.tracks if math.hypot(*(tr.mean[:2] - np.asarray(xy_odom))) <= radius_m])
+
+    def forget(self, ids: list[int]) -> list[int]:
+        """Drop the tracks ``ids`` (a trolley that should have been seen and was not)."""
+        self.tracks = [tr for tr in self.tracks if tr.id not in ids]
+        return list(ids)
 
     def confirmed(self) -> list[Track]:
         return [tr for tr in self.tracks if tr.confirmed]
 
-    def _correct(self, tr: Track, z: np.ndarray, r: np.ndarray, t: float, method: str, score: float) -> None:
+    def _innovation(self, z: np.ndarray, tr: Track, method: str) -> np.ndarray:
+        """``z - mean`` with the yaw wrapped; a keypoint yaw half a turn from the track's is
+        taken as the front/rear ambiguity of the network and flipped (depth fits are not)."""
         innov = z - tr.mean
         innov[2] = _wrap(innov[2])
+        if method in self.cfg.yaw_ambiguous_methods and abs(innov[2]) > math.pi / 2:
+            innov[2] = _wrap(innov[2] + math.pi)
+        return innov
+
+    def _correct(self, tr: Track, z: np.ndarray, r: np.ndarray, t: float, method: str, score: float) -> None:
+        innov = self._innovation(z, tr, method)
         S = tr.covariance + r
         K = tr.covariance @ np.linalg.inv(S)
         tr.mean = tr.mean + K @ innov

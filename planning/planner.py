@@ -82,7 +82,13 @@ def seed_planners(seed: int) -> None:
     path shortcutting is time-limited, so plans repeat exactly only on an idle machine)."""
     from ompl import util as ou
 
-    ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)
+    global _SEEDED
+    if not _SEEDED:  # OMPL refuses (and complains) once its generators exist
+        ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)
+        _SEEDED = True
+
+
+_SEEDED = False
 
 
 class Planner:

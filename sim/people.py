@@ -1,8 +1,8 @@
 """People in the hall: kinematic bodies that stand or walk a closed loop of waypoints.
 
 A walking person keeps to their loop but, like people do, stops rather than walk into the robot
-(or the trolley it holds) and goes on once the way is clear; a robot that drives into a person
-still collides.
+(or the trolley it holds), steps back when the robot comes at them, and goes on once the way is
+clear. A person who stands (no loop) does not move: a robot that drives into them collides.
 """
 
 from __future__ import annotations
@@ -66,12 +66,21 @@ class SimPerson:
         if self.hold is not None or len(self.points) == 1 or self.cfg.speed_m_s == 0:
             return
         here = self.pose()
-        ahead = self._pose_at_distance(self.walked_m + self.cfg.speed_m_s * dt)
-        for bx, by, r in blockers:
-            d_next = math.hypot(ahead.x - bx, ahead.y - by)
-            if d_next < BODY_RADIUS_M + r + YIELD_GAP_M and d_next < math.hypot(here.x - bx, here.y - by):
-                return
-        self.walked_m += self.cfg.speed_m_s * dt
+        step = self.cfg.speed_m_s * dt
+        ahead = self._pose_at_distance(self.walked_m + step)
+        back = self._pose_at_distance(self.walked_m - step)
+
+        def closes_in(p: Pose2, gap: float) -> bool:
+            return any(
+                math.hypot(p.x - bx, p.y - by) < BODY_RADIUS_M + r + gap and math.hypot(p.x - bx, p.y - by) < math.hypot(here.x - bx, here.y - by)
+                for bx, by, r in blockers
+            )
+
+        crowded = any(math.hypot(here.x - bx, here.y - by) < BODY_RADIUS_M + r + YIELD_GAP_M / 2 for bx, by, r in blockers)
+        if crowded and not closes_in(back, YIELD_GAP_M):
+            self.walked_m -= step  # something comes at us: step back along the way we came
+        elif not closes_in(ahead, YIELD_GAP_M):
+            self.walked_m += step
 
     def pose(self) -> Pose2:
         """Pose (world) now, facing the walking direction (or the held pose)."""

@@ -84,3 +84,16 @@ def test_two_tracks_of_one_trolley_merge_keeping_the_old_id_and_the_precise_stat
     merged = tr.tracks[0]
     assert merged.id == 1 and merged.confirmed and merged.hits == 4
     assert merged.mean[0] == pytest.approx(3.25)
+
+
+def test_a_keypoint_yaw_half_a_turn_off_is_read_as_the_same_trolley_but_a_depth_fit_is_not():
+    tr = Tracker(TrackerConfig(confirm_hits=1))
+    base = Pose2(0.0, 0.0, 0.0)
+    for k in range(3):
+        tr.update(0.1 * k, [_m(3.0, 0.0, 0.5)], base)
+    tr.update(0.4, [_m(3.0, 0.0, 0.5 + math.pi - 0.1)], base)  # front/rear confusion of the network
+    assert len(tr.tracks) == 1 and abs(tr.tracks[0].mean[2] - 0.5) < 0.06
+    fit = TrolleyPose(3.0, 0.0, 0.5 + math.pi, np.diag([1e-4, 1e-4, 1e-4]), "rear_plane", 6, 0.9)
+    tr.update(0.5, [fit], base)  # the panel says the other way round: that wins the merge
+    assert len(tr.tracks) == 1 and tr.tracks[0].id == 1
+    assert abs(math.atan2(math.sin(tr.tracks[0].mean[2] - (0.5 + math.pi)), math.cos(tr.tracks[0].mean[2] - (0.5 + math.pi)))) < 0.05

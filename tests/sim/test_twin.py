@@ -277,3 +277,13 @@ def test_a_walking_person_stops_for_the_robot_and_walks_on_once_it_is_gone(twin)
     for _ in range(40):
         twin.step(Command())
     assert twin.truth().people[0].x < start[0]
+
+
+def test_a_walking_person_steps_back_from_a_robot_driving_at_them(twin):
+    start = scene_with().robot_start.xy_m
+    # the walker comes towards the robot, which drives towards the walker
+    walker = dataclasses.replace(scene_with(people=[(0.0, 0.0)]).people[0], waypoints_m=((start[0] + 3.0, start[1]), (start[0] - 3.0, start[1])), speed_m_s=0.8)
+    twin.reset(0, dataclasses.replace(scene_with(), people=(walker,)))
+    for _ in range(100):  # 5 s at 0.3 m/s
+        twin.step(Command(0.3, 0.0))
+    assert twin.truth().collisions == ()
