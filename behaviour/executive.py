@@ -8,8 +8,9 @@ start pose in it, from which odometry carries on (map -> odom is fixed).
 
 Per state (``state_machine.py`` holds the transitions and recovery rules):
 
-- observe / search: stand, then turn a full circle while the tracker collects trolleys; take
-  the nearest one not already in the corral;
+- observe / search: stand, then turn a full circle while the tracker collects trolleys; match
+  the circle's depth points to the map to correct odometry drift (``planning/relocalise.py``);
+  take the nearest trolley not already in the corral;
 - plan: an OMPL path to the staging pose behind the target (or, holding a trolley, to a free
   corral slot), time-parameterised by Ruckig;
 - approach / transport: MPC path tracking; stop when depth shows something on the path ahead,
@@ -43,6 +44,7 @@ from trolleybot.planning.footprint import robot_footprint, transport_footprint, 
 from trolleybot.planning.planner import Planner, PlanningError
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
+from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
@@ -84,7 +86,10 @@ class ExecutiveConfig:
     coarse_network_period_s: float = 0.2  # network rate while scanning and approaching (refine, dock: every frame)
     scan_rate_rad_s: float = 0.6  # turning in place while scanning for trolleys
     approach_limits: ProfileLimits = ProfileLimits(0.5, 0.4, 2.0, 0.9, 1.5, 6.0)
-    transport_limits: ProfileLimits = ProfileLimits(0.35, 0.25, 1.5, 0.6, 1.0, 4.0)
+    # with a trolley: gentle turns, or its casters drag the drive wheels sideways and odometry
+    # drifts (4-5 deg over a mission measured with 0.25 m turns at 0.6 rad/s)
+    transport_limits: ProfileLimits = ProfileLimits(0.35, 0.25, 1.5, 0.35, 0.6, 3.0)
+    transport_turning_radius_m: float = 0.7
     back_off_limits: ProfileLimits = ProfileLimits(0.2, 0.2, 1.0, 0.5, 1.0, 4.0)
     replan_shift_m: float = 0.4  # the target's staging pose moved this much: plan again
     replan_turn_deg: float = 25.0
@@ -112,6 +117,9 @@ class ExecutiveConfig:
     unseen_s: float = 1.5  # a track in plain view and not detected this long is dropped
     unseen_range_m: tuple[float, float] = (1.2, 6.0)  # "plain view": this range from the camera
     unseen_bearing_deg: float = 20.0  # and within this bearing (the image's half width is 27 deg)
+    relocalise: RelocaliseConfig = RelocaliseConfig()
+    scan_point_stride: int = 3  # keep every 3rd depth obstacle point of a scan frame
+    scan_trolley_clear_m: float = 0.7  # scan points this close to a trolley are not map structure
     min_track_score: float = 0.7  # a trolley to collect: its detections scored this on average
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
     # trolleys stand still, but far views are biased: the process noise lets closer views win
@@ -168,7 +176,9 @@ class MissionExecutive:
         self._arrive_t: float | None = None
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
-        self._net_t = -math.inf  # last frame the network ran on  # joint targets of the current grasp / opening move
+        self._net_t = -math.inf  # last frame the network ran on
+        self._scan_points: list[np.ndarray] = []  # depth points of the current scan, odom
+        self.relocalisations: list[dict] = []  # joint targets of the current grasp / opening move
         self._last_pose, self._last_t, self._follow_t0 = start, 0.0, 0.0
         self._joints = (robot.manipulator.lift_range_m[0], robot.manipulator.reach_range_m[0], robot.manipulator.gripper_open_m)
 
@@ -184,6 +194,11 @@ class MissionExecutive:
 
     def pose_in_map(self, odom: Pose2) -> Pose2:
         return self.start.compose(odom)
+
+    def wants_frames(self) -> bool:
+        """Whether camera frames are of use now. Holding a trolley on the move, the trolley's
+        rear panel, 7 cm from the lens, fills the whole image: there is nothing to see."""
+        return not (self.machine.carrying and self.state == State.TRANSPORT)
 
     def wants_network(self, t: float) -> bool:
         """Whether the frame at ``t`` should go through the network.
@@ -221,6 +236,8 @@ class MissionExecutive:
         self.last_percept_t = percept.t
         self.obstacles_map = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
         self.obstacles_t = percept.t
+        if self.state in (State.OBSERVE, State.SEARCH) and len(percept.obstacles):
+            self._scan_points.append(robot.odom.transform_points(percept.obstacles[:: self.cfg.scan_point_stride]))
         if not percept.network:
             return
         self._net_t = percept.t
@@ -353,6 +370,7 @@ class MissionExecutive:
     def _observe(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         if new:
             self._scan = _Scan(robot.t)
+            self._scan_points = []
             self.controller.stop()
         scan = self._scan
         if robot.t - scan.t0 < self.cfg.observe_still_s:
@@ -362,6 +380,7 @@ class MissionExecutive:
         scan.last_yaw = pose.yaw
         if scan.turned < 2 * math.pi:
             return RobotCommand(0.0, self.cfg.scan_rate_rad_s)
+        self._relocalise(robot.t)
         found = self._candidates()
         if found:
             tid, p = min(found, key=lambda c: math.hypot(c[1].x - pose.x, c[1].y - pose.y))
@@ -372,6 +391,21 @@ class MissionExecutive:
         else:
             self.machine.handle(robot.t, "nothing_seen", "full turn without a trolley")
         return RobotCommand()
+
+    def _relocalise(self, t: float) -> None:
+        """Match the scan's depth points to the map; correct map <- odom when the match is good."""
+        if not self._scan_points:
+            return
+        pts = np.vstack(self._scan_points)
+        self._scan_points = []
+        movable = [self._track_pose(tr) for tr in self.tracker.tracks] + list(self.delivered)
+        keep = np.ones(len(pts), bool)
+        in_map = self.start.transform_points(pts)
+        for p in movable:  # trolleys are not in the map
+            keep &= np.hypot(in_map[:, 0] - p.x, in_map[:, 1] - p.y) > self.cfg.scan_trolley_clear_m
+        result = match_scan(self._static_map, pts[keep], self.start, self.cfg.relocalise)
+        self.relocalisations.append({"t": round(t, 2), "accepted": result.accepted, "detail": result.describe()})
+        self.start = result.map_from_odom
 
     def _world(self, with_target: bool) -> WorldMap:
         """The map plus trolleys from the tracker and fresh depth obstacles."""
@@ -440,7 +474,7 @@ class MissionExecutive:
             goal = release_pose(slot, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
             finish = slot.inverse().compose(corral_entry(self.scene)).x * -1 + 0.5
             planner = Planner(self._world(with_target=False), self.plan_cfg)
-            path = planner.plan(pose, goal, transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m), straight_finish_m=finish)
+            path = planner.plan(pose, goal, transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m), straight_finish_m=finish, turning_radius_m=self.cfg.transport_turning_radius_m)
             return time_parameterise(path.poses, self.cfg.transport_limits, dt), goal
         goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
         planner = Planner(self._world(with_target=True), self.plan_cfg)

@@ -104,10 +104,12 @@ class Planner:
         d = self.world.clearance(footprint.in_map(pose))
         return bool(np.all(d > self.cfg.clearance_margin_m))
 
-    def plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None = None, straight_finish_m: float = 0.0) -> Path:
+    def plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None = None, straight_finish_m: float = 0.0, turning_radius_m: float | None = None) -> Path:
         """A path from ``start`` to ``goal``; with ``straight_finish_m`` the last stretch is a
         straight drive along the goal's heading (into a corral lane, onto a dock), which a sampling
-        planner finds hard in a narrow passage and a straight line solves exactly."""
+        planner finds hard in a narrow passage and a straight line solves exactly.
+        ``turning_radius_m`` overrides the configured Reeds-Shepp radius (wider turns with a
+        trolley in the gripper, whose casters must swivel through every turn)."""
         t0 = time.perf_counter()
         if not self.is_free(start, footprint):
             raise StartOccupied(f"start ({start.x:.2f}, {start.y:.2f}, {math.degrees(start.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
@@ -119,19 +121,20 @@ class Planner:
             blocked = [p for p in line if not self.is_free(p, footprint)]
             if blocked:
                 raise GoalOccupied(f"the straight {straight_finish_m:.2f} m finish into the goal is blocked for the {footprint.name} footprint at ({blocked[0].x:.2f}, {blocked[0].y:.2f})")
-            head = self._plan(start, line[0], footprint, time_limit_s, t0)
+            head = self._plan(start, line[0], footprint, time_limit_s, t0, turning_radius_m)
             tail = np.array([[p.x, p.y, p.yaw] for p in line[1:]])
             poses = np.vstack((head.poses, tail))
             return Path(poses, head.length_m + straight_finish_m, time.perf_counter() - t0, footprint.name)
-        return self._plan(start, goal, footprint, time_limit_s, t0)
+        return self._plan(start, goal, footprint, time_limit_s, t0, turning_radius_m)
 
-    def _plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None, t0: float) -> Path:
+    def _plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None, t0: float, turning_radius_m: float | None = None) -> Path:
         from ompl import base as ob
         from ompl import geometric as og
 
         if not self._connected(start, goal, footprint):
             raise NoPathFound(f"no corridor wide enough for the {footprint.name} footprint joins start and goal")
-        space = ob.ReedsSheppStateSpace(self.cfg.turning_radius_m) if self.cfg.state_space == "reeds_shepp" else ob.SE2StateSpace()
+        radius = self.cfg.turning_radius_m if turning_radius_m is None else turning_radius_m
+        space = ob.ReedsSheppStateSpace(radius) if self.cfg.state_space == "reeds_shepp" else ob.SE2StateSpace()
         sx, sy = self.world.scene.hall.size_m
         bounds = ob.RealVectorBounds(2)
         bounds.setLow(0, -sx / 2)

@@ -161,6 +161,7 @@ def run_mission(
                         recorder.image(robot.t, obs.image.rgb)
                     if percept is not None:
                         recorder.trolleys(robot.t, [tr.pose for tr in mission.tracker.confirmed()])
+                twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
                 obs = twin.step(Command(cmd.v, cmd.omega, joints))
                 truth = twin.truth()
                 if recorder is not None:
@@ -257,6 +258,7 @@ def run_mission(
                 "frame_ms_median": float(np.median(net_ms)) if net_ms else None,
             },
             "faults": fs.log,
+            "relocalisations": mission.relocalisations,
             "events": [e.as_dict() for e in mission.machine.events],
             "snapshots": snaps,
             "bag": "bag" if bag else None,

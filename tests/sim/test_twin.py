@@ -287,3 +287,16 @@ def test_a_walking_person_steps_back_from_a_robot_driving_at_them(twin):
     for _ in range(100):  # 5 s at 0.3 m/s
         twin.step(Command(0.3, 0.0))
     assert twin.truth().collisions == ()
+
+
+def test_at_the_dock_the_trolley_fills_the_camera_image(twin):
+    # why the mission renders no frames while it carries a trolley: there is nothing else to see
+    from trolleybot.planning.poses import dock_pose
+    from trolleybot.settings import load_planning
+
+    twin.reset(0, scene_with(trolleys=[(ROBOT_START[0] + 3.0, ROBOT_START[1] + 1.0, 30.0)]))
+    truth = twin.truth().trolleys[0]
+    twin.place_robot(dock_pose(truth.pose, twin.robot_cfg, twin.trolley_cfg, load_planning()))
+    twin.render()
+    seg = twin.frame_truth().render.segmentation
+    assert (seg == truth.body).mean() > 0.99
