@@ -41,7 +41,7 @@ from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.perception.tracker import Tracker, TrackerConfig
 from trolleybot.planning.footprint import robot_footprint, transport_footprint, trolley_offset_when_held
-from trolleybot.planning.planner import Planner, PlanningError
+from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
 from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
@@ -476,9 +476,17 @@ class MissionExecutive:
             planner = Planner(self._world(with_target=False), self.plan_cfg)
             path = planner.plan(pose, goal, transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m), straight_finish_m=finish, turning_radius_m=self.cfg.transport_turning_radius_m)
             return time_parameterise(path.poses, self.cfg.transport_limits, dt), goal
-        goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
         planner = Planner(self._world(with_target=True), self.plan_cfg)
-        path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
+        goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        try:
+            path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
+        except GoalOccupied:
+            # the network mistakes a trolley's front for its rear now and then: a staging pose
+            # inside furniture says so; the rear panel will tell at the other side
+            flipped = Pose2(self.target.x, self.target.y, float(wrap_angle(self.target.yaw + math.pi)))
+            goal = staging_pose(flipped, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+            path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
+            self.target = flipped
         return time_parameterise(path.poses, self.cfg.approach_limits, dt), goal
 
     def _start_follow(self, t: float) -> None:
@@ -529,7 +537,11 @@ class MissionExecutive:
         if self.state == State.APPROACH:
             tr = self._target_track()
             if tr is not None:
-                self.target = self._track_pose(tr)
+                seen = self._track_pose(tr)
+                if tr.method != "rear_plane" and abs(float(wrap_angle(seen.yaw - self.target.yaw))) > math.pi / 2:
+                    # keep our front/rear hypothesis (see _make_plan) until the panel says otherwise
+                    seen = Pose2(seen.x, seen.y, float(wrap_angle(seen.yaw + math.pi)))
+                self.target = seen
                 goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
                 shift = math.hypot(goal.x - self.plan_goal.x, goal.y - self.plan_goal.y)
                 turn = abs(math.degrees(float(wrap_angle(goal.yaw - self.plan_goal.yaw))))

@@ -8,4 +8,4 @@ planner: rrt_connect         # rrt_connect | bit_star | prm_star (bench plan mea
 time_limit_s: 1.0            # planning time per request before PlannerTimedOut
 simplify_time_s: 0.05        # path shortcutting after the first solution
 waypoint_spacing_m: 0.05     # spacing of the interpolated path handed to control
-corral_slot_gap_m: 0.12      # between parked trolleys and from the rails (more than the clearance margin)
+corral_slot_gap_m: 0.35      # between parked trolleys and from the rails: room for odometry drift on the blind, trolley-held entry (2 lanes x 2 rows here)
