@@ -1,7 +1,7 @@
 # Planning: where the robot stops relative to a trolley, and how paths are searched.
 staging_distance_m: 0.8      # robot front to trolley rear frame at the staging pose (on the trolley's axis)
 dock_gap_m: 0.05             # robot front to trolley rear frame when docked (the grasp reaches across)
-clearance_margin_m: 0.05     # added to every footprint disc
+clearance_margin_m: 0.12     # kept from every obstacle by every footprint point: odometry drifts 0.1-0.2 m between map matches
 state_space: reeds_shepp     # se2 | reeds_shepp (bench plan measures both)
 turning_radius_m: 0.25       # Reeds-Shepp curves; the robot can also turn in place
 planner: rrt_connect         # rrt_connect | bit_star | prm_star (bench plan measures them; see README)
