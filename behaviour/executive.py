@@ -522,14 +522,6 @@ class MissionExecutive:
 
     def _follow(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         self._last_pose, self._last_t = pose, robot.t
-        if new and self.state == State.TRANSPORT and self.machine.events[-1].event == "held":
-            # straight from the grasp: plan the transport leg here (after a wait, plan did it)
-            try:
-                self.trajectory, self.plan_goal = self._make_plan(pose)
-            except PlanningError as e:
-                self.machine.handle(robot.t, "path_blocked", str(e))
-                return self._halt()
-            self._start_follow(robot.t)
         t_rel = robot.t - self._follow_t0
         if self._blocked(pose, t_rel):
             self.machine.handle(robot.t, "path_blocked", "an obstacle in depth on the path ahead")

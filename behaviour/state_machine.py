@@ -95,7 +95,7 @@ TABLE: dict[tuple[State, str], State] = {
     (State.REFINE, "target_lost"): State.SEARCH,
     (State.DOCK, "docked"): State.GRASP,
     (State.DOCK, "target_lost"): State.SEARCH,
-    (State.GRASP, "held"): State.TRANSPORT,
+    (State.GRASP, "held"): State.PLAN,  # the transport leg is planned like any other
     (State.TRANSPORT, "arrived"): State.RELEASE,
     (State.TRANSPORT, "path_blocked"): State.WAIT,
     (State.RELEASE, "released"): State.BACK_OFF,

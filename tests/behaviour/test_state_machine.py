@@ -9,7 +9,8 @@ HAPPY = [
     ("arrived", State.REFINE),
     ("refined", State.DOCK),
     ("docked", State.GRASP),
-    ("held", State.TRANSPORT),
+    ("held", State.PLAN),
+    ("planned", State.TRANSPORT),
     ("arrived", State.RELEASE),
     ("released", State.BACK_OFF),
     ("backed_off_empty", State.OBSERVE),
@@ -35,7 +36,8 @@ def test_one_trolley_happy_path_then_done_and_every_transition_is_logged():
 
 def test_transport_replans_go_back_to_transport_not_approach():
     m = MissionMachine()
-    _run(m, HAPPY[:6])
+    _run(m, HAPPY[:7])
+    assert m.state == State.TRANSPORT
     assert m.handle(10, "path_blocked") == State.WAIT
     assert m.handle(12, "wait_over") == State.PLAN
     assert m.handle(13, "planned") == State.TRANSPORT
