@@ -276,17 +276,10 @@ class MissionExecutive:
             self.tracker.forget(gone)
 
     def _plausible(self, p: TrolleyPose, pose: Pose2) -> bool:
-        """A trolley stands inside the hall, clear of walls and furniture, and is not the held one."""
-        if self._is_held(p):
-            return False
+        """A trolley stands inside the hall, clear of walls and furniture. (Holding one, the
+        network does not run: see ``wants_network``.)"""
         xy = pose.transform_points(np.array([[p.x_m, p.y_m]]))
         return bool(self._static_map.clearance(xy)[0] > self.cfg.min_wall_clearance_m)
-
-    def _is_held(self, p: TrolleyPose) -> bool:
-        if not self.machine.carrying:
-            return False
-        x = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
-        return math.hypot(p.x_m - x, p.y_m) < 0.5
 
     def _collect_fit(self, p: TrolleyPose, in_map: Pose2) -> None:
         """Keep a rear-plane fit of the target (both panel edges seen) taken from far enough for depth."""
