@@ -128,7 +128,8 @@ def run_bench_localise(out: Path, model: Path | None = None, seed: int = 0, head
                             e = _err(poses[0], truth)
                             per_method[name].append(e)
                             points[key][name].append([poses[0].x_m, poses[0].y_m])
-        dock, dock_start, refused = [], [], []
+        dock, dock_full, dock_start, refused = [], [], [], []
+        partial_axis_m: list[float] = []  # partial fits: error along the trolley's axis (what they refine)
         dock_views = 0
         for dist in DOCK_DISTANCES_M:
             for bearing in DOCK_BEARINGS_DEG:
@@ -150,12 +151,27 @@ def run_bench_localise(out: Path, model: Path | None = None, seed: int = 0, head
                     dock_start.append(_err(poses[0], truth))
                     if result.used:
                         dock.append(_err(result.pose, truth))
+                        if result.lateral_from_plane:
+                            dock_full.append(dock[-1])
+                        else:
+                            ex, ey, _ = dock[-1]
+                            partial_axis_m.append(abs(ex * math.cos(truth.yaw) + ey * math.sin(truth.yaw)))
                     else:
                         refused.append(result.reason)
     methods = {
         "umcp": _summary(per_method["umcp"], views),
         "epnp": _summary(per_method["epnp"], views),
         "rear_plane": {**_summary(dock, dock_views), "refused": refused},
+        # fits that saw both side edges of the panel: distance, lateral position and yaw all from
+        # depth (the others keep the keypoint lateral position); the only ones docking uses
+        "rear_plane_full_width": _summary(dock_full, dock_views),
+        # the panel wider than the view (camera within ~0.7 m of it) or cut by the image border:
+        # distance and yaw from depth, the lateral position stays the keypoint estimate
+        "rear_plane_partial": {
+            "fits": len(partial_axis_m),
+            "axis_error_mae_m": float(np.mean(partial_axis_m)) if partial_axis_m else None,
+            "axis_error_max_m": float(np.max(partial_axis_m)) if partial_axis_m else None,
+        },
         "umcp_at_dock_range": _summary(dock_start, dock_views),
     }
     u, p = methods["umcp"]["mae_m"], methods["epnp"]["mae_m"]
@@ -170,7 +186,9 @@ def run_bench_localise(out: Path, model: Path | None = None, seed: int = 0, head
         "bars": {
             "umcp_mae_le_0_10_m": u is not None and u <= 0.10,
             "umcp_mae_le_half_epnp": u is not None and p is not None and u <= 0.5 * p,
-            "rear_plane_within_2cm_1deg": bool(dock) and methods["rear_plane"]["position_max_m"] <= 0.02 and methods["rear_plane"]["yaw_max_deg"] <= 1.0,
+            # a refined pose is one whose position and yaw both come from the panel (both edges
+            # seen): the docking uses only those; partial fits are reported above
+            "rear_plane_within_2cm_1deg": bool(dock_full) and methods["rear_plane_full_width"]["position_max_m"] <= 0.02 and methods["rear_plane_full_width"]["yaw_max_deg"] <= 1.0,
         },
         "wall_time_s": time.perf_counter() - t0,
     }
@@ -194,7 +212,7 @@ def _markdown(r: dict) -> str:
         "| method | set | localised | MAE (m) | RMSE (m) | yaw MAE (deg) | p90 position (m) | max position (m) | max yaw (deg) |",
         "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
-    for name, label in (("umcp", "grid"), ("epnp", "grid"), ("umcp_at_dock_range", "dock"), ("rear_plane", "dock")):
+    for name, label in (("umcp", "grid"), ("epnp", "grid"), ("umcp_at_dock_range", "dock"), ("rear_plane", "dock"), ("rear_plane_full_width", "dock")):
         m = r["methods"][name]
         lines.append(
             f"| {name} | {label} | {m['localised']}/{m['views']} | {f(m['mae_m'])} | {f(m['rmse_m'])} | {f(m['yaw_mae_deg'], 2)} | "

@@ -15,7 +15,7 @@ to the keypoint yaw); the result always says which estimate was used and why.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import cv2
 import numpy as np
@@ -39,7 +39,10 @@ class RearPlaneConfig:
     min_points: int = 150
     min_inlier_ratio: float = 0.6
     max_tilt_deg: float = 12.0  # the panel is vertical: a fitted normal tilted more is not it
-    max_yaw_change_deg: float = 25.0  # disagreement with the keypoint yaw beyond which we distrust the fit
+    max_yaw_change_deg: float = 25.0  # disagreement with the keypoint yaw beyond which we distrust a partial fit
+    # a vertical plane spanning the panel's width, facing the camera, is the panel: trust it
+    # over a keypoint yaw this far off (the network's yaw is off by 25-40 deg now and then)
+    max_yaw_change_full_width_deg: float = 60.0
     full_width_fraction: float = 0.9  # inliers spanning at least this much of the panel width fix the lateral position
     passes: int = 3  # fits, each on the region predicted from the previous fit's pose
     converged_m: float = 0.005  # stop iterating once a pass moves the pose less than this
@@ -66,6 +69,7 @@ class RearPlaneResult:
     inlier_ratio: float
     points: int
     lateral_from_plane: bool = False
+    plane_pose: TrolleyPose | None = field(default=None, repr=False)  # a refused plane's own pose (internal)
 
 
 def check_depth(depth: np.ndarray, camera: PinholeCamera) -> None:
@@ -150,6 +154,13 @@ def refine_rear_plane(
     check_depth(depth, camera)
     trolley = trolley or default_trolley()
     result = _refine_once(depth, detection, pose, pose, camera, trolley, cfg)
+    if result.plane_pose is not None:
+        # a plane far from the keypoint yaw, seen on a region predicted with that (wrong) yaw,
+        # rarely spans the whole panel: look again where the plane says the panel is, and take
+        # it only if the panel's whole width is there
+        again = _refine_once(depth, detection, result.plane_pose, pose, camera, trolley, cfg)
+        if again.used and again.lateral_from_plane:
+            result = again
     if not result.used and result.reason == FACING_AWAY:
         # the network's yaw is sometimes half a turn off (front and rear look alike from afar):
         # a panel that fits with the flipped yaw settles which side we are looking at
@@ -226,19 +237,26 @@ def _refine_once(
         n2 = -n2
     d2 = float(pts[inl, :2].mean(0) @ n2)
     yaw = math.atan2(n2[1], n2[0])
-    dyaw = math.degrees(abs(math.atan2(math.sin(yaw - keypoint_pose.yaw_rad), math.cos(yaw - keypoint_pose.yaw_rad))))
-    if dyaw > cfg.max_yaw_change_deg:
-        return keep(f"plane yaw differs from the keypoint yaw by {dyaw:.1f} deg", ratio, len(pts))
-    face_x = trolley.panel_rear_face_x_m()
     along = np.array([-n2[1], n2[0]])  # across the panel
-    # distance: the face lies at the plane; the origin is -face_x along the trolley's axis from it
-    centre = pose.xy + (d2 - (pose.xy + face_x * n2) @ n2) * n2
-    lateral = False
     s = pts[inl, :2] @ along
     lo, hi = np.percentile(s, [1, 99])
     width = 2 * trolley.panel_half_width_m
     # the frame's uprights stand just behind the panel's side edges, so the span may be a little wider
-    if cfg.full_width_fraction * width <= hi - lo <= 1.3 * width:
+    full_width = bool(cfg.full_width_fraction * width <= hi - lo <= 1.3 * width)
+    dyaw = math.degrees(abs(math.atan2(math.sin(yaw - keypoint_pose.yaw_rad), math.cos(yaw - keypoint_pose.yaw_rad))))
+    refused = None
+    if dyaw > (cfg.max_yaw_change_full_width_deg if full_width else cfg.max_yaw_change_deg):
+        refused = keep(f"plane yaw differs from the keypoint yaw by {dyaw:.1f} deg", ratio, len(pts))
+        if dyaw > cfg.max_yaw_change_full_width_deg:
+            return refused
+    face_x = trolley.panel_rear_face_x_m()
+    # distance: the face lies at the plane; the origin is -face_x along the trolley's axis from it
+    centre = pose.xy + (d2 - (pose.xy + face_x * n2) @ n2) * n2
+    if refused is not None:
+        plane = replace(pose, x_m=float(centre[0]), y_m=float(centre[1]), yaw_rad=yaw)
+        return replace(refused, plane_pose=plane)
+    lateral = False
+    if full_width:
         centre = centre + ((lo + hi) / 2 - centre @ along) * along
         lateral = True
     else:

@@ -95,6 +95,8 @@ class CollisionEvent:
     t: float
     kind: Literal["obstacle", "person", "trolley"]
     body: int
+    point_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # first contact, world frame
+    mover: Literal["robot", "held_trolley"] = "robot"  # which of ours touched it
 
 
 @dataclass(frozen=True)
@@ -347,16 +349,17 @@ class Twin:
 
     def _update_collisions(self, ep: _Episode) -> None:
         kinds = ep.body_kinds
-        movers = [ep.robot.body] + ([ep.trolleys[ep.held].body] if ep.held is not None else [])
-        touching: set[int] = set()
-        for body in movers:
+        movers = {ep.robot.body: "robot"} | ({ep.trolleys[ep.held].body: "held_trolley"} if ep.held is not None else {})
+        touching: dict[int, tuple[tuple[float, float, float], str]] = {}
+        for body, mover in movers.items():
             for contact in self.client.getContactPoints(bodyA=body):
                 other = contact[2]
-                if other in kinds and other not in movers:
-                    touching.add(other)
-        for other in sorted(touching - ep.contacts):
-            ep.collisions.append(CollisionEvent(ep.t, kinds[other], other))
-        ep.contacts = touching
+                if other in kinds and other not in movers and other not in touching:
+                    touching[other] = (tuple(round(float(v), 3) for v in contact[5]), mover)
+        for other in sorted(set(touching) - ep.contacts):
+            point, mover = touching[other]
+            ep.collisions.append(CollisionEvent(ep.t, kinds[other], other, point, mover))
+        ep.contacts = set(touching)
 
     def truth(self) -> WorldTruth:
         """Ground truth now (labels, metrics and tests only: the mission never calls this)."""

@@ -116,3 +116,22 @@ def test_depth_of_the_wrong_kind_is_an_error(twin):
         check_depth(np.zeros((240, 320), np.float32), cam)
     with pytest.raises(ImageError, match=r"\(H, W\)"):
         check_depth(np.zeros((cam.height, cam.width, 1), np.float32), cam)
+
+
+@pytest.mark.parametrize("dyaw", [35.0, -40.0])
+def test_a_full_width_panel_outweighs_a_keypoint_yaw_35_to_40_deg_off(twin, dyaw):
+    # the network's yaw is that far off now and then; a vertical plane across the panel's whole
+    # width is the panel all the same
+    image, det, truth = _view(twin, 0.9, 0.0, 5.0)
+    result = refine_rear_plane(image.depth, det, _pose(truth, 0.03, -0.02, dyaw), twin.camera_model)
+    assert result.used, result.reason
+    assert result.lateral_from_plane
+    assert math.hypot(result.pose.x_m - truth.x, result.pose.y_m - truth.y) < 0.02
+    assert abs(math.degrees(math.atan2(math.sin(result.pose.yaw_rad - truth.yaw), math.cos(result.pose.yaw_rad - truth.yaw)))) < 1.0
+
+
+def test_a_partial_fit_far_from_the_keypoint_yaw_is_refused(twin):
+    # a corner of the view: the panel runs out of the image, so its edges do not vouch for it
+    image, det, truth = _view(twin, 0.35, 0.12, 0.0)
+    result = refine_rear_plane(image.depth, det, _pose(truth, dyaw_deg=35.0), twin.camera_model)
+    assert not result.used and "keypoint yaw" in result.reason, result
