@@ -102,6 +102,11 @@ class ExecutiveConfig:
     arrive_extra_s: float = 4.0  # after the reference ends, time to catch up with it
     refine_samples: int = 5  # rear-plane fits averaged at the staging pose
     refine_restage_s: float = 3.0  # no fit this long: plan a new staging pose
+    # the refined trolley puts the robot this far off its staging pose: stage again, so the dock
+    # is a short straight drive (a dock that corrects 5 cm sideways swings a corner into the trolley)
+    restage_lateral_m: float = 0.04
+    restage_yaw_deg: float = 5.0
+    max_restages: int = 2  # per trolley
     refine_match_m: float = 0.5  # a fit belongs to the target within this distance
     target_match_m: float = 1.0  # a track this close to the target's estimate is the target
     dock_refresh_min_m: float = 0.45  # camera to panel: closer, depth is too near to fit
@@ -173,6 +178,7 @@ class MissionExecutive:
         self._phase_t = 0.0
         self._settled = 0.0
         self._retry = False
+        self._restages = 0  # staging poses planned again from a refined trolley pose
         self._arrive_t: float | None = None
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
@@ -378,6 +384,7 @@ class MissionExecutive:
         if found:
             tid, p = min(found, key=lambda c: math.hypot(c[1].x - pose.x, c[1].y - pose.y))
             self.target_id, self.target = tid, p
+            self._restages = 0
             self.machine.handle(robot.t, "trolley_found", f"track {tid} at ({p.x:.2f}, {p.y:.2f}) m, yaw {math.degrees(p.yaw):.0f} deg")
         elif self.state == State.OBSERVE:
             self.machine.handle(robot.t, "none_left", f"{len(self.delivered)} delivered")
@@ -559,7 +566,13 @@ class MissionExecutive:
             self._seen_t, self._seen_pose, self._rear_reason = -math.inf, self.target, "no fit tried"
         if len(self.dock_samples) >= self.cfg.refine_samples:
             self.target = self._mean_sample()
-            self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, trolley at ({self.target.x:.3f}, {self.target.y:.3f}) m, {math.degrees(self.target.yaw):.1f} deg")
+            off = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg).inverse().compose(pose)
+            where = f"trolley at ({self.target.x:.3f}, {self.target.y:.3f}) m, {math.degrees(self.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
+            if (abs(off.y) > self.cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > self.cfg.restage_yaw_deg) and self._restages < self.cfg.max_restages:
+                self._restages += 1
+                self.machine.handle(robot.t, "target_moved", f"refined: {where}: stage again")
+                return RobotCommand()
+            self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
             return RobotCommand()
         if robot.t - self.machine.entered_t > self.cfg.refine_restage_s:
             if robot.t - self._seen_t > 1.0:
