@@ -45,7 +45,7 @@ from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
 from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
-from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
+from trolleybot.planning.world import Disc, Rect, WorldMap
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
 
@@ -101,6 +101,10 @@ class ExecutiveConfig:
     arrive_tolerance_m: float = 0.15  # end of a tracked path: close enough to the goal
     arrive_extra_s: float = 4.0  # after the reference ends, time to catch up with it
     refine_samples: int = 5  # rear-plane fits averaged at the staging pose
+    # a full turn at the staging pose, its depth matched to the map, before the first dock of a
+    # trolley: the transport leg that follows is driven blind (the held trolley fills the image),
+    # so it should start from a map pose without the approach's odometry drift (1-2 deg measured)
+    scan_at_staging: bool = True
     refine_restage_s: float = 3.0  # no fit this long: plan a new staging pose
     # the refined trolley puts the robot this far off its staging pose: stage again, so the dock
     # is a short straight drive (a dock that corrects 5 cm sideways swings a corner into the trolley)
@@ -117,6 +121,9 @@ class ExecutiveConfig:
     grasp_settle_s: float = 1.0  # after closing, time for the switch to say holding
     back_off_m: float = 0.75  # from the dock gap back to the staging distance
     corral_margin_m: float = 0.3  # trolleys this close to the corral count as delivered
+    # a track in the corral this close to a slot we filled is that trolley: keypoint poses from
+    # the back-off pose, 1-2 m away with the wheels out of view, are 0.2-0.4 m off (bench localise)
+    corral_track_match_m: float = 0.8
     min_score: float = 0.5  # detections below this do not reach the tracker
     trolley_inflate_m: tuple[float, float] = (0.15, 0.45)  # tracked trolleys grow by 2 sigma, within these bounds
     unseen_s: float = 1.5  # a track in plain view and not detected this long is dropped
@@ -129,7 +136,7 @@ class ExecutiveConfig:
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
     # trolleys stand still, but far views are biased: the process noise lets closer views win
     tracker: TrackerConfig = TrackerConfig(position_noise_m_per_sqrt_s=0.1, yaw_noise_deg_per_sqrt_s=5.0, max_age_s=60.0, confirm_hits=3, merge_m=0.45)
-    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 30.0}))
+    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 30.0, "refine": 25.0}))
 
 
 @dataclass
@@ -179,6 +186,7 @@ class MissionExecutive:
         self._settled = 0.0
         self._retry = False
         self._restages = 0  # staging poses planned again from a refined trolley pose
+        self._staging_scanned = False  # the current target's staging scan is done
         self._arrive_t: float | None = None
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
@@ -214,8 +222,10 @@ class MissionExecutive:
         """
         if self.machine.carrying:
             return False
-        if self.state in (State.REFINE, State.DOCK):
+        if self.state in (State.REFINE, State.DOCK) and self._phase != "scan":
             return True
+        if self.state == State.REFINE:
+            return t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
         if self.state in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.WAIT):
             return t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
         return False
@@ -242,13 +252,15 @@ class MissionExecutive:
         self.last_percept_t = percept.t
         self.obstacles_map = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
         self.obstacles_t = percept.t
-        if self.state in (State.OBSERVE, State.SEARCH) and len(percept.obstacles):
+        if self._scanning() and len(percept.obstacles):
             self._scan_points.append(robot.odom.transform_points(percept.obstacles[:: self.cfg.scan_point_stride]))
         if not percept.network:
             return
         self._net_t = percept.t
         keep = [k for k, p in enumerate(percept.poses) if p.score >= self.cfg.min_score and self._plausible(p, pose)]
         poses = [percept.poses[k] for k in keep]
+        if self.target is not None and self.state == State.REFINE and self._phase == "scan":
+            return  # turning: the trolley is mostly out of view; fits resume once we face it again
         if self.target is not None and self.state in (State.DOCK, State.REFINE):
             # at the trolley: its fits go to the dock estimate, and close-range keypoint poses
             # (wheels out of view) would only start stray tracks
@@ -266,6 +278,10 @@ class MissionExecutive:
             return
         self.tracker.update(percept.t, poses, robot.odom)
         self._forget_unseen(percept.t, robot.odom)
+
+    def _scanning(self) -> bool:
+        """Whether the robot is turning in place to match its depth to the map."""
+        return self.state in (State.OBSERVE, State.SEARCH) or (self.state == State.REFINE and self._phase == "scan")
 
     def _forget_unseen(self, t: float, odom: Pose2) -> None:
         """Drop tracks that stand in plain view but have not been detected for a while: the
@@ -384,7 +400,7 @@ class MissionExecutive:
         if found:
             tid, p = min(found, key=lambda c: math.hypot(c[1].x - pose.x, c[1].y - pose.y))
             self.target_id, self.target = tid, p
-            self._restages = 0
+            self._restages, self._staging_scanned = 0, False
             self.machine.handle(robot.t, "trolley_found", f"track {tid} at ({p.x:.2f}, {p.y:.2f}) m, yaw {math.degrees(p.yaw):.0f} deg")
         elif self.state == State.OBSERVE:
             self.machine.handle(robot.t, "none_left", f"{len(self.delivered)} delivered")
@@ -405,6 +421,12 @@ class MissionExecutive:
             keep &= np.hypot(in_map[:, 0] - p.x, in_map[:, 1] - p.y) > self.cfg.scan_trolley_clear_m
         result = match_scan(self._static_map, pts[keep], self.start, self.cfg.relocalise)
         self.relocalisations.append({"t": round(t, 2), "accepted": result.accepted, "detail": result.describe()})
+        # poses kept in the map moved with the old map <- odom: carry them over
+        fix = result.map_from_odom.compose(self.start.inverse())
+        if self.target is not None:
+            self.target = fix.compose(self.target)
+        if self.plan_goal is not None and not self.machine.carrying:
+            self.plan_goal = fix.compose(self.plan_goal)
         self.start = result.map_from_odom
 
     def _world(self, with_target: bool) -> WorldMap:
@@ -421,16 +443,17 @@ class MissionExecutive:
             p = self._track_pose(tr)
             if held is not None and math.hypot(p.x - held.x, p.y - held.y) < 0.8:
                 continue  # the trolley in the gripper (its track may have a new id by now)
-            if self._in_corral(p) and any(math.hypot(p.x - d.x, p.y - d.y) < 0.5 for d in self.delivered):
+            if self._in_corral(p) and any(math.hypot(p.x - d.x, p.y - d.y) < self.cfg.corral_track_match_m for d in self.delivered):
                 continue  # one we left there: its slot pose (below) is exact, a far view of it is not
             rects.append(p)
             # a trolley is where the track says within its uncertainty: keep clear of all of it
             sigma = math.sqrt(float(np.linalg.eigvalsh(tr.covariance[:2, :2]).max()))
             grow = float(np.clip(2.0 * sigma, self.cfg.trolley_inflate_m[0], self.cfg.trolley_inflate_m[1]))
-            obstacles.append(Rect(p, self.trolley_cfg.length_m + 2 * grow, self.trolley_cfg.width_m + 2 * grow))
-        for d in self.delivered:
+            label = f"tracked trolley {tr.id} at ({p.x:.2f}, {p.y:.2f}) +- {grow:.2f} m"
+            obstacles.append(Rect(p, self.trolley_cfg.length_m + 2 * grow, self.trolley_cfg.width_m + 2 * grow, label))
+        for k, d in enumerate(self.delivered):
             rects.append(d)
-            obstacles.append(trolley_obstacle(d, self.trolley_cfg))
+            obstacles.append(Rect(d, self.trolley_cfg.length_m, self.trolley_cfg.width_m, f"the trolley delivered to slot {k + 1}"))
         base = self._static_map
         pts = self.obstacles_map
         if len(pts) and self.machine.entered_t - self.obstacles_t < 1.0:
@@ -443,7 +466,7 @@ class MissionExecutive:
                 q = self._held_frame_points(pts)
                 free &= ~q
             cells = np.unique(np.round(pts[free] / 0.15).astype(int), axis=0) * 0.15
-            obstacles += [Disc((float(x), float(y)), 0.12) for x, y in cells]
+            obstacles += [Disc((float(x), float(y)), 0.12, f"depth points at ({x:.2f}, {y:.2f})") for x, y in cells]
         return WorldMap(self.scene, obstacles)
 
     def _held_frame_points(self, pts: np.ndarray, pose: Pose2 | None = None) -> np.ndarray:
@@ -564,6 +587,21 @@ class MissionExecutive:
             self.controller.stop()
             self.dock_samples = []
             self._seen_t, self._seen_pose, self._rear_reason = -math.inf, self.target, "no fit tried"
+            if self.cfg.scan_at_staging and not self._staging_scanned:
+                self._staging_scanned = True
+                self._phase, self._scan, self._scan_points = "scan", _Scan(robot.t), []
+        if self._phase == "scan":
+            scan = self._scan
+            if scan.last_yaw is not None:
+                scan.turned += abs(float(wrap_angle(pose.yaw - scan.last_yaw)))
+            scan.last_yaw = pose.yaw
+            if scan.turned < 2 * math.pi:
+                return RobotCommand(0.0, self.cfg.scan_rate_rad_s)
+            self._relocalise(robot.t)
+            self._phase, self._phase_t = "", robot.t
+            self.controller.stop()
+            return RobotCommand()
+        t_fit = max(self.machine.entered_t, self._phase_t)  # the fits' clock starts once we face the trolley
         if len(self.dock_samples) >= self.cfg.refine_samples:
             self.target = self._mean_sample()
             off = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg).inverse().compose(pose)
@@ -574,7 +612,7 @@ class MissionExecutive:
                 return RobotCommand()
             self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
             return RobotCommand()
-        if robot.t - self.machine.entered_t > self.cfg.refine_restage_s:
+        if robot.t - t_fit > self.cfg.refine_restage_s:
             if robot.t - self._seen_t > 1.0:
                 self.machine.handle(robot.t, "target_lost", "no detection of the target at the staging pose")
             else:

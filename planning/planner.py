@@ -111,10 +111,14 @@ class Planner:
         ``turning_radius_m`` overrides the configured Reeds-Shepp radius (wider turns with a
         trolley in the gripper, whose casters must swivel through every turn)."""
         t0 = time.perf_counter()
+        escape = None
         if not self.is_free(start, footprint):
-            raise StartOccupied(f"start ({start.x:.2f}, {start.y:.2f}, {math.degrees(start.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
+            escape = self._escape(start, footprint)
+            if escape is None:
+                raise StartOccupied(f"start ({start.x:.2f}, {start.y:.2f}, {math.degrees(start.yaw):.0f} deg) is occupied for the {footprint.name} footprint{self._by(start, footprint)}")
+            start = Pose2(*escape[-1])
         if not self.is_free(goal, footprint):
-            raise GoalOccupied(f"goal ({goal.x:.2f}, {goal.y:.2f}, {math.degrees(goal.yaw):.0f} deg) is occupied for the {footprint.name} footprint")
+            raise GoalOccupied(f"goal ({goal.x:.2f}, {goal.y:.2f}, {math.degrees(goal.yaw):.0f} deg) is occupied for the {footprint.name} footprint{self._by(goal, footprint)}")
         if straight_finish_m > 0:
             n = max(2, math.ceil(straight_finish_m / self.cfg.waypoint_spacing_m) + 1)
             line = [goal.compose(Pose2(-straight_finish_m * (1 - k / (n - 1)), 0.0, 0.0)) for k in range(n)]
@@ -123,9 +127,32 @@ class Planner:
                 raise GoalOccupied(f"the straight {straight_finish_m:.2f} m finish into the goal is blocked for the {footprint.name} footprint at ({blocked[0].x:.2f}, {blocked[0].y:.2f})")
             head = self._plan(start, line[0], footprint, time_limit_s, t0, turning_radius_m)
             tail = np.array([[p.x, p.y, p.yaw] for p in line[1:]])
-            poses = np.vstack((head.poses, tail))
-            return Path(poses, head.length_m + straight_finish_m, time.perf_counter() - t0, footprint.name)
-        return self._plan(start, goal, footprint, time_limit_s, t0, turning_radius_m)
+            path = Path(np.vstack((head.poses, tail)), head.length_m + straight_finish_m, time.perf_counter() - t0, footprint.name)
+        else:
+            path = self._plan(start, goal, footprint, time_limit_s, t0, turning_radius_m)
+        if escape is not None:
+            length = float(np.hypot(*(escape[-1, :2] - escape[0, :2])))
+            path = Path(np.vstack((escape[:-1], path.poses)), path.length_m + length, time.perf_counter() - t0, footprint.name)
+        return path
+
+    def _by(self, pose: Pose2, footprint: Footprint) -> str:
+        what, d = self.world.nearest(footprint.in_map(pose))
+        return f" ({what}, {d:.2f} m from it; margin {self.cfg.clearance_margin_m:.2f} m)"
+
+    def _escape(self, start: Pose2, footprint: Footprint) -> np.ndarray | None:
+        """Poses ``(K, 3)`` of the shortest straight drive, back or forward, from a start inside
+        the clearance margin to a pose clear of it, touching nothing on the way; None if there is
+        none within ``start_escape_m``."""
+        step = self.cfg.waypoint_spacing_m
+        n_max = int(self.cfg.start_escape_m / step)
+        for n in range(1, n_max + 1):
+            for sign in (-1.0, 1.0):
+                line = [start.compose(Pose2(sign * step * k, 0.0, 0.0)) for k in range(n + 1)]
+                if not self.is_free(line[-1], footprint):
+                    continue
+                if all(np.all(self.world.clearance(footprint.in_map(p)) > 0.0) for p in line[1:]):
+                    return np.array([[p.x, p.y, p.yaw] for p in line])
+        return None
 
     def _plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None, t0: float, turning_radius_m: float | None = None) -> Path:
         from ompl import base as ob

@@ -104,7 +104,9 @@ def _curvature_limited(arc: np.ndarray, curvature: np.ndarray, v_max: float, lim
     length = float(arc[-1])
     if length <= 1e-9:
         return np.zeros(1), np.zeros(1)
-    grid = np.linspace(0.0, length, max(2, math.ceil(length / step_m) + 1))
+    # at least one interior point: with only the two ends, both at rest, the time between them
+    # (2 h / (v0 + v1)) would be infinite
+    grid = np.linspace(0.0, length, max(3, math.ceil(length / step_m) + 1))
     h = grid[1] - grid[0]
     seg_of = np.clip(np.searchsorted(arc, grid, side="right") - 1, 0, len(curvature) - 1)
     kappa = curvature[seg_of]

@@ -34,10 +34,16 @@ class Rect:
     pose: Pose2
     length_m: float
     width_m: float
+    label: str = "a rectangle"  # what it is, for messages
 
     def corners(self) -> np.ndarray:
         hl, hw = self.length_m / 2, self.width_m / 2
         return self.pose.transform_points(np.array([[hl, hw], [-hl, hw], [-hl, -hw], [hl, -hw]]))
+
+    def distance(self, xy: np.ndarray) -> np.ndarray:
+        """Distance (m) from points ``(N, 2)`` to the rectangle (0 inside)."""
+        q = self.pose.inverse().transform_points(np.atleast_2d(xy))
+        return np.hypot(np.maximum(np.abs(q[:, 0]) - self.length_m / 2, 0.0), np.maximum(np.abs(q[:, 1]) - self.width_m / 2, 0.0))
 
 
 @dataclass(frozen=True)
@@ -46,18 +52,23 @@ class Disc:
 
     xy: tuple[float, float]
     radius_m: float
+    label: str = "a disc"
+
+    def distance(self, xy: np.ndarray) -> np.ndarray:
+        """Distance (m) from points ``(N, 2)`` to the disc (0 inside)."""
+        return np.maximum(np.hypot(*(np.atleast_2d(xy) - np.array(self.xy)).T) - self.radius_m, 0.0)
 
 
 def static_obstacles(scene: SceneConfig) -> list[Rect | Disc]:
     """Pillars, benches and the corral's rails of ``scene`` (walls are the grid's border)."""
-    obs: list[Rect | Disc] = [Disc(tuple(p.xy_m), p.radius_m) for p in scene.pillars]
-    obs += [Rect(Pose2(b.pose.xy_m[0], b.pose.xy_m[1], b.pose.yaw), b.size_m[0], b.size_m[1]) for b in scene.benches]
+    obs: list[Rect | Disc] = [Disc(tuple(p.xy_m), p.radius_m, f"the pillar at ({p.xy_m[0]:.1f}, {p.xy_m[1]:.1f})") for p in scene.pillars]
+    obs += [Rect(Pose2(b.pose.xy_m[0], b.pose.xy_m[1], b.pose.yaw), b.size_m[0], b.size_m[1], f"the bench at ({b.pose.xy_m[0]:.1f}, {b.pose.xy_m[1]:.1f})") for b in scene.benches]
     c = scene.corral
     cp = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
     rail = 0.08  # rails 5 cm, posts 7 cm across
-    obs.append(Rect(cp.compose(Pose2(c.depth_m, 0.0, 0.0)), rail, c.width_m + rail))
+    obs.append(Rect(cp.compose(Pose2(c.depth_m, 0.0, 0.0)), rail, c.width_m + rail, "the corral's back rail"))
     for side in (1, -1):
-        obs.append(Rect(cp.compose(Pose2(c.depth_m / 2, side * c.width_m / 2, 0.0)), c.depth_m + rail, rail))
+        obs.append(Rect(cp.compose(Pose2(c.depth_m / 2, side * c.width_m / 2, 0.0)), c.depth_m + rail, rail, f"the corral's {'left' if side > 0 else 'right'} rail"))
     return obs
 
 
@@ -98,6 +109,18 @@ class WorldMap:
         extra = list(trolleys) + [Disc(tuple(p), self.cfg.person_radius_m) for p in people]
         static = len(static_obstacles(self.scene))
         return WorldMap(self.scene, self.obstacles[static:] + extra, self.cfg)
+
+    def nearest(self, xy: np.ndarray) -> tuple[str, float]:
+        """What is nearest to any of the points ``(N, 2)`` (map), and how far (m): for messages."""
+        xy = np.atleast_2d(xy)
+        sx, sy = self.scene.hall.size_m
+        wall = float(np.min(np.minimum(sx / 2 - np.abs(xy[:, 0]), sy / 2 - np.abs(xy[:, 1]))))
+        best = ("a wall", wall)
+        for ob in self.obstacles:
+            d = float(np.min(ob.distance(xy)))
+            if d < best[1]:
+                best = (ob.label, d)
+        return best
 
     def _cell(self, xy: np.ndarray) -> np.ndarray:
         """Map (m) to fractional grid (col, row)."""

@@ -67,9 +67,16 @@ class PersonInPath:
 
 @dataclass(frozen=True)
 class Faults:
+    """What goes wrong in a run, unannounced to the executive.
+
+    ``odometry_scale`` scales each wheel's encoder travel (left, right) from the start: 1.01 on
+    one wheel is a 1 % radius error: odometry's heading drifts by 0.01 / track rad per metre driven.
+    """
+
     dropouts: tuple[Dropout, ...] = ()
     nudge: Nudge | None = None
     person: PersonInPath | None = None
+    odometry_scale: tuple[float, float] = (1.0, 1.0)
 
 
 @dataclass
@@ -102,23 +109,27 @@ def run_mission(
     executive: ExecutiveConfig = ExecutiveConfig(),  # noqa: B008
     stop_event: str | None = None,
     bag: bool = True,
+    threads: int = 2,
 ) -> dict:
     """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``.
 
     ``stop_event`` ends the run after the first event of that name (tests that need only the
     docking, say); the outcome is then ``stopped``. ``bag`` records the run as a ROS 2 bag
-    (MCAP) in ``out/bag`` (see ``bag.py`` for its topics).
+    (MCAP) in ``out/bag`` (see ``bag.py`` for its topics). ``threads``: onnxruntime's intra-op
+    threads (parallel runs share the cores).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     scene = load_scene(scene) if isinstance(scene, str) else scene
     wall0 = time.perf_counter()
     live = progress and sys.stdout.isatty()  # the per-step line only on a terminal; events always
-    detector = Detector(model)
+    detector = Detector(model, threads=threads)
     timing = load_mission().timing
     seed_planners(seed)
     with Twin() as twin:
         obs = twin.reset(seed, scene)
+        if faults.odometry_scale != (1.0, 1.0):
+            twin.set_odometry_scale(*faults.odometry_scale)
         start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
         perception = Perception(detector, twin.camera_model)
         mission = MissionExecutive(scene, start, twin.robot_cfg, twin.trolley_cfg, load_planning(), 1.0 / timing.control_rate_hz, executive)
@@ -132,6 +143,7 @@ def run_mission(
         frames = rejected = dropped = 0
         net_ms: list[float] = []
         seen_events = 0
+        localisation_error: list[dict] = []  # the executive's map pose against the truth, at each event
         last_percept: Percept | None = None
         stopped = False
         with MissionBag(out / "bag") if bag else contextlib.nullcontext() as recorder:
@@ -173,6 +185,8 @@ def run_mission(
                 _inject(twin, mission, faults, fs, obs.t)
                 # events of this step: progress line, records, snapshots
                 for ev in mission.machine.events[seen_events:]:
+                    err = truth.robot.inverse().compose(mission.pose_in_map(obs.odom))
+                    localisation_error.append({"t": round(ev.t, 2), "event": ev.event, "position_m": round(math.hypot(err.x, err.y), 3), "yaw_deg": round(math.degrees(err.yaw), 2)})
                     if recorder is not None:
                         recorder.event(ev.t, ev.as_dict())
                     if progress:
@@ -259,6 +273,7 @@ def run_mission(
             },
             "faults": fs.log,
             "relocalisations": mission.relocalisations,
+            "localisation_error": localisation_error,
             "events": [e.as_dict() for e in mission.machine.events],
             "snapshots": snaps,
             "bag": "bag" if bag else None,

@@ -90,6 +90,7 @@ class SimRobot:
         self.odom = Pose2(0.0, 0.0, 0.0)
         self.odom_twist = (0.0, 0.0)
         self._wheel_angles = self._read_wheel_angles()
+        self.wheel_scale = np.ones(2)  # measured / true travel per wheel (a radius error: a fault)
 
     def _read_wheel_angles(self) -> np.ndarray:
         return np.array([self.client.getJointState(self.body, j)[0] for j in (self.left, self.right)])
@@ -138,7 +139,7 @@ class SimRobot:
     def update_odometry(self, dt: float) -> None:
         """Integrate encoder travel since the last call (called once per control step of ``dt`` s)."""
         angles = self._read_wheel_angles()
-        travel = (angles - self._wheel_angles) * self.cfg.wheels.radius_m
+        travel = (angles - self._wheel_angles) * self.cfg.wheels.radius_m * self.wheel_scale
         self._wheel_angles = angles
         sigma = self.cfg.odometry.wheel_sigma_m_per_sqrt_m
         if sigma > 0:

@@ -390,6 +390,13 @@ class Twin:
         set_base_frame(self.client, ep.robot.body, pose.to_transform())
         self.client.resetBaseVelocity(ep.robot.body, [0, 0, 0], [0, 0, 0])
 
+    def set_odometry_scale(self, left: float, right: float) -> None:
+        """Scale what each wheel's encoder reports (1.01: the wheel seems 1 % larger), so odometry
+        drifts the way a worn or mis-measured wheel makes it drift (fault injection)."""
+        if not (0.5 < left < 1.5 and 0.5 < right < 1.5):
+            raise ValueError(f"odometry scale must be within (0.5, 1.5), got ({left}, {right})")
+        self._episode().robot.wheel_scale = np.array([left, right], float)
+
     def place_trolley(self, index: int, pose: Pose2, swivel_rad: tuple[float, ...] | None = None) -> None:
         """Teleport trolley ``index`` (at rest) to ``pose``; ``swivel_rad`` sets its 4 caster angles.
 

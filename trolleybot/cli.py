@@ -31,6 +31,7 @@ examples:
   trolleybot export runs/umcp/best.pt --out models/umcp.onnx
   trolleybot evaluate --data data/trolleys --model models/umcp.onnx --out out/evaluate
   trolleybot bench sim --out out/bench       render / physics / real-time-factor benchmark
+  trolleybot scenarios run paper_grid --workers 2   docking accuracy over the paper's grid
 """
 
 
@@ -61,6 +62,35 @@ def _cmd_mission(args: argparse.Namespace) -> int:
     )
     ok = report["delivered"] == report["trolleys_in_scene"] and not report["collisions"]
     return 0 if ok else 1
+
+
+def _cmd_scenarios_run(args: argparse.Namespace) -> int:
+    from trolleybot.sim.suite_runner import run_suite_file
+
+    r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, Path(args.model) if args.model else None, args.only, args.ci, args.limit, args.fresh)
+    p95 = (
+        f"p95 {r['lateral_m_p95'] * 100:.2f} cm lateral, {r['longitudinal_m_p95'] * 100:.2f} cm longitudinal, {r['yaw_deg_p95']:.2f} deg"
+        if r["lateral_m_p95"] is not None
+        else "no successful dock"
+    )
+    print(f"suite {r['suite']}: {r['successes']}/{r['runs']} succeeded ({100 * r['success_rate']:.1f} %); {p95}")
+    for k, n in r["failures_by_reason"].items():
+        print(f"  {n} x {k}")
+    if "bars" in r:
+        print("bars: " + ", ".join(f"{k} {'met' if v else 'NOT met'}" for k, v in r["bars"].items()))
+    out = args.out or f"out/scenarios/{r['suite']}"
+    print(f"wrote {out}/suite.json, suite.md, suite.png")
+    ok = all(r["bars"].values()) if "bars" in r else r["successes"] == r["runs"]
+    return 0 if ok else 1
+
+
+def _cmd_scenarios_list(args: argparse.Namespace) -> int:
+    from trolleybot.sim.scenarios import expand, load_suite, suite_names
+
+    for name in suite_names():
+        suite = load_suite(name)
+        print(f"{name}: {len(expand(suite))} scenarios, CI runs {list(suite.ci)}")
+    return 0
 
 
 def _cmd_bench_sim(args: argparse.Namespace) -> int:
@@ -341,6 +371,21 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("--model", default=None, help="ONNX model (default: the shipped models/umcp.onnx)")
     pc.add_argument("--out", default="out/perceive", help="folder for the annotated PNG (default: out/perceive)")
     pc.set_defaults(func=_cmd_perceive)
+
+    sc = sub.add_parser("scenarios", help="scenario suites of docking accuracy (config/scenarios)")
+    sc_sub = sc.add_subparsers(dest="scenarios", metavar="ACTION", required=True)
+    scr = sc_sub.add_parser("run", help="run a suite's scenarios in parallel workers (resumable); report as JSON, Markdown and PNG")
+    scr.add_argument("file", help="a shipped suite's name (paper_grid, occlusion, clutter, faults) or a suite YAML file")
+    scr.add_argument("--workers", type=int, default=2, help="parallel worker processes (default: 2)")
+    scr.add_argument("--out", default=None, help="output folder (default: out/scenarios/<suite>)")
+    scr.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
+    scr.add_argument("--only", nargs="+", default=None, metavar="NAME", help="run only these scenarios")
+    scr.add_argument("--ci", action="store_true", help="run only the suite's CI subset")
+    scr.add_argument("--limit", type=int, default=None, help="run only the first N selected scenarios")
+    scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
+    scr.set_defaults(func=_cmd_scenarios_run)
+    scl = sc_sub.add_parser("list", help="the shipped suites and their scenario counts")
+    scl.set_defaults(func=_cmd_scenarios_list)
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)

@@ -391,6 +391,7 @@ class PlanningConfig:
     simplify_time_s: float = quantity("s", ge=0)
     waypoint_spacing_m: float = quantity("m", gt=0)
     corral_slot_gap_m: float = quantity("m", ge=0)
+    start_escape_m: float = quantity("m", ge=0)  # a start inside the margin is left along a straight line this long at most
 
     def __post_init__(self) -> None:
         if self.state_space not in ("se2", "reeds_shepp"):

@@ -48,6 +48,26 @@ def test_occupied_start_and_goal_raise_their_own_errors():
         planner.plan(Pose2(-7.5, 0.0, 0.0), Pose2(9.95, 0.0, 0.0), fp)  # in the wall
 
 
+def test_a_start_inside_the_margin_is_left_straight_then_planned():
+    # odometry drift leaves the robot 5 cm from a pillar (margin 0.12 m): back out, then plan
+    world = WorldMap(load_scene("default"))
+    planner = Planner(world, CFG)
+    fp = robot_footprint(ROBOT)
+    front = ROBOT.base.length_m / 2
+    start = Pose2(-3.0 - 0.35 - 0.05 - front, 3.0, 0.0)  # facing the pillar at (-3, 3)
+    assert not planner.is_free(start, fp)
+    path = planner.plan(start, Pose2(-7.5, 0.0, 0.0), fp)
+    assert np.allclose(path.poses[0], start.as_array())
+    first_free = next(i for i, p in enumerate(path.poses) if planner.is_free(Pose2(*p), fp))
+    escape = path.poses[: first_free + 1]
+    assert np.allclose(escape[:, 1], 3.0) and np.all(np.diff(escape[:, 0]) < 0)  # straight back
+    assert escape[0, 0] - escape[-1, 0] <= CFG.start_escape_m
+    _path_is_free(planner, type(path)(path.poses[first_free:], 0.0, 0.0, fp.name), fp)
+    stuck = dataclasses.replace(CFG, start_escape_m=0.0)
+    with pytest.raises(StartOccupied):
+        Planner(world, stuck).plan(start, Pose2(-7.5, 0.0, 0.0), fp)
+
+
 def test_an_enclosed_goal_is_no_path_and_a_tiny_budget_times_out():
     scene = load_scene("default")
     ring = [PillarConfig((5.0 + 1.2 * math.cos(a), 1.5 + 1.2 * math.sin(a)), 0.35) for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)]

@@ -66,3 +66,12 @@ def test_a_curve_slows_the_reference_only_where_it_bends():
     assert np.allclose(tr.poses[-1, :2], [2.25, 2.25], atol=1e-6)
     # one cap for the whole piece (the old way) would take at least this long
     assert tr.duration_s < (4.0 + math.pi / 8) / (LIM.omega_max_rad_s * 0.25)
+
+
+def test_a_tight_curve_shorter_than_the_speed_grid_takes_finite_time():
+    # a Reeds-Shepp manoeuvre for a few cm of lateral shift has curved pieces of millimetres;
+    # with only its two ends on the speed grid, both at rest, its duration was unbounded
+    poses = np.array([[0.0, 0.0, 0.0], [0.004, 0.0005, 0.25]])
+    traj = time_parameterise(poses, LIM, 0.05)
+    assert traj.t[-1] < 1.0
+    assert np.allclose(traj.poses[-1], poses[-1], atol=1e-9)

@@ -1,0 +1,1 @@
+"""Scenario suite files (`trolleybot scenarios run NAME`)."""

@@ -1,0 +1,183 @@
+"""`trolleybot scenarios run`: each scenario of a suite in its own worker process, resumable.
+
+A scenario runs the mission loop (``run_mission``) from the first scan until the grasp holds,
+then stops. Its result, ``runs/<name>/result.json`` in the output folder, is written when the
+run ends, so a suite interrupted anywhere resumes with the scenarios that have none; the report
+(``suite_report.py``) is rebuilt from all results at the end.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import shutil
+import time
+import traceback
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+
+from tqdm import tqdm
+
+from trolleybot.report import write_json
+from trolleybot.sim.scenarios import Scenario
+
+RESULT = "result.json"
+
+
+def _reason(report: dict) -> str:
+    """Why a run did not end with a held trolley and no collision, in words."""
+    if report["collisions"]:
+        c = report["collisions"][0]
+        article = "an" if c["kind"][0] in "aeiou" else "a"
+        return f"collision with {article} {c['kind']}: at t={c['t']:.1f} s"
+    if report.get("abort_reason"):
+        return report["abort_reason"]
+    for ev in reversed(report["events"]):
+        if "given up" in ev["detail"]:
+            return f"trolley given up after {ev['event']}: {ev['detail'].split('given up: ', 1)[-1]}"
+    if not any(ev["event"] == "trolley_found" for ev in report["events"]):
+        return "no trolley found"
+    return f"ended in {report['outcome']} without a grasp"
+
+
+def result_from_report(sc: Scenario, report: dict) -> dict:
+    """The per-scenario result kept for the suite report."""
+    held = report["outcome"] == "stopped"
+    docked = [t for t in report["trolleys"] if t["dock_error"] is not None]
+    dock = docked[-1] if docked else None
+    success = held and not report["collisions"]
+    return {
+        "suite": sc.suite,
+        "name": sc.name,
+        "seed": sc.seed,
+        "grid": list(sc.grid) if sc.grid is not None else None,
+        "success": success,
+        "reason": "" if success else _reason(report),
+        "trolley": dock["index"] if dock else None,
+        "dock_error": dock["dock_error"] if dock else None,
+        "dock_attempts": dock["dock_attempts"] if dock else 0,
+        "time_to_dock_s": dock["time_to_dock_s"] if dock else None,
+        "collisions": report["collisions"],
+        "sim_time_s": report["sim_time_s"],
+        "wall_time_s": report["wall_time_s"],
+        "frame_ms_median": report["perception"]["frame_ms_median"],
+    }
+
+
+def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1) -> dict:
+    """Run one scenario into ``out`` (its mission report, trajectory, snapshots) and return its
+    result; an exception becomes a failed result with the error as its reason."""
+    from trolleybot.sim.mission import run_mission  # in the worker: keeps the parent light
+
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    try:
+        report = run_mission(out, scene=sc.scene, seed=sc.seed, model=model, max_sim_s=sc.max_sim_s, faults=sc.faults, progress=False, stop_event="held", bag=False, threads=threads)
+        result = result_from_report(sc, report)
+    except Exception as e:  # noqa: BLE001 - one broken scenario must not end the suite
+        (out / "error.txt").write_text(traceback.format_exc())
+        result = {
+            "suite": sc.suite,
+            "name": sc.name,
+            "seed": sc.seed,
+            "grid": list(sc.grid) if sc.grid is not None else None,
+            "success": False,
+            "reason": f"error: {type(e).__name__}: {e}",
+            "trolley": None,
+            "dock_error": None,
+            "dock_attempts": 0,
+            "time_to_dock_s": None,
+            "collisions": [],
+            "sim_time_s": None,
+            "wall_time_s": time.perf_counter() - t0,
+            "frame_ms_median": None,
+        }
+    write_json(out / RESULT, result)  # last: its presence marks the scenario done
+    return result
+
+
+def load_results(out: Path, scenarios: list[Scenario]) -> dict[str, dict]:
+    """Results already in ``out/runs`` for these scenarios, by name (unreadable ones are redone)."""
+    done = {}
+    for sc in scenarios:
+        p = out / "runs" / sc.name / RESULT
+        if p.is_file():
+            try:
+                done[sc.name] = json.loads(p.read_text())
+            except (OSError, json.JSONDecodeError):
+                continue
+    return done
+
+
+def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True) -> dict[str, dict]:
+    """Run every scenario that has no result in ``out`` yet, ``workers`` at a time.
+
+    Each worker is a fresh process (spawned: PyBullet and onnxruntime do not survive a fork)
+    with ``cpu_count // workers`` onnxruntime threads. Returns all results by name, in the
+    scenarios' order.
+    """
+    out = Path(out)
+    if fresh and (out / "runs").exists():
+        shutil.rmtree(out / "runs")
+    results = load_results(out, scenarios)
+    todo = [sc for sc in scenarios if sc.name not in results]
+    threads = max(1, (os.cpu_count() or 1) // max(1, workers))
+    bar = tqdm(total=len(scenarios), initial=len(results), desc=scenarios[0].suite if scenarios else "scenarios", unit="run", disable=not progress)
+    if todo:
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=ctx) as pool:
+            pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads): sc for sc in todo}
+            while pending:
+                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    sc = pending.pop(f)
+                    try:
+                        results[sc.name] = f.result()
+                    except BrokenProcessPool as e:
+                        running = sorted([sc.name] + [p.name for p in pending.values()])
+                        raise RuntimeError(
+                            f"a worker process died (killed for memory?) while one of these ran: {running}; "
+                            f"the {len(results)} results so far are kept in {out / 'runs'}: run again to resume"
+                        ) from e
+                    ok = sum(r["success"] for r in results.values())
+                    bar.set_postfix_str(f"{ok}/{len(results)} ok")
+                    bar.update(1)
+    bar.close()
+    return {sc.name: results[sc.name] for sc in scenarios}
+
+
+def select(scenarios: list[Scenario], only: list[str] | None = None, ci: tuple[str, ...] | None = None, limit: int | None = None) -> list[Scenario]:
+    """The scenarios to run: those named in ``only`` or ``ci`` (when given), then the first ``limit``."""
+    picked = scenarios
+    if only:
+        unknown = sorted(set(only) - {s.name for s in scenarios})
+        if unknown:
+            raise ValueError(f"no such scenarios in the suite: {unknown}")
+        picked = [s for s in picked if s.name in only]
+    if ci is not None:
+        picked = [s for s in picked if s.name in ci]
+    return picked[:limit] if limit is not None else picked
+
+
+def run_suite_file(name_or_path: str | Path, out: Path | None = None, workers: int = 2, model: Path | None = None, only: list[str] | None = None, ci: bool = False, limit: int | None = None, fresh: bool = False, progress: bool = True) -> dict:
+    """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
+
+    The report covers the selected scenarios; bars are checked only on a full run (a subset's
+    figures say little about the suite).
+    """
+    from trolleybot.sim.scenarios import expand, load_suite
+    from trolleybot.sim.suite_report import write_report
+
+    suite = load_suite(name_or_path)
+    scenarios = expand(suite)
+    picked = select(scenarios, only, suite.ci if ci else None, limit)
+    if not picked:
+        raise ValueError(f"suite '{suite.name}': nothing selected to run")
+    out = Path(out) if out is not None else Path("out/scenarios") / suite.name
+    t0 = time.perf_counter()
+    results = run_suite(picked, out, workers, model, fresh, progress)
+    full = len(picked) == len(scenarios)
+    note = f"This run: {len(picked)} of {len(scenarios)} scenarios, {workers} workers, {time.perf_counter() - t0:.0f} s wall."
+    return write_report(out, suite.name, suite.description, list(results.values()), suite.bars.as_dict() if full else None, note)

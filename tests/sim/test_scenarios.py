@@ -1,0 +1,196 @@
+"""Scenario suites: loading and expansion, bad files, the report's figures, resuming."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from trolleybot.cli import main
+from trolleybot.config import ConfigError
+from trolleybot.frames import Pose2
+from trolleybot.sim.scenarios import expand, keypoints_in_view, load_suite, suite_names
+from trolleybot.sim.suite_report import reason_key, summarise, write_report
+from trolleybot.sim.suite_runner import RESULT, _reason, load_results, run_suite, select
+
+SUITES = ["clutter", "faults", "occlusion", "paper_grid"]
+
+
+def test_the_four_suites_are_shipped():
+    assert suite_names() == SUITES
+
+
+@pytest.mark.parametrize("name", SUITES)
+def test_every_suite_expands_to_unique_scenarios_inside_its_hall(name):
+    suite = load_suite(name)
+    scenarios = expand(suite)
+    assert len(scenarios) >= 16
+    assert len({s.name for s in scenarios}) == len(scenarios)
+    hx, hy = (v / 2 for v in suite.scene.hall.size_m)
+    for sc in scenarios:
+        assert sc.suite == name and sc.max_sim_s == suite.max_sim_s
+        for t in sc.scene.trolleys:
+            assert abs(t.pose.xy_m[0]) < hx and abs(t.pose.xy_m[1]) < hy
+    assert set(suite.ci) <= {s.name for s in scenarios}
+
+
+def test_ci_runs_at_most_12_scenarios_over_all_suites():
+    assert 1 <= sum(len(load_suite(n).ci) for n in SUITES) <= 12
+
+
+def test_paper_grid_keeps_the_placements_in_view_over_its_directions_and_distances():
+    suite = load_suite("paper_grid")
+    scenarios = expand(suite)
+    g = suite.grid
+    start = Pose2(g.robot_start.xy_m[0], g.robot_start.xy_m[1], g.robot_start.yaw)
+    for sc in scenarios:
+        t = sc.scene.trolleys[0].pose
+        assert keypoints_in_view(start, Pose2(t.xy_m[0], t.xy_m[1], t.yaw)) >= 4
+        direction, distance, yaw = sc.grid
+        assert direction in g.directions_deg and distance in g.distances_m and yaw in g.trolley_yaws_deg
+        assert math.isclose(t.yaw_deg, yaw)
+    # straight ahead every distance and yaw is in view; at 90 deg none is
+    ahead = [s for s in scenarios if s.grid[0] == 0.0]
+    assert len(ahead) == len(g.distances_m) * len(g.trolley_yaws_deg)
+    assert not [s for s in scenarios if s.grid[0] == 90.0]
+    assert suite.bars.as_dict() == {"success_rate": 0.98, "lateral_m_p95": 0.02, "longitudinal_m_p95": 0.02, "yaw_deg_p95": 1.0}
+
+
+def test_keypoints_in_view_ahead_behind_and_beside():
+    robot = Pose2(0.0, 0.0, 0.0)
+    assert keypoints_in_view(robot, Pose2(5.0, 0.0, 0.3)) == 6
+    assert keypoints_in_view(robot, Pose2(-5.0, 0.0, 0.0)) == 0
+    assert keypoints_in_view(robot, Pose2(0.0, 5.0, 0.0)) == 0
+
+
+def test_listed_scenarios_repeat_over_target_yaws_and_seeds():
+    occ = expand(load_suite("occlusion"))
+    walking = [s for s in occ if s.name.startswith("walking_across_")]
+    assert [s.scene.trolleys[0].pose.yaw_deg for s in walking] == [0, 60, 120, 180, 240, 300]
+    clutter = expand(load_suite("clutter"))
+    pair = [s for s in clutter if s.name.startswith("pair_side_by_side_s")]
+    assert [s.seed for s in pair] == [0, 1]
+    faults = {s.name: s for s in expand(load_suite("faults"))}
+    assert faults["odometry_drift_right_yaw000"].faults.odometry_scale == (1.0, 1.02)
+    assert faults["nudged_trolley_yaw120"].faults.nudge.dyaw_deg == 25.0
+
+
+def _write_suite(tmp_path: Path, body: str) -> Path:
+    head = (
+        "name: bad\ndescription: a test suite\nmax_sim_s: 60.0\n"
+        "scene:\n  hall: {size_m: [10.0, 8.0], wall_height_m: 3.0, wall_thickness_m: 0.3, floor_rgba: [0.7, 0.7, 0.7, 1], wall_rgba: [0.9, 0.9, 0.9, 1], floor_tile_m: 0.6}\n"
+        "  corral: {pose: {xy_m: [3.0, -3.0], yaw_deg: 0.0}, depth_m: 1.5, width_m: 1.5, rail_height_m: 0.9}\n"
+    )
+    p = tmp_path / "suite.yaml"
+    p.write_text(head + body)
+    return p
+
+
+SCENARIO = "  - name: one\n    robot_start: {xy_m: [-3.0, 0.0], yaw_deg: 0.0}\n    trolleys: [{pose: {xy_m: [XY], yaw_deg: 0.0}, state: idle, variant: steel_blue}]\n"
+
+
+def test_bad_suite_files_name_what_is_wrong(tmp_path):
+    with pytest.raises(ConfigError, match="scenarios.*unknown key"):
+        load_suite(_write_suite(tmp_path, "scenarios:\n" + SCENARIO.replace("XY", "1.0, 0.0") + "    speed: 3\n"))
+    with pytest.raises(ConfigError, match="outside the hall"):
+        expand(load_suite(_write_suite(tmp_path, "scenarios:\n" + SCENARIO.replace("XY", "40.0, 0.0"))))
+    with pytest.raises(ConfigError, match="repeat"):
+        expand(load_suite(_write_suite(tmp_path, "scenarios:\n" + SCENARIO.replace("XY", "1.0, 0.0") * 2)))
+    with pytest.raises(ConfigError, match="ci names scenarios that do not exist"):
+        expand(load_suite(_write_suite(tmp_path, "ci: [two]\nscenarios:\n" + SCENARIO.replace("XY", "1.0, 0.0"))))
+    with pytest.raises(ConfigError, match="a grid or scenarios"):
+        load_suite(_write_suite(tmp_path, ""))
+    with pytest.raises(ConfigError, match="no such suite"):
+        load_suite("no_such_suite")
+    with pytest.raises(ConfigError, match="out of range"):
+        load_suite(_write_suite(tmp_path, "bars: {success_rate: 1.5}\nscenarios:\n" + SCENARIO.replace("XY", "1.0, 0.0")))
+
+
+def _result(name: str, success: bool, err=None, reason: str = "", ttd: float | None = 20.0) -> dict:
+    e = None if err is None else {"lateral_m": err[0], "longitudinal_m": err[1], "yaw_deg": err[2]}
+    return {
+        "suite": "s",
+        "name": name,
+        "seed": 0,
+        "grid": None,
+        "success": success,
+        "reason": reason,
+        "trolley": 0,
+        "dock_error": e,
+        "dock_attempts": 1,
+        "time_to_dock_s": ttd if success else None,
+        "collisions": [],
+        "sim_time_s": 40.0,
+        "wall_time_s": 30.0,
+        "frame_ms_median": 20.0,
+    }
+
+
+def test_summary_figures_against_hand_computed_values():
+    results = [
+        _result("a", True, (0.01, 0.0, 0.2)),
+        _result("b", True, (-0.02, 0.004, -0.8)),
+        _result("c", True, (0.005, -0.01, 0.1)),
+        _result("d", True, (0.0, 0.002, 0.0)),
+        _result("e", False, reason="collision with a person: at t=3.2 s"),
+        _result("f", False, reason="collision with a person: at t=9.0 s"),
+    ]
+    s = summarise("s", results, {"success_rate": 0.6, "lateral_m_p95": 0.02, "yaw_deg_p95": 0.5})
+    assert s["runs"] == 6 and s["successes"] == 4 and math.isclose(s["success_rate"], 4 / 6)
+    # |lateral| sorted 0, 0.005, 0.01, 0.02: the 95th percentile sits 0.85 of the way from 0.01 to 0.02
+    assert math.isclose(s["lateral_m_p95"], 0.0185)
+    assert math.isclose(s["lateral_m"]["mean"], 0.035 / 4) and math.isclose(s["lateral_m"]["max"], 0.02)
+    assert math.isclose(s["yaw_deg_p95"], 0.2 + 0.85 * 0.6)
+    assert s["failures_by_reason"] == {"collision with a person": 2}
+    assert [f["name"] for f in s["failures"]] == ["e", "f"] and s["unexplained_failures"] == 0
+    assert s["bars"] == {"success_rate": True, "lateral_m_p95": True, "yaw_deg_p95": False}
+
+
+def test_failure_reasons_from_mission_reports():
+    base = {"collisions": [], "abort_reason": "", "events": [], "outcome": "done"}
+    assert _reason({**base, "collisions": [{"t": 4.31, "kind": "obstacle"}], "abort_reason": "x"}) == "collision with an obstacle: at t=4.3 s"
+    assert _reason({**base, "abort_reason": "sim time limit 150 s reached"}) == "sim time limit 150 s reached"
+    gave_up = {**base, "events": [{"event": "trolley_found", "detail": "track 1"}, {"event": "dock_out_of_tolerance", "detail": "trolley given up: +9.0 mm along; 2 retries used"}]}
+    assert _reason(gave_up) == "trolley given up after dock_out_of_tolerance: +9.0 mm along; 2 retries used"
+    assert _reason(base) == "no trolley found"
+    assert reason_key("sim time limit 150 s reached") == "sim time limit # s reached"
+
+
+def test_the_report_files_and_keys(tmp_path):
+    results = [_result("a", True, (0.01, 0.0, 0.2)), _result("b", False, reason="no trolley found")]
+    results[0]["grid"] = [0.0, 3.0, 0.0]
+    r = write_report(tmp_path, "s", "a suite", results)
+    for key in ("success_rate", "lateral_m_p95", "longitudinal_m_p95", "yaw_deg_p95", "runs", "failures"):
+        assert key in r
+    on_disk = json.loads((tmp_path / "suite.json").read_text())
+    assert on_disk["runs"] == 2 and on_disk["failures"] == [{"name": "b", "reason": "no trolley found"}]
+    md = (tmp_path / "suite.md").read_text()
+    assert "| b | no trolley found |" in md and "1 / 2 runs succeeded" in md
+    assert (tmp_path / "suite.png").stat().st_size > 10_000
+
+
+def test_a_suite_resumes_from_the_results_on_disk(tmp_path):
+    scenarios = select(expand(load_suite("paper_grid")), limit=3)
+    for sc in scenarios[:2]:
+        d = tmp_path / "runs" / sc.name
+        d.mkdir(parents=True)
+        (d / RESULT).write_text(json.dumps(_result(sc.name, True, (0.001, 0.002, 0.1))))
+    (tmp_path / "runs" / scenarios[2].name).mkdir()
+    (tmp_path / "runs" / scenarios[2].name / RESULT).write_text("{not json")  # a run cut short while writing
+    assert set(load_results(tmp_path, scenarios)) == {scenarios[0].name, scenarios[1].name}
+    # everything selected is done: nothing is run again, and the report is rebuilt from disk
+    results = run_suite(scenarios[:2], tmp_path, workers=2, progress=False)
+    assert list(results) == [s.name for s in scenarios[:2]]
+    code = main(["scenarios", "run", "paper_grid", "--only", scenarios[0].name, scenarios[1].name, "--out", str(tmp_path)])
+    assert code == 0
+    assert json.loads((tmp_path / "suite.json").read_text())["successes"] == 2
+
+
+def test_selection_by_name_and_ci():
+    scenarios = expand(load_suite("occlusion"))
+    assert [s.name for s in select(scenarios, ci=("walking_across_yaw000",))] == ["walking_across_yaw000"]
+    with pytest.raises(ValueError, match="no such scenarios"):
+        select(scenarios, only=["nope"])
+    assert len(select(scenarios, limit=4)) == 4
