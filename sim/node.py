@@ -1,0 +1,206 @@
+"""``twin_bridge``: the digital twin as a robot on ROS 2 (lifecycle node).
+
+Publishes what the robot's drivers would: colour and aligned depth images with their
+camera_info (sensor QoS), wheel odometry, joint states and the grasp switch; takes body twists on
+``cmd_vel`` and manipulator targets. Frames follow DESIGN.md section 4 (``odom -> base_link``;
+images in ``camera_color_optical_frame``); stamps are sim time.
+
+Stepping: in ``lockstep`` mode (the default, for tests and missions on a busy machine) the twin
+advances one control period when the ``cmd_vel`` answering the latest odometry arrives (its
+stamp echoes that odometry's), or after ``command_timeout_s`` of wall time without one, with a
+zero twist: a missing controller stops the robot. In ``realtime`` mode it steps on a wall-clock
+timer at the control rate, with the last command (zeroed after the timeout).
+
+Topics (see README for the table): ``camera/color/image_raw``, ``camera/color/camera_info``,
+``camera/aligned_depth_to_color/image_raw``, ``odom``, ``joint_states``,
+``manipulator/grasp_state`` out; ``cmd_vel`` (TwistStamped), ``manipulator/command``
+(JointState: lift, reach, gripper positions) in; ``diagnostics``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import CameraInfo, Image, JointState
+from std_msgs.msg import String
+
+from trolleybot.perception.image_wire import encode_colour, encode_depth
+from trolleybot.sim.robot import JointTargets
+from trolleybot.sim.twin import Command, Twin
+
+JOINTS = ("lift", "reach", "gripper")
+
+
+def stamp(t: float) -> Time:
+    """A message time from sim seconds."""
+    sec = math.floor(t)
+    return Time(sec=int(sec), nanosec=int(round((t - sec) * 1e9)) % 1_000_000_000)
+
+
+def seconds(s: Time) -> float:
+    return s.sec + s.nanosec * 1e-9
+
+
+class TwinBridge(LifecycleNode):
+    """The twin behind the robot's topics; owns the PyBullet client (configure .. cleanup)."""
+
+    def __init__(self) -> None:
+        super().__init__("twin_bridge")
+        self.declare_parameter("scene", "default")
+        self.declare_parameter("seed", 0)
+        self.declare_parameter("mode", "lockstep")  # lockstep | realtime
+        self.declare_parameter("command_timeout_s", 0.5)
+        self.declare_parameter("autostart", True)
+        self.twin: Twin | None = None
+        self._timer = None
+        if self.get_parameter("autostart").value:
+            self.trigger_configure()
+            self.trigger_activate()
+
+    # -- lifecycle --------------------------------------------------------------------------
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        p = {n: self.get_parameter(n).value for n in ("scene", "seed", "mode", "command_timeout_s")}
+        if p["mode"] not in ("lockstep", "realtime"):
+            self.get_logger().error(f"parameter mode must be 'lockstep' or 'realtime', got {p['mode']!r}")
+            return TransitionCallbackReturn.FAILURE
+        self.mode, self.timeout_s = p["mode"], float(p["command_timeout_s"])
+        self.twin = Twin()
+        self.obs = self.twin.reset(int(p["seed"]), p["scene"])
+        cam = self.twin.camera_model
+        self.info = CameraInfo(width=cam.width, height=cam.height, distortion_model="plumb_bob", d=[0.0] * 5)
+        self.info.k = [float(v) for v in cam.K.ravel()]
+        self.info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        self.info.p = [float(cam.K[0, 0]), 0.0, float(cam.K[0, 2]), 0.0, 0.0, float(cam.K[1, 1]), float(cam.K[1, 2]), 0.0, 0.0, 0.0, 1.0, 0.0]
+        self.pub_rgb = self.create_lifecycle_publisher(Image, "camera/color/image_raw", qos_profile_sensor_data)
+        self.pub_info = self.create_lifecycle_publisher(CameraInfo, "camera/color/camera_info", qos_profile_sensor_data)
+        self.pub_depth = self.create_lifecycle_publisher(Image, "camera/aligned_depth_to_color/image_raw", qos_profile_sensor_data)
+        self.pub_odom = self.create_lifecycle_publisher(Odometry, "odom", 10)
+        self.pub_joints = self.create_lifecycle_publisher(JointState, "joint_states", 10)
+        self.pub_grasp = self.create_lifecycle_publisher(String, "manipulator/grasp_state", 10)
+        self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
+        self.sub_cmd = self.create_subscription(TwistStamped, "cmd_vel", self._on_cmd, 10)
+        self.sub_joints = self.create_subscription(JointState, "manipulator/command", self._on_joints, 10)
+        self._cmd = (0.0, 0.0)
+        self._cmd_wall = -math.inf
+        self._answered = False
+        self._joints: JointTargets | None = None
+        self._published_t = -1.0
+        self._step_ms: list[float] = []
+        self.get_logger().info(f"twin ready: scene {p['scene']!r}, seed {p['seed']}, {self.mode}, renderer {self.twin.renderer}")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        period = self.twin.control_dt if self.mode == "realtime" else 0.002
+        self._timer = self.create_timer(period, self._tick)
+        result = super().on_activate(state)  # activates the lifecycle publishers
+        self._publish(self.obs)
+        return result
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        if self._timer is not None:
+            self.destroy_timer(self._timer)
+            self._timer = None
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        if self.twin is not None:
+            self.twin.close()
+            self.twin = None
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        return self.on_cleanup(state)
+
+    # -- callbacks --------------------------------------------------------------------------
+
+    def _on_cmd(self, msg: TwistStamped) -> None:
+        v, w = float(msg.twist.linear.x), float(msg.twist.angular.z)
+        if not (math.isfinite(v) and math.isfinite(w)):
+            self.get_logger().warn(f"cmd_vel with a non-finite twist ({v}, {w}) ignored: stopping")
+            v, w = 0.0, 0.0
+        self._cmd, self._cmd_wall = (v, w), time.monotonic()
+        if abs(seconds(msg.header.stamp) - self._published_t) < 1e-6:
+            self._answered = True
+
+    def _on_joints(self, msg: JointState) -> None:
+        got = dict(zip(msg.name, msg.position))
+        if set(got) != set(JOINTS) or not all(math.isfinite(v) for v in got.values()):
+            self.get_logger().warn(f"manipulator/command needs finite positions for {list(JOINTS)}, got {got}: ignored")
+            return
+        self._joints = JointTargets(got["lift"], got["reach"], got["gripper"])
+
+    def _tick(self) -> None:
+        stale = time.monotonic() - self._cmd_wall > self.timeout_s
+        if self.mode == "lockstep" and not self._answered and not stale:
+            return
+        v, w = (0.0, 0.0) if stale else self._cmd
+        t0 = time.perf_counter()
+        self.obs = self.twin.step(Command(v, w, self._joints))
+        self._step_ms.append((time.perf_counter() - t0) * 1000.0)
+        self._answered = False
+        if stale:
+            self._cmd_wall = time.monotonic()  # one timed-out step per timeout, not one per tick
+        self._publish(self.obs)
+
+    def _publish(self, obs) -> None:
+        t = obs.t
+        head = stamp(t)
+        if obs.image is not None:
+            for pub, (enc, h, w, step, data) in ((self.pub_rgb, encode_colour(obs.image.rgb)), (self.pub_depth, encode_depth(obs.image.depth))):
+                msg = Image(height=h, width=w, encoding=enc, is_bigendian=0, step=step, data=data)
+                msg.header.stamp, msg.header.frame_id = head, "camera_color_optical_frame"
+                pub.publish(msg)
+            self.info.header.stamp, self.info.header.frame_id = head, "camera_color_optical_frame"
+            self.pub_info.publish(self.info)
+        js = JointState(name=list(JOINTS), position=[obs.joints.lift_m, obs.joints.reach_m, obs.joints.gripper_m])
+        js.header.stamp = head
+        self.pub_joints.publish(js)
+        self.pub_grasp.publish(String(data=obs.grasp))
+        odom = Odometry()
+        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = head, "odom", "base_link"
+        odom.pose.pose.position.x, odom.pose.pose.position.y = obs.odom.x, obs.odom.y
+        odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(obs.odom.yaw / 2), math.cos(obs.odom.yaw / 2)
+        odom.twist.twist.linear.x, odom.twist.twist.angular.z = obs.odom_twist
+        self._published_t = t
+        self.pub_odom.publish(odom)  # last: a controller answering it finds the frames already out
+        if len(self._step_ms) >= 100:
+            self._diagnose(head)
+
+    def _diagnose(self, head: Time) -> None:
+        ms = sorted(self._step_ms)
+        self._step_ms = []
+        status = DiagnosticStatus(level=DiagnosticStatus.OK, name="twin_bridge: twin", message=f"{self.mode}, renderer {self.twin.renderer}", hardware_id="pybullet")
+        status.values = [KeyValue(key="step_ms_median", value=f"{ms[len(ms) // 2]:.2f}"), KeyValue(key="step_ms_max", value=f"{ms[-1]:.2f}")]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = head
+        self.pub_diag.publish(arr)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
+    node = None
+    try:
+        node = TwinBridge()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            if node.twin is not None:
+                node.twin.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

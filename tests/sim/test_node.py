@@ -1,0 +1,67 @@
+"""The twin bridge over DDS: a separate process publishes the robot's topics and obeys cmd_vel."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+
+pytestmark = [pytest.mark.ros, pytest.mark.sim, pytest.mark.slow]
+
+
+def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
+    from geometry_msgs.msg import TwistStamped
+    from nav_msgs.msg import Odometry
+    from rclpy.qos import qos_profile_sensor_data
+    from sensor_msgs.msg import CameraInfo, Image
+
+    domain = str(40 + os.getpid() % 100)  # keep parallel test runs apart
+    env = {**os.environ, "ROS_DOMAIN_ID": domain, "PYTHONUNBUFFERED": "1"}
+    bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.node", "--ros-args", "-p", "scene:=default"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    os.environ["ROS_DOMAIN_ID"] = domain
+    rclpy.init()
+    node = rclpy.create_node("bridge_test")
+    got = {"odom": [], "rgb": [], "depth": [], "info": []}
+    pub = node.create_publisher(TwistStamped, "cmd_vel", 10)
+
+    def on_odom(msg: Odometry) -> None:
+        got["odom"].append(msg)
+        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        cmd = TwistStamped()
+        cmd.header.stamp = msg.header.stamp  # answers this odometry: the bridge steps
+        cmd.twist.linear.x = 0.3 if t < 2.0 else 0.0
+        pub.publish(cmd)
+
+    node.create_subscription(Odometry, "odom", on_odom, 10)
+    node.create_subscription(Image, "camera/color/image_raw", lambda m: got["rgb"].append(m), qos_profile_sensor_data)
+    node.create_subscription(Image, "camera/aligned_depth_to_color/image_raw", lambda m: got["depth"].append(m), qos_profile_sensor_data)
+    node.create_subscription(CameraInfo, "camera/color/camera_info", lambda m: got["info"].append(m), qos_profile_sensor_data)
+    try:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 120 and not (got["odom"] and got["odom"][-1].header.stamp.sec >= 3):
+            rclpy.spin_once(node, timeout_sec=0.1)
+            assert bridge.poll() is None, bridge.stdout.read()
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        bridge.send_signal(2)
+        try:
+            out, _ = bridge.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            bridge.kill()
+            out, _ = bridge.communicate()
+    assert got["odom"], out
+    last = got["odom"][-1]
+    assert last.header.stamp.sec >= 3 and last.header.frame_id == "odom" and last.child_frame_id == "base_link"
+    # 2 s at 0.3 m/s, less the ramp up and down
+    assert 0.45 < last.pose.pose.position.x < 0.65 and abs(last.pose.pose.position.y) < 0.05
+    assert len(got["rgb"]) >= 10 and got["rgb"][0].encoding == "rgb8" and (got["rgb"][0].width, got["rgb"][0].height) == (640, 480)
+    assert got["depth"] and got["depth"][0].encoding == "32FC1"
+    assert got["info"] and math.isclose(got["info"][0].k[0], 615.0, rel_tol=0.05)
+    assert bridge.returncode is not None
