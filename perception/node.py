@@ -1,0 +1,179 @@
+"""``perception``: UMCP detection, localisation and rear-plane refinement on ROS 2 (lifecycle node).
+
+Owns the onnxruntime session (configure .. cleanup). Takes the colour image and the aligned depth
+(sensor QoS), pairs them by stamp and runs ``Perception.process`` on each pair: the network at
+``network_period_s`` of image time, or on every frame while ``trolleybot/perception/mode`` says
+``every_frame`` (refine, dock), or not at all under ``off`` (a trolley held: nothing to see).
+
+Out: ``trolleybot/perception/trolleys`` (PointCloud2 of the records in ``percept_wire``, base_link,
+published for frames the network ran on), ``trolleybot/perception/obstacles`` (PointCloud2 x, y, z
+in base_link, every frame), ``diagnostics`` (latency median / p90, frames, rejected frames and the
+last rejection). A malformed image or depth map is logged, counted and skipped; the node goes on
+with the next frame.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.executors import ExternalShutdownException
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import Image, PointCloud2, PointField
+from std_msgs.msg import String
+
+from trolleybot.camera_model import PinholeCamera
+from trolleybot.perception.detector import Detector, ImageError
+from trolleybot.perception.image_wire import decode_colour, decode_depth
+from trolleybot.perception.onnx_model import ModelError
+from trolleybot.perception.percept_wire import obstacles_to_records, trolleys_to_records
+from trolleybot.perception.pipeline import Perception
+from trolleybot.settings import load_camera, load_robot
+
+MODES = ("coarse", "every_frame", "off")
+
+
+def cloud(records: np.ndarray, header) -> PointCloud2:
+    """A PointCloud2 of float32 structured ``records`` (one point each)."""
+    fields = [PointField(name=n, offset=records.dtype.fields[n][1], datatype=PointField.FLOAT32, count=1) for n in records.dtype.names]
+    step = records.dtype.itemsize
+    return PointCloud2(header=header, height=1, width=len(records), fields=fields, is_bigendian=False, point_step=step, row_step=step * len(records), data=records.tobytes(), is_dense=True)
+
+
+class PerceptionNode(LifecycleNode):
+    """Images in, trolley poses and obstacle points out."""
+
+    def __init__(self) -> None:
+        super().__init__("perception")
+        self.declare_parameter("model", "")
+        self.declare_parameter("threads", 2)
+        self.declare_parameter("network_period_s", 0.2)
+        self.declare_parameter("autostart", True)
+        self.perception: Perception | None = None
+        if self.get_parameter("autostart").value:
+            self.trigger_configure()
+            self.trigger_activate()
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        model = self.get_parameter("model").value or None
+        try:
+            detector = Detector(model, threads=int(self.get_parameter("threads").value))
+        except ModelError as e:
+            self.get_logger().error(f"cannot load the model: {e}")
+            return TransitionCallbackReturn.FAILURE
+        camera = PinholeCamera.from_config(load_camera(), load_robot().camera_mount)
+        self.perception = Perception(detector, camera)
+        self.period_s = float(self.get_parameter("network_period_s").value)
+        self.mode = "coarse"
+        self._colour: tuple[float, np.ndarray] | None = None
+        self._depth: tuple[float, np.ndarray] | None = None
+        self._net_t = -np.inf
+        self._ms: list[float] = []
+        self.frames = self.rejected = 0
+        self.last_rejection = ""
+        self.pub_trolleys = self.create_lifecycle_publisher(PointCloud2, "trolleybot/perception/trolleys", 10)
+        self.pub_obstacles = self.create_lifecycle_publisher(PointCloud2, "trolleybot/perception/obstacles", 10)
+        self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
+        self.create_subscription(Image, "camera/color/image_raw", self._on_colour, qos_profile_sensor_data)
+        self.create_subscription(Image, "camera/aligned_depth_to_color/image_raw", self._on_depth, qos_profile_sensor_data)
+        self.create_subscription(String, "trolleybot/perception/mode", self._on_mode, 10)
+        self.get_logger().info(f"model {detector.model.path} loaded")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.perception = None  # frees the onnxruntime session
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        return self.on_cleanup(state)
+
+    # -- callbacks --------------------------------------------------------------------------
+
+    def _on_mode(self, msg: String) -> None:
+        if msg.data not in MODES:
+            self.get_logger().warn(f"perception mode must be one of {list(MODES)}, got {msg.data!r}: kept {self.mode}")
+            return
+        self.mode = msg.data
+
+    def _on_colour(self, msg: Image) -> None:
+        try:
+            rgb = decode_colour(msg.encoding, msg.height, msg.width, msg.step, bytes(msg.data), bool(msg.is_bigendian))
+        except ImageError as e:
+            self._reject(f"colour image: {e}")
+            return
+        self._colour = (msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, rgb, msg.header)
+        self._try()
+
+    def _on_depth(self, msg: Image) -> None:
+        try:
+            depth = decode_depth(msg.encoding, msg.height, msg.width, msg.step, bytes(msg.data), bool(msg.is_bigendian))
+        except ImageError as e:
+            self._reject(f"depth image: {e}")
+            return
+        self._depth = (msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, depth)
+        self._try()
+
+    def _reject(self, why: str) -> None:
+        self.rejected += 1
+        self.last_rejection = why
+        self.get_logger().warn(f"frame skipped: {why}")
+        self._diagnose()
+
+    def _try(self) -> None:
+        if self._colour is None or self._depth is None or abs(self._colour[0] - self._depth[0]) > 1e-6:
+            return
+        (t, rgb, header), (_, depth) = self._colour, self._depth
+        self._colour = self._depth = None
+        detect = self.mode == "every_frame" or (self.mode == "coarse" and t - self._net_t >= self.period_s - 1e-6)
+        t0 = time.perf_counter()
+        try:
+            percept = self.perception.process(t, rgb, depth, detect=detect)
+        except ImageError as e:
+            self._reject(str(e))
+            return
+        self._ms.append((time.perf_counter() - t0) * 1000.0)
+        self.frames += 1
+        header.frame_id = "base_link"
+        if detect:
+            self._net_t = t
+            self.pub_trolleys.publish(cloud(trolleys_to_records(percept), header))
+        self.pub_obstacles.publish(cloud(obstacles_to_records(percept), header))
+        if len(self._ms) >= 20:
+            self._diagnose()
+
+    def _diagnose(self) -> None:
+        ms = sorted(self._ms)
+        self._ms = []
+        level = DiagnosticStatus.WARN if self.last_rejection else DiagnosticStatus.OK
+        status = DiagnosticStatus(level=level, name="perception: frames", message=self.last_rejection or "ok", hardware_id="camera")
+        status.values = [
+            KeyValue(key="frame_ms_median", value=f"{ms[len(ms) // 2]:.1f}" if ms else "-"),
+            KeyValue(key="frame_ms_p90", value=f"{ms[int(0.9 * (len(ms) - 1))]:.1f}" if ms else "-"),
+            KeyValue(key="frames", value=str(self.frames)),
+            KeyValue(key="frames_rejected", value=str(self.rejected)),
+            KeyValue(key="mode", value=self.mode),
+        ]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
+    node = None
+    try:
+        node = PerceptionNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

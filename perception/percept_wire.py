@@ -1,0 +1,96 @@
+"""A ``Percept`` as flat records, for the ROS boundary (no ROS here).
+
+The perception node publishes each frame's trolley poses as a ``sensor_msgs/PointCloud2`` whose
+points are the records of :data:`TROLLEY_FIELDS` (one per trolley: pose, covariance, score,
+method, rear-plane outcome) and its depth obstacles as a plain x, y, z cloud; the behaviour node
+turns them back into a ``Percept``. Keeping the packing here, as numpy structured arrays, lets it
+be tested without ROS and keeps both nodes to message plumbing.
+
+The rear-plane refusal reason travels as a code into :data:`REAR_REASONS` (its numbers are
+dropped); a reason outside the table arrives as ``"other"``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from trolleybot.perception.localise import TrolleyPose
+from trolleybot.perception.pipeline import Percept
+from trolleybot.perception.rear_plane import FACING_AWAY, RearPlaneResult
+
+METHODS = ("umcp", "epnp", "rear_plane")
+# refusal reasons of ``refine_rear_plane``, told apart by a phrase of each: (phrase, what arrives)
+_REASONS = (
+    ("beyond", "the trolley is beyond the rear-plane range"),
+    (FACING_AWAY, FACING_AWAY),
+    ("behind the camera", "the panel is behind the camera"),
+    ("valid depth pixels", "too few valid depth pixels on the predicted panel"),
+    ("no vertical plane", "no vertical plane among the depth points"),
+    ("inlier ratio", "inlier ratio too low"),
+    ("keypoint yaw", "plane yaw differs from the keypoint yaw"),
+)
+REAR_REASONS = ("",) + tuple(r for _, r in _REASONS) + ("other",)
+
+TROLLEY_FIELDS = np.dtype(
+    [
+        ("x", "<f4"),  # first three as x, y, z so viewers place the points: z carries the yaw
+        ("y", "<f4"),
+        ("yaw", "<f4"),
+        ("cov_xx", "<f4"),
+        ("cov_xy", "<f4"),
+        ("cov_yy", "<f4"),
+        ("cov_xyaw", "<f4"),
+        ("cov_yyaw", "<f4"),
+        ("cov_yawyaw", "<f4"),
+        ("score", "<f4"),
+        ("method", "<f4"),
+        ("keypoints_used", "<f4"),
+        ("rear_tried", "<f4"),
+        ("rear_used", "<f4"),
+        ("rear_lateral", "<f4"),
+        ("rear_reason", "<f4"),
+        ("rear_inlier_ratio", "<f4"),
+    ]
+)
+OBSTACLE_FIELDS = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4")])
+
+
+def _reason_code(reason: str) -> int:
+    if not reason:
+        return 0
+    return next((k for k, (phrase, _) in enumerate(_REASONS, start=1) if phrase in reason), len(REAR_REASONS) - 1)
+
+
+def trolleys_to_records(percept: Percept) -> np.ndarray:
+    """``(N,)`` records of :data:`TROLLEY_FIELDS`, one per pose of ``percept`` (base_link)."""
+    out = np.zeros(len(percept.poses), TROLLEY_FIELDS)
+    for i, p in enumerate(percept.poses):
+        c = p.covariance
+        out[i] = (p.x_m, p.y_m, p.yaw_rad, c[0, 0], c[0, 1], c[1, 1], c[0, 2], c[1, 2], c[2, 2], p.score, METHODS.index(p.method), p.keypoints_used, 0, 0, 0, 0, 0)
+        if i < len(percept.rear_plane) and percept.rear_plane[i] is not None:
+            r = percept.rear_plane[i]
+            out[i]["rear_tried"], out[i]["rear_used"], out[i]["rear_lateral"] = 1, float(r.used), float(r.lateral_from_plane)
+            out[i]["rear_reason"], out[i]["rear_inlier_ratio"] = _reason_code(r.reason), r.inlier_ratio
+    return out
+
+
+def obstacles_to_records(percept: Percept) -> np.ndarray:
+    out = np.zeros(len(percept.obstacles), OBSTACLE_FIELDS)
+    if len(percept.obstacles):
+        out["x"], out["y"] = percept.obstacles[:, 0], percept.obstacles[:, 1]
+    return out
+
+
+def percept_from_records(t: float, trolleys: np.ndarray | None, obstacles: np.ndarray | None) -> Percept:
+    """The ``Percept`` of one frame at ``t`` s: ``trolleys`` None means the network did not run."""
+    poses, rear = [], []
+    for r in trolleys if trolleys is not None else ():
+        cov = np.array([[r["cov_xx"], r["cov_xy"], r["cov_xyaw"]], [r["cov_xy"], r["cov_yy"], r["cov_yyaw"]], [r["cov_xyaw"], r["cov_yyaw"], r["cov_yawyaw"]]], float)
+        pose = TrolleyPose(float(r["x"]), float(r["y"]), float(r["yaw"]), cov, METHODS[int(r["method"])], int(r["keypoints_used"]), float(r["score"]))
+        poses.append(pose)
+        if r["rear_tried"]:
+            rear.append(RearPlaneResult(pose, bool(r["rear_used"]), REAR_REASONS[int(r["rear_reason"])], float(r["rear_inlier_ratio"]), 0, bool(r["rear_lateral"])))
+        else:
+            rear.append(None)
+    pts = np.column_stack((obstacles["x"], obstacles["y"])).astype(float) if obstacles is not None and len(obstacles) else np.zeros((0, 2))
+    return Percept(t, tuple(poses), (), pts, tuple(rear), trolleys is not None)

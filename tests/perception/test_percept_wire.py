@@ -1,0 +1,47 @@
+"""A Percept through the flat records the ROS nodes exchange, and back."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from trolleybot.perception.localise import TrolleyPose
+from trolleybot.perception.percept_wire import REAR_REASONS, obstacles_to_records, percept_from_records, trolleys_to_records
+from trolleybot.perception.pipeline import Percept
+from trolleybot.perception.rear_plane import FACING_AWAY, RearPlaneResult
+
+
+def _pose(x, method="umcp"):
+    cov = np.array([[0.04, 0.01, 0.002], [0.01, 0.09, -0.003], [0.002, -0.003, 0.01]])
+    return TrolleyPose(x, -0.5, 0.3, cov, method, 5, 0.87)
+
+
+def test_poses_covariances_and_rear_plane_outcomes_survive_the_round_trip():
+    a, b = _pose(1.2, "rear_plane"), _pose(4.0)
+    rear = (RearPlaneResult(a, True, "", 0.93, 1800, True), RearPlaneResult(b, False, "trolley at 4.00 m, beyond 2.0 m", 0.0, 0))
+    obstacles = np.array([[1.0, 2.0], [3.0, -1.5]])
+    p = Percept(12.5, (a, b), (), obstacles, rear, True)
+    back = percept_from_records(12.5, trolleys_to_records(p), obstacles_to_records(p))
+    assert back.network and back.t == 12.5 and len(back.poses) == 2
+    for got, want in zip(back.poses, p.poses):
+        assert np.isclose(got.x_m, want.x_m) and np.isclose(got.yaw_rad, want.yaw_rad)
+        assert np.allclose(got.covariance, want.covariance, atol=1e-7) and got.method == want.method
+        assert got.keypoints_used == 5 and np.isclose(got.score, 0.87)
+    assert back.rear_plane[0].used and back.rear_plane[0].lateral_from_plane and np.isclose(back.rear_plane[0].inlier_ratio, 0.93)
+    assert not back.rear_plane[1].used and back.rear_plane[1].reason == "the trolley is beyond the rear-plane range"
+    assert np.allclose(back.obstacles, obstacles)
+
+
+def test_reasons_map_to_their_table_entry_or_other():
+    pose = _pose(1.0)
+    for reason, want in ((FACING_AWAY, FACING_AWAY), ("plane yaw differs from the keypoint yaw by 31.0 deg", "plane yaw differs from the keypoint yaw"), ("something new", "other")):
+        p = Percept(0.0, (pose,), (), np.zeros((0, 2)), (RearPlaneResult(pose, False, reason, 0.0, 0),), True)
+        assert percept_from_records(0.0, trolleys_to_records(p), None).rear_plane[0].reason == want
+    assert REAR_REASONS[0] == "" and REAR_REASONS[-1] == "other"
+
+
+def test_a_frame_without_the_network_has_obstacles_only():
+    p = Percept(3.0, (), (), np.array([[0.5, 0.1]]), (), False)
+    back = percept_from_records(3.0, None, obstacles_to_records(p))
+    assert not back.network and back.poses == () and back.obstacles.shape == (1, 2)
+    empty = percept_from_records(3.0, trolleys_to_records(Percept(3.0, (), (), np.zeros((0, 2)))), None)
+    assert empty.network and empty.poses == () and empty.obstacles.shape == (0, 2)
