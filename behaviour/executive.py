@@ -230,6 +230,17 @@ class MissionExecutive:
             return t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
         return False
 
+    def network_mode(self) -> str:
+        """The network's duty now, for a perception process of its own (the ROS node):
+        ``"every_frame"`` (refine, dock), ``"coarse"`` (every ``coarse_network_period_s``) or
+        ``"off"`` (holding, grasping, releasing, backing off: nothing to detect). The same rule
+        as :meth:`wants_network`."""
+        if self.machine.carrying or self.state not in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.WAIT, State.REFINE, State.DOCK):
+            return "off"
+        if self.state in (State.REFINE, State.DOCK) and self._phase != "scan":
+            return "every_frame"
+        return "coarse"
+
     def step(self, robot: RobotState, percept: Percept | None) -> RobotCommand:
         """The command for this control period; a failure stops the robot and aborts."""
         if self.done:

@@ -93,6 +93,15 @@ def _cmd_scenarios_list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_ros_launch(args: argparse.Namespace) -> int:
+    from trolleybot.launch import Supervisor, node_graph
+
+    specs = node_graph(args.twin, args.scene, args.autostart, args.model or "")
+    print("trolleybot ros launch: " + ", ".join(s.name for s in specs) + " (Ctrl-C stops them all)", flush=True)
+    Supervisor(specs).run()
+    return 0
+
+
 def _cmd_bench_sim(args: argparse.Namespace) -> int:
     from trolleybot.sim.bench import run_bench_sim
 
@@ -386,6 +395,15 @@ def build_parser() -> argparse.ArgumentParser:
     scr.set_defaults(func=_cmd_scenarios_run)
     scl = sc_sub.add_parser("list", help="the shipped suites and their scenario counts")
     scl.set_defaults(func=_cmd_scenarios_list)
+
+    ros = sub.add_parser("ros", help="the ROS 2 node graph")
+    ros_sub = ros.add_subparsers(dest="ros", metavar="ACTION", required=True)
+    rl = ros_sub.add_parser("launch", help="start the nodes, each its own process: logs forwarded, crashed nodes respawned, all stopped on Ctrl-C / SIGTERM")
+    rl.add_argument("--twin", action="store_true", help="also start the twin bridge (the digital twin as the robot)")
+    rl.add_argument("--scene", default="default", help="scene: the map for the mission node and, with --twin, the twin's world (default: default)")
+    rl.add_argument("--autostart", action="store_true", help="start the mission at once instead of waiting for trolleybot/mission/start")
+    rl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
+    rl.set_defaults(func=_cmd_ros_launch)
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)

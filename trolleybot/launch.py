@@ -176,3 +176,24 @@ def _signal_group(proc: subprocess.Popen, sig: int) -> None:
         os.killpg(proc.pid, sig)
     except ProcessLookupError:
         pass
+
+
+def node_graph(twin: bool, scene: str = "default", autostart: bool = False, model: str = "") -> list[ProcessSpec]:
+    """The trolleybot node graph: perception and mission, and the twin bridge with ``twin``.
+
+    Every process gets the shipped Fast DDS shared-memory profile (images cross processes in a
+    few ms without loss) unless ``FASTRTPS_DEFAULT_PROFILES_FILE`` is set already.
+    """
+    from trolleybot.config import config_path
+
+    env = {}
+    if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ:
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(config_path("ros/fastdds_shm.xml"))
+    py = sys.executable
+    specs = []
+    if twin:
+        specs.append(ProcessSpec("twin_bridge", (py, "-m", "trolleybot.sim.node", "--ros-args", "-p", f"scene:={scene}"), env=env))
+    perception = (py, "-m", "trolleybot.perception.node") + (("--ros-args", "-p", f"model:={model}") if model else ())
+    specs.append(ProcessSpec("perception", perception, env=env))
+    specs.append(ProcessSpec("mission", (py, "-m", "trolleybot.behaviour.node", "--ros-args", "-p", f"scene:={scene}", "-p", f"autostart:={'true' if autostart else 'false'}"), env=env))
+    return specs

@@ -1,0 +1,263 @@
+"""``mission``: the mission executive on ROS 2.
+
+Hosts ``MissionExecutive``, which calls the planner (OMPL) and the MPC in-process at the control
+rate, as in the twin. Every odometry message is one control period: the node feeds the
+executive the robot state and the newest percept, and answers with ``cmd_vel`` (TwistStamped, its
+stamp echoing the odometry's, which is what a lockstep twin waits for) and, when the manipulator
+moves, ``manipulator/command``. Any failure on this path publishes zero velocity.
+
+In: ``odom``, ``joint_states``, ``manipulator/grasp_state``, ``trolleybot/perception/trolleys``
+and ``.../obstacles`` (see ``perception/percept_wire.py``). Out: ``cmd_vel``,
+``manipulator/command``, ``trolleybot/perception/mode`` (the network's duty), the mission state
+on ``trolleybot/mission/state`` (latched) and each transition as JSON on
+``trolleybot/mission/event``, ``diagnostics``. Services (std_srvs/Trigger):
+``trolleybot/mission/start``, ``trolleybot/mission/cancel``.
+
+Percepts: the perception node publishes a frame's trolleys (when the network ran) and its
+obstacle points on two topics with the frame's stamp; a frame is complete when both arrived, or,
+for a frame without the network, when the next frame's obstacles arrive.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from rclpy.time import Time
+from sensor_msgs.msg import JointState, PointCloud2
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from trolleybot.behaviour.executive import MissionExecutive, RobotState
+from trolleybot.frames import Pose2
+from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, percept_from_records
+from trolleybot.perception.pipeline import Percept
+from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
+
+JOINTS = ("lift", "reach", "gripper")
+
+
+def _t(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def _records(msg: PointCloud2, dtype: np.dtype) -> np.ndarray:
+    if msg.point_step != dtype.itemsize or len(msg.data) != msg.point_step * msg.width * msg.height:
+        raise ValueError(f"cloud of {msg.width}x{msg.height} points of {msg.point_step} bytes does not match {dtype.itemsize}-byte records")
+    return np.frombuffer(bytes(msg.data), dtype, count=msg.width * msg.height)
+
+
+class MissionNode(Node):
+    """The executive between the robot's topics and the perception node's."""
+
+    def __init__(self) -> None:
+        super().__init__("mission")
+        self.declare_parameter("scene", "default")  # the map: hall, furniture, corral
+        self.declare_parameter("autostart", False)  # start without waiting for the start service
+        self.scene = load_scene(self.get_parameter("scene").value)
+        self.executive: MissionExecutive | None = None
+        self.odom: tuple[float, Pose2, tuple[float, float]] | None = None
+        self.joints = (0.0, 0.0, 0.0)
+        self.grasp = "open"
+        self._trolleys: dict[float, np.ndarray] = {}
+        self._pending_obstacles: tuple[float, np.ndarray] | None = None
+        self._ready: Percept | None = None
+        self._mode = ""
+        self.percepts = self.network_percepts = 0  # taken in by the executive
+        self._events_sent = 0
+        self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
+        self.pub_joints = self.create_publisher(JointState, "manipulator/command", 10)
+        self.pub_mode = self.create_publisher(String, "trolleybot/perception/mode", 10)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.pub_state = self.create_publisher(String, "trolleybot/mission/state", latched)
+        self.pub_event = self.create_publisher(String, "trolleybot/mission/event", 50)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
+        self.create_subscription(Odometry, "odom", self._on_odom, 10)
+        self.create_subscription(JointState, "joint_states", self._on_joints, 10)
+        self.create_subscription(String, "manipulator/grasp_state", self._on_grasp, 10)
+        self.create_subscription(PointCloud2, "trolleybot/perception/trolleys", self._on_trolleys, 10)
+        self.create_subscription(PointCloud2, "trolleybot/perception/obstacles", self._on_obstacles, 10)
+        self.create_service(Trigger, "trolleybot/mission/start", self._on_start)
+        self.create_service(Trigger, "trolleybot/mission/cancel", self._on_cancel)
+        self.pub_state.publish(String(data="idle"))
+        self._autostart = bool(self.get_parameter("autostart").value)
+
+    # -- services ---------------------------------------------------------------------------
+
+    def _start(self) -> str:
+        if self.executive is not None and not self.executive.done:
+            return "a mission is running"
+        if self.odom is None:
+            return "no odometry yet"
+        if self.percepts == 0:
+            return "no percepts from the perception node yet"
+        s = self.scene.robot_start
+        here = Pose2(s.xy_m[0], s.xy_m[1], s.yaw)  # the robot's map pose now
+        map_from_odom = here.compose(self.odom[1].inverse())
+        control_dt = 1.0 / load_mission().timing.control_rate_hz
+        self.executive = MissionExecutive(self.scene, map_from_odom, load_robot(), load_trolley(), load_planning(), control_dt)
+        self._events_sent = 0
+        self.get_logger().info(f"mission started in scene {self.scene.name!r}")
+        return ""
+
+    def _on_start(self, request, response):
+        why = self._start()
+        response.success, response.message = not why, why or "started"
+        return response
+
+    def _on_cancel(self, request, response):
+        if self.executive is None or self.executive.done:
+            response.success, response.message = False, "no mission is running"
+            return response
+        self.executive.machine.abort(self.odom[0] if self.odom else 0.0, "cancelled by the operator")
+        self._stop()
+        self._report()
+        response.success, response.message = True, "cancelled"
+        return response
+
+    # -- inputs -----------------------------------------------------------------------------
+
+    def _on_joints(self, msg: JointState) -> None:
+        got = dict(zip(msg.name, msg.position))
+        if all(j in got for j in JOINTS):
+            self.joints = tuple(float(got[j]) for j in JOINTS)
+
+    def _on_grasp(self, msg: String) -> None:
+        self.grasp = msg.data
+
+    def _on_trolleys(self, msg: PointCloud2) -> None:
+        try:
+            records = _records(msg, TROLLEY_FIELDS)
+        except ValueError as e:
+            self.get_logger().warn(f"trolleys cloud ignored: {e}")
+            return
+        t = _t(msg.header.stamp)
+        if self._pending_obstacles is not None and abs(self._pending_obstacles[0] - t) < 1e-6:
+            self._ready = percept_from_records(t, records, self._pending_obstacles[1])
+            self._pending_obstacles = None
+        else:
+            self._trolleys = {k: v for k, v in self._trolleys.items() if t - k < 2.0}
+            self._trolleys[t] = records
+
+    def _on_obstacles(self, msg: PointCloud2) -> None:
+        try:
+            records = _records(msg, OBSTACLE_FIELDS)
+        except ValueError as e:
+            self.get_logger().warn(f"obstacles cloud ignored: {e}")
+            return
+        t = _t(msg.header.stamp)
+        if self._pending_obstacles is not None:  # the frame before had no network run
+            t_prev, prev = self._pending_obstacles
+            self._ready = percept_from_records(t_prev, None, prev)
+            self._pending_obstacles = None
+        if t in self._trolleys:
+            self._ready = percept_from_records(t, self._trolleys.pop(t), records)
+        else:
+            self._pending_obstacles = (t, records)
+
+    def _on_odom(self, msg: Odometry) -> None:
+        q = msg.pose.pose.orientation
+        yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+        t = _t(msg.header.stamp)
+        self.odom = (t, Pose2(msg.pose.pose.position.x, msg.pose.pose.position.y, yaw), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+        if self._autostart and self.executive is None:
+            self._autostart = bool(self._start())  # retried each period until perception is up
+        ex = self.executive
+        if ex is None or ex.done:
+            if self._ready is not None:
+                self.percepts += 1  # perception is up: a mission can start
+                self._ready = None
+            self._answer(msg, 0.0, 0.0)
+            return
+        try:
+            percept, self._ready = self._ready, None
+            if percept is not None:
+                self.percepts += 1
+                self.network_percepts += percept.network
+            cmd = ex.step(RobotState(t, self.odom[1], self.odom[2], self.joints, self.grasp), percept)
+        except Exception as e:  # noqa: BLE001 - the control path: whatever failed, stop and say why
+            self.get_logger().error(f"executive step failed: {type(e).__name__}: {e}")
+            ex.machine.abort(t, f"mission node: {type(e).__name__}: {e}")
+            self._answer(msg, 0.0, 0.0)
+            self._report()
+            return
+        self._answer(msg, cmd.v, cmd.omega)
+        if cmd.joints is not None:
+            js = JointState(name=list(JOINTS), position=[float(v) for v in cmd.joints])
+            js.header.stamp = msg.header.stamp
+            self.pub_joints.publish(js)
+        mode = ex.network_mode()
+        if mode != self._mode:
+            self._mode = mode
+            self.pub_mode.publish(String(data=mode))
+        self._report()
+
+    # -- outputs ----------------------------------------------------------------------------
+
+    def _answer(self, odom: Odometry, v: float, omega: float) -> None:
+        cmd = TwistStamped()
+        cmd.header.stamp, cmd.header.frame_id = odom.header.stamp, "base_link"
+        cmd.twist.linear.x, cmd.twist.angular.z = float(v), float(omega)
+        self.pub_cmd.publish(cmd)
+
+    def _stop(self) -> None:
+        cmd = TwistStamped()
+        if self.odom is not None:
+            cmd.header.stamp = Time(seconds=self.odom[0]).to_msg()
+        self.pub_cmd.publish(cmd)
+
+    def _report(self) -> None:
+        ex = self.executive
+        events = ex.machine.events
+        for ev in events[self._events_sent :]:
+            line = json.dumps(ev.as_dict())
+            self.pub_event.publish(String(data=line))
+            self.get_logger().info(f"[{ev.t:7.2f} s] {ev.source.value} -> {ev.target.value} {ev.event}: {ev.detail}")
+        if len(events) > self._events_sent:
+            self._events_sent = len(events)
+            self.pub_state.publish(String(data=ex.state.value))
+            status = DiagnosticStatus(level=DiagnosticStatus.ERROR if ex.machine.abort_reason else DiagnosticStatus.OK, name="mission: executive", message=ex.machine.abort_reason or ex.state.value, hardware_id="robot")
+            status.values = [
+                KeyValue(key="state", value=ex.state.value),
+                KeyValue(key="delivered", value=str(len(ex.delivered))),
+                KeyValue(key="tracks", value=str(len(ex.tracker.confirmed()))),
+                KeyValue(key="percepts", value=str(self.percepts)),
+                KeyValue(key="network_percepts", value=str(self.network_percepts)),
+            ]
+            self.pub_diag.publish(DiagnosticArray(status=[status]))
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+def main(args=None) -> None:
+    # our own SIGINT / SIGTERM handling keeps the context alive until zero velocity is out
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)  # Jazzy's init is not a context manager yet
+    signal.signal(signal.SIGTERM, _interrupt)
+    node = None
+    try:
+        node = MissionNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            if rclpy.ok():
+                node._stop()  # every exit commands zero velocity
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
