@@ -1,0 +1,91 @@
+"""``path_follower``: the MPC tracking a nav_msgs/Path on ROS 2.
+
+The mission node runs the same ``MotionController`` in-process; this node offers it on its own:
+a ``path`` (poses in ``odom``) is time-parameterised with the approach limits (Ruckig profiles)
+and tracked on each ``odom`` message, answered by a ``cmd_vel`` TwistStamped (stamp echoing the
+odometry). Zero velocity when there is no path, when the path ends, and on any failure.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
+from nav_msgs.msg import Path as PathMsg
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import String
+
+from trolleybot.behaviour.executive import ExecutiveConfig
+from trolleybot.control.controller import MotionController
+from trolleybot.planning.profile import time_parameterise
+
+
+def _yaw(q) -> float:
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+class PathFollowerNode(Node):
+    def __init__(self) -> None:
+        super().__init__("path_follower")
+        self.declare_parameter("control_dt_s", 0.05)
+        self.dt = float(self.get_parameter("control_dt_s").value)
+        self.limits = ExecutiveConfig().approach_limits
+        self.controller = MotionController()
+        self._pending: np.ndarray | None = None
+        self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
+        self.pub_status = self.create_publisher(String, "path_follower/status", 10)
+        self.create_subscription(PathMsg, "path", self._on_path, 10)
+        self.create_subscription(Odometry, "odom", self._on_odom, 10)
+
+    def _on_path(self, msg: PathMsg) -> None:
+        poses = np.array([[p.pose.position.x, p.pose.position.y, _yaw(p.pose.orientation)] for p in msg.poses])
+        if len(poses) < 2 or not np.isfinite(poses).all():
+            self.get_logger().warn(f"path of {len(poses)} poses ignored: it needs 2 or more finite poses")
+            return
+        self._pending = poses
+
+    def _on_odom(self, msg: Odometry) -> None:
+        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        pose = (msg.pose.pose.position.x, msg.pose.pose.position.y, _yaw(msg.pose.pose.orientation))
+        v = w = 0.0
+        try:
+            if self._pending is not None:
+                self.controller.follow(time_parameterise(self._pending, self.limits, self.dt), t)
+                self._pending = None
+                self.pub_status.publish(String(data="following"))
+            if self.controller.mode == "track":
+                cmd = self.controller.step(t, pose, (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+                v, w = cmd.v, cmd.omega
+                if self.controller.tracking_done(t) and abs(v) < 0.01 and abs(w) < 0.02:
+                    self.controller.stop()
+                    self.pub_status.publish(String(data="arrived"))
+        except Exception as e:  # noqa: BLE001 - the control path: stop and say why
+            self.get_logger().error(f"path tracking failed: {type(e).__name__}: {e}")
+            self.controller.stop()
+            v = w = 0.0
+        out = TwistStamped()
+        out.header.stamp, out.header.frame_id = msg.header.stamp, "base_link"
+        out.twist.linear.x, out.twist.angular.z = float(v), float(w)
+        self.pub_cmd.publish(out)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
+    node = None
+    try:
+        node = PathFollowerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
