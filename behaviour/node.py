@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 import signal
+from collections import deque
 
 import numpy as np
 import rclpy
@@ -41,7 +42,7 @@ from std_srvs.srv import Trigger
 from trolleybot.behaviour.executive import MissionExecutive, RobotState
 from trolleybot.frames import Pose2
 from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, percept_from_records
-from trolleybot.perception.pipeline import Percept
+from trolleybot.perception.pipeline import Percept, percept_moved
 from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
 
 JOINTS = ("lift", "reach", "gripper")
@@ -73,6 +74,7 @@ class MissionNode(Node):
         self._pending_obstacles: tuple[float, np.ndarray] | None = None
         self._ready: Percept | None = None
         self._mode = ""
+        self._odom_history: deque[tuple[float, Pose2]] = deque()  # (t, odom pose), the last 3 s
         self.percepts = self.network_percepts = 0  # taken in by the executive
         self._events_sent = 0
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
@@ -170,6 +172,9 @@ class MissionNode(Node):
         yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
         t = _t(msg.header.stamp)
         self.odom = (t, Pose2(msg.pose.pose.position.x, msg.pose.pose.position.y, yaw), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
+        self._odom_history.append((t, self.odom[1]))
+        while self._odom_history and t - self._odom_history[0][0] > 3.0:
+            self._odom_history.popleft()
         if self._autostart and self.executive is None:
             self._autostart = bool(self._start())  # retried each period until perception is up
         ex = self.executive
@@ -181,6 +186,8 @@ class MissionNode(Node):
             return
         try:
             percept, self._ready = self._ready, None
+            if percept is not None:
+                percept = self._carried_to_now(percept)
             if percept is not None:
                 self.percepts += 1
                 self.network_percepts += percept.network
@@ -201,6 +208,15 @@ class MissionNode(Node):
             self._mode = mode
             self.pub_mode.publish(String(data=mode))
         self._report()
+
+    def _carried_to_now(self, percept: Percept) -> Percept | None:
+        """The percept in base_link now: it arrives some periods after its frame was taken
+        (perception is a process of its own) and the robot has moved since. None when its
+        frame is older than the odometry kept (3 s)."""
+        then = min(self._odom_history, key=lambda h: abs(h[0] - percept.t), default=None)
+        if then is None or abs(then[0] - percept.t) > 0.03:
+            return None
+        return percept_moved(percept, self.odom[1].inverse().compose(then[1]))
 
     # -- outputs ----------------------------------------------------------------------------
 

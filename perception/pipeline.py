@@ -7,12 +7,14 @@ in base_link. The mission runner in the twin and the perception node on the robo
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
+from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector, ImageError
 from trolleybot.perception.localise import TrolleyPose, localise
 from trolleybot.perception.obstacles import ObstacleConfig, depth_obstacles
@@ -88,3 +90,23 @@ class Perception:
                 reasons.append(r)
         timings["total"] = (time.perf_counter() - t0) * 1e3
         return Percept(t, tuple(poses), tuple(dets), obstacles, tuple(reasons), detect, timings)
+
+
+def percept_moved(percept: Percept, then2now: Pose2) -> Percept:
+    """``percept`` expressed in base_link of a later instant: ``then2now`` maps base_link at the
+    frame's time to base_link now (from odometry: ``odom_now.inverse().compose(odom_then)``).
+
+    A perception process of its own delivers a frame some control periods after it was taken,
+    while the robot moves on; poses (with their covariances) and obstacle points are carried
+    over so the executive can treat the percept as seen from where the robot is now. Detections
+    (pixels) stay as they were.
+    """
+    c, s = math.cos(then2now.yaw), math.sin(then2now.yaw)
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    poses = []
+    for p in percept.poses:
+        q = then2now.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
+        poses.append(replace(p, x_m=q.x, y_m=q.y, yaw_rad=q.yaw, covariance=rot @ p.covariance @ rot.T))
+    rear = tuple(replace(r, pose=poses[i]) if r is not None and i < len(poses) else r for i, r in enumerate(percept.rear_plane))
+    obstacles = then2now.transform_points(percept.obstacles) if len(percept.obstacles) else percept.obstacles
+    return replace(percept, poses=tuple(poses), obstacles=obstacles, rear_plane=rear)

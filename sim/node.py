@@ -8,7 +8,9 @@ images in ``camera_color_optical_frame``); stamps are sim time.
 Stepping: in ``lockstep`` mode (the default, for tests and missions on a busy machine) the twin
 advances one control period when the ``cmd_vel`` answering the latest odometry arrives (its
 stamp echoes that odometry's), or after ``command_timeout_s`` of wall time without one, with a
-zero twist: a missing controller stops the robot. In ``realtime`` mode it steps on a wall-clock
+zero twist: a missing controller stops the robot; and never faster than
+``max_real_time_factor`` times real time, so perception's latency in sim time stays what it is on
+the robot. In ``realtime`` mode it steps on a wall-clock
 timer at the control rate, with the last command (zeroed after the timeout).
 
 Topics (see README for the table): ``camera/color/image_raw``, ``camera/color/camera_info``,
@@ -34,6 +36,7 @@ from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 
 from trolleybot.perception.image_wire import encode_colour, encode_depth
+from trolleybot.settings import load_mission
 from trolleybot.sim.robot import JointTargets
 from trolleybot.sim.twin import Command, Twin
 
@@ -59,6 +62,9 @@ class TwinBridge(LifecycleNode):
         self.declare_parameter("seed", 0)
         self.declare_parameter("mode", "lockstep")  # lockstep | realtime
         self.declare_parameter("command_timeout_s", 0.5)
+        # lockstep never runs faster than this times real time (0: unbounded): a twin racing ahead
+        # would make perception's latency, in sim seconds, many times what it is on the robot
+        self.declare_parameter("max_real_time_factor", 1.0)
         self.declare_parameter("autostart", True)
         self.twin: Twin | None = None
         self._timer = None
@@ -74,6 +80,9 @@ class TwinBridge(LifecycleNode):
             self.get_logger().error(f"parameter mode must be 'lockstep' or 'realtime', got {p['mode']!r}")
             return TransitionCallbackReturn.FAILURE
         self.mode, self.timeout_s = p["mode"], float(p["command_timeout_s"])
+        rtf = float(self.get_parameter("max_real_time_factor").value)
+        self._min_step_wall = 0.0 if rtf <= 0 else 1.0 / (rtf * load_mission().timing.control_rate_hz)
+        self._last_step_wall = -math.inf
         self.twin = Twin()
         self.obs = self.twin.reset(int(p["seed"]), p["scene"])
         cam = self.twin.camera_model
@@ -143,6 +152,9 @@ class TwinBridge(LifecycleNode):
         stale = time.monotonic() - self._cmd_wall > self.timeout_s
         if self.mode == "lockstep" and not self._answered and not stale:
             return
+        if self.mode == "lockstep" and time.monotonic() - self._last_step_wall < self._min_step_wall:
+            return
+        self._last_step_wall = time.monotonic()
         v, w = (0.0, 0.0) if stale else self._cmd
         t0 = time.perf_counter()
         self.obs = self.twin.step(Command(v, w, self._joints))

@@ -53,5 +53,5 @@ def test_one_trolley_mission_over_dds_survives_a_perception_crash():
     assert killed and sup.restarts("perception") == 1, log.getvalue()[-3000:]
     assert events and events[-1]["to"] == "done", story
     for ev in ("trolley_found", "refined", "docked", "held", "released", "none_left"):
-        assert ev in names, (ev, names)
+        assert ev in names, f"no {ev}:\n{story}"
     assert all(c is not None for c in codes.values())

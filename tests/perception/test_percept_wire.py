@@ -45,3 +45,24 @@ def test_a_frame_without_the_network_has_obstacles_only():
     assert not back.network and back.poses == () and back.obstacles.shape == (1, 2)
     empty = percept_from_records(3.0, trolleys_to_records(Percept(3.0, (), (), np.zeros((0, 2)))), None)
     assert empty.network and empty.poses == () and empty.obstacles.shape == (0, 2)
+
+
+def test_a_late_percept_is_carried_to_where_the_robot_is_now():
+    import math
+
+    from trolleybot.frames import Pose2
+    from trolleybot.perception.pipeline import percept_moved
+
+    cov = np.diag([0.04, 0.01, 0.001])
+    pose = TrolleyPose(2.0, 0.0, 0.0, cov, "rear_plane", 6, 0.9)
+    p = Percept(1.0, (pose,), (), np.array([[1.0, 1.0]]), (RearPlaneResult(pose, True, "", 0.9, 100, True),), True)
+    # since the frame the robot drove 0.5 m ahead and turned 90 deg left: base_link then -> now
+    odom_then, odom_now = Pose2(0.0, 0.0, 0.0), Pose2(0.5, 0.0, math.pi / 2)
+    moved = percept_moved(p, odom_now.inverse().compose(odom_then))
+    q = moved.poses[0]
+    assert np.allclose([q.x_m, q.y_m, q.yaw_rad], [0.0, -1.5, -math.pi / 2])
+    assert np.allclose(q.covariance[:2, :2], np.diag([0.01, 0.04]))  # the axes swapped
+    assert np.allclose(moved.obstacles, [[1.0, -0.5]])
+    assert moved.rear_plane[0].pose == q and moved.rear_plane[0].used
+    same = percept_moved(p, Pose2(0.0, 0.0, 0.0))
+    assert np.allclose([same.poses[0].x_m, same.poses[0].y_m], [2.0, 0.0])
