@@ -20,7 +20,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.sim, pytest.mark.slow]
 def test_one_trolley_mission_over_dds_survives_a_perception_crash():
     from std_msgs.msg import String
 
-    domain = str(10 + os.getpid() % 30)
+    domain = str(61 + os.getpid() % 20)
     os.environ["ROS_DOMAIN_ID"] = domain
     specs = node_graph(twin=True, scene="one_trolley", autostart=True)
     for s in specs:

@@ -28,7 +28,7 @@ def test_poses_from_the_twin_a_malformed_frame_is_skipped_and_a_killed_node_come
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import Image, PointCloud2
 
-    domain = str(140 + os.getpid() % 90)
+    domain = str(21 + os.getpid() % 20)
     env = {"ROS_DOMAIN_ID": domain}
     os.environ["ROS_DOMAIN_ID"] = domain
     log = io.StringIO()

@@ -26,7 +26,7 @@ def test_a_planned_path_is_served_and_followed_by_the_twin():
     from trolleybot.control.node import PathFollowerNode
     from trolleybot.planning.node import PlannerNode, pose2_from_msg, pose_stamped
 
-    domain = str(200 + os.getpid() % 30)
+    domain = str(41 + os.getpid() % 20)
     os.environ["ROS_DOMAIN_ID"] = domain
     bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.node", "--ros-args", "-p", "scene:=one_trolley"], env={**os.environ}, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     rclpy.init()

@@ -21,7 +21,7 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import CameraInfo, Image
 
-    domain = str(40 + os.getpid() % 100)  # keep parallel test runs apart
+    domain = str(1 + os.getpid() % 20)  # 1-20: apart from the other DDS tests (Linux-safe ids are 0-101)
     env = {**os.environ, "ROS_DOMAIN_ID": domain, "PYTHONUNBUFFERED": "1"}
     bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.node", "--ros-args", "-p", "scene:=default"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     os.environ["ROS_DOMAIN_ID"] = domain
