@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
-from trolleybot.control.controller import MotionController, Twist
+from trolleybot.control.controller import MotionController
 from trolleybot.control.manipulator import JointMove, plan_move
 from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.perception.localise import TrolleyPose
@@ -146,6 +146,13 @@ class _Scan:
     t0: float
     last_yaw: float | None = None
     turned: float = 0.0
+
+    def advance(self, yaw: float) -> bool:
+        """Count the turn since the last call (heading ``yaw``, rad); True once a full circle is done."""
+        if self.last_yaw is not None:
+            self.turned += abs(float(wrap_angle(yaw - self.last_yaw)))
+        self.last_yaw = yaw
+        return self.turned >= 2 * math.pi
 
 
 class MissionExecutive:
@@ -398,13 +405,9 @@ class MissionExecutive:
             self._scan = _Scan(robot.t)
             self._scan_points = []
             self.controller.stop()
-        scan = self._scan
-        if robot.t - scan.t0 < self.cfg.observe_still_s:
+        if robot.t - self._scan.t0 < self.cfg.observe_still_s:
             return RobotCommand()
-        if scan.last_yaw is not None:
-            scan.turned += abs(float(wrap_angle(pose.yaw - scan.last_yaw)))
-        scan.last_yaw = pose.yaw
-        if scan.turned < 2 * math.pi:
+        if not self._scan.advance(pose.yaw):
             return RobotCommand(0.0, self.cfg.scan_rate_rad_s)
         self._relocalise(robot.t)
         found = self._candidates()
@@ -602,11 +605,7 @@ class MissionExecutive:
                 self._staging_scanned = True
                 self._phase, self._scan, self._scan_points = "scan", _Scan(robot.t), []
         if self._phase == "scan":
-            scan = self._scan
-            if scan.last_yaw is not None:
-                scan.turned += abs(float(wrap_angle(pose.yaw - scan.last_yaw)))
-            scan.last_yaw = pose.yaw
-            if scan.turned < 2 * math.pi:
+            if not self._scan.advance(pose.yaw):
                 return RobotCommand(0.0, self.cfg.scan_rate_rad_s)
             self._relocalise(robot.t)
             self._phase, self._phase_t = "", robot.t

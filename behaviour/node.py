@@ -21,17 +21,12 @@ for a frame without the network, when the next frame's obstacles arrive.
 from __future__ import annotations
 
 import json
-import math
-import signal
 from collections import deque
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException
-from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.time import Time
@@ -39,8 +34,9 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
+from trolleybot.node import spin
 from trolleybot.behaviour.executive import MissionExecutive, RobotState
-from trolleybot.frames import Pose2
+from trolleybot.frames import Pose2, yaw_from_quaternion
 from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, percept_from_records
 from trolleybot.perception.pipeline import Percept, percept_moved
 from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
@@ -169,7 +165,7 @@ class MissionNode(Node):
 
     def _on_odom(self, msg: Odometry) -> None:
         q = msg.pose.pose.orientation
-        yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+        yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
         t = _t(msg.header.stamp)
         self.odom = (t, Pose2(msg.pose.pose.position.x, msg.pose.pose.position.y, yaw), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
         self._odom_history.append((t, self.odom[1]))
@@ -253,26 +249,8 @@ class MissionNode(Node):
             self.pub_diag.publish(DiagnosticArray(status=[status]))
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt
-
-
 def main(args=None) -> None:
-    # our own SIGINT / SIGTERM handling keeps the context alive until zero velocity is out
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)  # Jazzy's init is not a context manager yet
-    signal.signal(signal.SIGTERM, _interrupt)
-    node = None
-    try:
-        node = MissionNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            if rclpy.ok():
-                node._stop()  # every exit commands zero velocity
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin(MissionNode, args, lambda n: n._stop())
 
 
 if __name__ == "__main__":

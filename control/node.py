@@ -8,24 +8,23 @@ odometry). Zero velocity when there is no path, when the path ends, and on any f
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from nav_msgs.msg import Path as PathMsg
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_msgs.msg import String
 
+from trolleybot.frames import yaw_from_quaternion
+from trolleybot.node import spin
 from trolleybot.behaviour.executive import ExecutiveConfig
 from trolleybot.control.controller import MotionController
 from trolleybot.planning.profile import time_parameterise
 
 
 def _yaw(q) -> float:
-    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+    return yaw_from_quaternion(q.x, q.y, q.z, q.w)
 
 
 class PathFollowerNode(Node):
@@ -74,17 +73,7 @@ class PathFollowerNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
-    node = None
-    try:
-        node = PathFollowerNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin(PathFollowerNode, args)
 
 
 if __name__ == "__main__":

@@ -17,14 +17,13 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Image, PointCloud2, PointField
 from std_msgs.msg import String
 
+from trolleybot.node import spin
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.perception.detector import Detector, ImageError
 from trolleybot.perception.image_wire import decode_colour, decode_depth
@@ -162,17 +161,7 @@ class PerceptionNode(LifecycleNode):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
-    node = None
-    try:
-        node = PerceptionNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin(PerceptionNode, args)
 
 
 if __name__ == "__main__":

@@ -11,15 +11,14 @@ from __future__ import annotations
 
 import math
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path as PathMsg
 from nav_msgs.srv import GetPlan
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from trolleybot.frames import Pose2
+from trolleybot.node import spin
+from trolleybot.frames import Pose2, yaw_from_quaternion
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import Planner, PlanningError
 from trolleybot.planning.world import WorldMap
@@ -28,7 +27,7 @@ from trolleybot.settings import load_planning, load_robot, load_scene, load_trol
 
 def pose2_from_msg(p) -> Pose2:
     q = p.orientation
-    return Pose2(p.position.x, p.position.y, math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z)))
+    return Pose2(p.position.x, p.position.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
 
 
 def pose_stamped(x: float, y: float, yaw: float, stamp, frame: str = "map") -> PoseStamped:
@@ -75,17 +74,7 @@ class PlannerNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
-    node = None
-    try:
-        node = PlannerNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin(PlannerNode, args)
 
 
 if __name__ == "__main__":

@@ -24,17 +24,16 @@ from __future__ import annotations
 import math
 import time
 
-import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 
+from trolleybot.node import spin
 from trolleybot.perception.image_wire import encode_colour, encode_depth
 from trolleybot.settings import load_mission
 from trolleybot.sim.robot import JointTargets
@@ -199,19 +198,7 @@ class TwinBridge(LifecycleNode):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)  # Jazzy's rclpy.init is not yet a context manager
-    node = None
-    try:
-        node = TwinBridge()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            if node.twin is not None:
-                node.twin.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin(TwinBridge, args, lambda n: n.on_cleanup(None))
 
 
 if __name__ == "__main__":

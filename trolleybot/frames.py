@@ -136,3 +136,8 @@ def quaternion_from_rotation(rot: np.ndarray) -> list[float]:
         s = np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1]) * 2
         q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
     return [float(v) for v in q]
+
+
+def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Heading (rad, about z) of a rotation given as a unit quaternion (x, y, z, w)."""
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
