@@ -45,7 +45,7 @@ from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
 from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
-from trolleybot.planning.world import Disc, Rect, WorldMap
+from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
 
@@ -227,21 +227,16 @@ class MissionExecutive:
         Refine and dock use every frame; scanning and approaching track trolleys at
         ``coarse_network_period_s``; holding a trolley, nothing is detected (depth obstacles only).
         """
-        if self.machine.carrying:
+        mode = self.network_mode()
+        if mode == "off":
             return False
-        if self.state in (State.REFINE, State.DOCK) and self._phase != "scan":
-            return True
-        if self.state == State.REFINE:
-            return t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
-        if self.state in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.WAIT):
-            return t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
-        return False
+        return mode == "every_frame" or t - self._net_t >= self.cfg.coarse_network_period_s - 1e-6
 
     def network_mode(self) -> str:
         """The network's duty now, for a perception process of its own (the ROS node):
         ``"every_frame"`` (refine, dock), ``"coarse"`` (every ``coarse_network_period_s``) or
-        ``"off"`` (holding, grasping, releasing, backing off: nothing to detect). The same rule
-        as :meth:`wants_network`."""
+        ``"off"`` (holding, grasping, releasing, backing off: nothing to detect).
+        :meth:`wants_network` applies it frame by frame in the twin."""
         if self.machine.carrying or self.state not in (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.WAIT, State.REFINE, State.DOCK):
             return "off"
         if self.state in (State.REFINE, State.DOCK) and self._phase != "scan":
@@ -467,7 +462,7 @@ class MissionExecutive:
             obstacles.append(Rect(p, self.trolley_cfg.length_m + 2 * grow, self.trolley_cfg.width_m + 2 * grow, label))
         for k, d in enumerate(self.delivered):
             rects.append(d)
-            obstacles.append(Rect(d, self.trolley_cfg.length_m, self.trolley_cfg.width_m, f"the trolley delivered to slot {k + 1}"))
+            obstacles.append(trolley_obstacle(d, self.trolley_cfg, f"the trolley delivered to slot {k + 1}"))
         base = self._static_map
         pts = self.obstacles_map
         if len(pts) and self.machine.entered_t - self.obstacles_t < 1.0:

@@ -133,13 +133,19 @@ class MissionNode(Node):
     def _on_grasp(self, msg: String) -> None:
         self.grasp = msg.data
 
-    def _on_trolleys(self, msg: PointCloud2) -> None:
+    def _cloud(self, msg: PointCloud2, dtype: np.dtype, what: str) -> tuple[float, np.ndarray] | None:
+        """(frame time, records) of a perception cloud; None, logged, when it does not decode."""
         try:
-            records = _records(msg, TROLLEY_FIELDS)
+            return _t(msg.header.stamp), _records(msg, dtype)
         except ValueError as e:
-            self.get_logger().warn(f"trolleys cloud ignored: {e}")
+            self.get_logger().warn(f"{what} cloud ignored: {e}")
+            return None
+
+    def _on_trolleys(self, msg: PointCloud2) -> None:
+        got = self._cloud(msg, TROLLEY_FIELDS, "trolleys")
+        if got is None:
             return
-        t = _t(msg.header.stamp)
+        t, records = got
         if self._pending_obstacles is not None and abs(self._pending_obstacles[0] - t) < 1e-6:
             self._ready = percept_from_records(t, records, self._pending_obstacles[1])
             self._pending_obstacles = None
@@ -148,12 +154,10 @@ class MissionNode(Node):
             self._trolleys[t] = records
 
     def _on_obstacles(self, msg: PointCloud2) -> None:
-        try:
-            records = _records(msg, OBSTACLE_FIELDS)
-        except ValueError as e:
-            self.get_logger().warn(f"obstacles cloud ignored: {e}")
+        got = self._cloud(msg, OBSTACLE_FIELDS, "obstacles")
+        if got is None:
             return
-        t = _t(msg.header.stamp)
+        t, records = got
         if self._pending_obstacles is not None:  # the frame before had no network run
             t_prev, prev = self._pending_obstacles
             self._ready = percept_from_records(t_prev, None, prev)

@@ -72,9 +72,9 @@ def static_obstacles(scene: SceneConfig) -> list[Rect | Disc]:
     return obs
 
 
-def trolley_obstacle(pose: Pose2, trolley: TrolleyConfig) -> Rect:
+def trolley_obstacle(pose: Pose2, trolley: TrolleyConfig, label: str = "a trolley") -> Rect:
     """A trolley as its footprint rectangle (the trolley frame is centred on its wheel base)."""
-    return Rect(pose, trolley.length_m, trolley.width_m)
+    return Rect(pose, trolley.length_m, trolley.width_m, label)
 
 
 class WorldMap:
