@@ -10,9 +10,13 @@ Per state (``state_machine.py`` holds the transitions and recovery rules):
 
 - observe / search: stand, then turn a full circle while the tracker collects trolleys; match
   the circle's depth points to the map to correct odometry drift (``planning/relocalise.py``);
-  take the nearest trolley not already in the corral;
+  take the nearest trolley not already in the corral. A circle that found none but saw something
+  the map does not explain (a person, mostly) looks again from a step aside before it concludes
+  that none is left (``planning/viewpoints.py``): search drives there first;
 - plan: an OMPL path to the staging pose behind the target (or, holding a trolley, to a free
-  corral slot), time-parameterised by Ruckig;
+  corral slot), time-parameterised by Ruckig, around the map, the tracked trolleys and the depth
+  obstacles of the last seconds (``planning/obstacle_memory.py``: what stood beside the robot is
+  out of view when it plans);
 - approach / transport: MPC path tracking; stop when depth shows something on the path ahead,
   re-plan when the target's estimate has moved;
 - refine: stand at the staging pose and average rear-plane fits of the target;
@@ -44,7 +48,9 @@ from trolleybot.planning.footprint import robot_footprint, transport_footprint, 
 from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
+from trolleybot.planning.obstacle_memory import ObstacleMemory, ObstacleMemoryConfig
 from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
+from trolleybot.planning.viewpoints import ViewpointConfig, occluders, viewpoints
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
@@ -130,13 +136,18 @@ class ExecutiveConfig:
     unseen_range_m: tuple[float, float] = (1.2, 6.0)  # "plain view": this range from the camera
     unseen_bearing_deg: float = 20.0  # and within this bearing (the image's half width is 27 deg)
     relocalise: RelocaliseConfig = RelocaliseConfig()
+    memory: ObstacleMemoryConfig = ObstacleMemoryConfig()
+    map_explained_m: float = 0.15  # depth points this close to map structure are the map
+    viewpoint: ViewpointConfig = ViewpointConfig()
+    max_viewpoints: int = 2  # looks from aside before "no trolley left" (per trolley found)
+    max_give_ups: int = 2  # a trolley given up this often is not taken again
     scan_point_stride: int = 3  # keep every 3rd depth obstacle point of a scan frame
     scan_trolley_clear_m: float = 0.7  # scan points this close to a trolley are not map structure
     min_track_score: float = 0.7  # a trolley to collect: its detections scored this on average
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
     # trolleys stand still, but far views are biased: the process noise lets closer views win
     tracker: TrackerConfig = TrackerConfig(position_noise_m_per_sqrt_s=0.1, yaw_noise_deg_per_sqrt_s=5.0, max_age_s=60.0, confirm_hits=3, merge_m=0.45)
-    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 30.0, "refine": 25.0}))
+    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 45.0, "refine": 25.0}))
 
 
 @dataclass
@@ -183,6 +194,10 @@ class MissionExecutive:
         self.dock_samples: list[np.ndarray] = []
         self.obstacles_map = np.zeros((0, 2))
         self.obstacles_t = -math.inf
+        self.memory = ObstacleMemory(cfg.memory)
+        self._viewpoint: Pose2 | None = None  # where the next search looks from (map)
+        self._viewpoints_used: list[Pose2] = []
+        self._given_up_seen = 0  # the machine's give-ups already recorded in given_up
         self.last_percept_t = -math.inf
         self.last_error = ""
         self._state_seen: tuple[State, int] | None = None
@@ -194,6 +209,7 @@ class MissionExecutive:
         self._retry = False
         self._restages = 0  # staging poses planned again from a refined trolley pose
         self._staging_scanned = False  # the current target's staging scan is done
+        self._target_from_panel = False  # the target's pose comes from rear-plane fits: its rear is known
         self._arrive_t: float | None = None
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
@@ -253,7 +269,14 @@ class MissionExecutive:
                 self._take_in(percept, robot, pose)
             if self.machine.tick(robot.t) in (State.DONE, State.ABORTED):
                 return self._halt()
-            return self._dispatch(robot, pose)
+            cmd = self._dispatch(robot, pose)
+            if self.machine.given_up > self._given_up_seen:
+                # the machine gave the target up: do not take it again, look for another
+                self._given_up_seen = self.machine.given_up
+                if self.target is not None:
+                    self.given_up.append(self.target)
+                self.target_id = self.target = None
+            return cmd
         except Exception as e:  # noqa: BLE001 - the control path: whatever failed, stop and say why
             self.last_error = f"{type(e).__name__}: {e}"
             self.machine.abort(robot.t, f"executive failed in {self.state.value}: {self.last_error}")
@@ -265,6 +288,7 @@ class MissionExecutive:
         self.last_percept_t = percept.t
         self.obstacles_map = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
         self.obstacles_t = percept.t
+        self._remember(percept, robot, pose)
         if self._scanning() and len(percept.obstacles):
             self._scan_points.append(robot.odom.transform_points(percept.obstacles[:: self.cfg.scan_point_stride]))
         if not percept.network:
@@ -292,9 +316,18 @@ class MissionExecutive:
         self.tracker.update(percept.t, poses, robot.odom)
         self._forget_unseen(percept.t, robot.odom)
 
+    def _remember(self, percept: Percept, robot: RobotState, pose: Pose2) -> None:
+        """Keep the frame's depth points that the map does not explain (nor the held trolley)."""
+        pts = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
+        keep = self._static_map.clearance(pts) > self.cfg.map_explained_m if len(pts) else np.zeros(0, bool)
+        if self.machine.carrying and len(pts):
+            keep &= ~self._held_frame_points(pts, pose)
+        cam = self.robot_cfg.camera_mount
+        self.memory.add(percept.t, robot.odom.transform_points(percept.obstacles[keep]) if len(pts) else pts, robot.odom.compose(Pose2(cam.x_m, cam.y_m, 0.0)))
+
     def _scanning(self) -> bool:
         """Whether the robot is turning in place to match its depth to the map."""
-        return self.state in (State.OBSERVE, State.SEARCH) or (self.state == State.REFINE and self._phase == "scan")
+        return (self.state in (State.OBSERVE, State.SEARCH) and self._phase != "go") or (self.state == State.REFINE and self._phase == "scan")
 
     def _forget_unseen(self, t: float, odom: Pose2) -> None:
         """Drop tracks that stand in plain view but have not been detected for a while: the
@@ -335,10 +368,14 @@ class MissionExecutive:
             p = self._track_pose(tr)
             if self._in_corral(p) or tr.score < self.cfg.min_track_score:
                 continue
-            if any(math.hypot(p.x - g.x, p.y - g.y) < 0.6 for g in self.given_up):
+            if self._give_ups(p) >= self.cfg.max_give_ups:
                 continue
             out.append((tr.id, p))
         return out
+
+    def _give_ups(self, p: Pose2) -> int:
+        """How often the trolley at ``p`` (map) was given up."""
+        return sum(math.hypot(p.x - g.x, p.y - g.y) < 0.6 for g in self.given_up)
 
     def _in_corral(self, p: Pose2) -> bool:
         c = self.scene.corral
@@ -396,9 +433,18 @@ class MissionExecutive:
         return RobotCommand(0.0, 0.0, None)
 
     def _observe(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        """Observe and search: (search only: drive to the viewpoint set by the last scan,) stand,
+        turn a full circle, then decide: a trolley found, look again from aside, or none left."""
         if new:
-            self._scan = _Scan(robot.t)
-            self._scan_points = []
+            self._scan, self._scan_points = _Scan(robot.t), []
+            self.controller.stop()
+            if self.state == State.SEARCH and self._viewpoint is not None:
+                self._start_go(robot, pose)
+        if self._phase == "go":
+            cmd = self._go(robot, pose)
+            if cmd is not None:
+                return cmd
+            self._phase, self._scan, self._scan_points = "", _Scan(robot.t), []
             self.controller.stop()
         if robot.t - self._scan.t0 < self.cfg.observe_still_s:
             return RobotCommand()
@@ -407,15 +453,61 @@ class MissionExecutive:
         self._relocalise(robot.t)
         found = self._candidates()
         if found:
-            tid, p = min(found, key=lambda c: math.hypot(c[1].x - pose.x, c[1].y - pose.y))
+            # the nearest, a trolley given up before (a person stood in the way) only when no other is left
+            tid, p = min(found, key=lambda c: (self._give_ups(c[1]), math.hypot(c[1].x - pose.x, c[1].y - pose.y)))
             self.target_id, self.target = tid, p
-            self._restages, self._staging_scanned = 0, False
+            self._restages, self._staging_scanned, self._target_from_panel = 0, False, False
+            self._viewpoint, self._viewpoints_used = None, []
             self.machine.handle(robot.t, "trolley_found", f"track {tid} at ({p.x:.2f}, {p.y:.2f}) m, yaw {math.degrees(p.yaw):.0f} deg")
-        elif self.state == State.OBSERVE:
-            self.machine.handle(robot.t, "none_left", f"{len(self.delivered)} delivered")
+            return RobotCommand()
+        view = self._next_viewpoint(pose)
+        self._viewpoint = view[0] if view is not None else None
+        if self.target is not None:  # searching for a target we lost: the machine counts the tries
+            where = f"; next look from ({view[0].x:.2f}, {view[0].y:.2f}) m" if view is not None else ""
+            self.machine.handle(robot.t, "nothing_seen", f"full turn without a trolley{where}")
+        elif view is not None and len(self._viewpoints_used) < self.cfg.max_viewpoints:
+            v, occ = view
+            self._viewpoints_used.append(v)
+            self.machine.handle(robot.t, "view_blocked", f"something {occ.range_m:.1f} m away at ({occ.centre[0]:.2f}, {occ.centre[1]:.2f}) m may hide a trolley: look from ({v.x:.2f}, {v.y:.2f}) m")
         else:
-            self.machine.handle(robot.t, "nothing_seen", "full turn without a trolley")
+            self._viewpoint = None
+            self.machine.handle(robot.t, "none_left", f"{len(self.delivered)} delivered, {len(self._viewpoints_used)} looks from aside")
         return RobotCommand()
+
+    def _next_viewpoint(self, pose: Pose2):
+        """A viewpoint behind the nearest occluder of the scan just done, or None."""
+        _, rects = self._trolley_obstacles(with_target=True)
+        pts = self._unexplained(self._remembered_points(), rects + list(self.given_up))
+        if not len(pts):
+            return None
+        found = viewpoints(pose, occluders(pts, pose, self.cfg.viewpoint), self._static_map, pts, self._viewpoints_used, self.cfg.viewpoint)
+        return found[0] if found else None
+
+    def _start_go(self, robot: RobotState, pose: Pose2) -> None:
+        """Plan a path to the viewpoint and follow it (phase ``go``); if none, scan from here."""
+        goal, self._viewpoint = self._viewpoint, None
+        try:
+            path = Planner(self._world(with_target=True), self.plan_cfg).plan(pose, goal, robot_footprint(self.robot_cfg))
+        except PlanningError:
+            return  # the place to look from is out of reach: look from here
+        self.trajectory, self.plan_goal = time_parameterise(path.poses, self.cfg.approach_limits, self.dt), goal
+        self._start_follow(robot.t)
+        self._last_pose, self._last_t = pose, robot.t
+        self._phase = "go"
+
+    def _go(self, robot: RobotState, pose: Pose2) -> RobotCommand | None:
+        """A step towards the viewpoint; None once there, blocked, or a trolley came into view."""
+        self._last_pose, self._last_t = pose, robot.t
+        if self._blocked(pose, robot.t - self._follow_t0) or self._candidates():
+            return None
+        cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
+        if self.controller.tracking_done(robot.t):
+            if self._arrive_t is None:
+                self._arrive_t = robot.t
+            err = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y)
+            if err < self.cfg.arrive_tolerance_m or robot.t - self._arrive_t > self.cfg.arrive_extra_s:
+                return None
+        return RobotCommand(cmd.v, cmd.omega)
 
     def _relocalise(self, t: float) -> None:
         """Match the scan's depth points to the map; correct map <- odom when the match is good."""
@@ -439,7 +531,31 @@ class MissionExecutive:
         self.start = result.map_from_odom
 
     def _world(self, with_target: bool) -> WorldMap:
-        """The map plus trolleys from the tracker and fresh depth obstacles."""
+        """The map plus trolleys from the tracker and the remembered depth obstacles."""
+        obstacles, rects = self._trolley_obstacles(with_target)
+        pts = self._unexplained(self._remembered_points(), rects)
+        cells = np.unique(np.round(pts / 0.15).astype(int), axis=0) * 0.15 if len(pts) else np.zeros((0, 2))
+        obstacles += [Disc((float(x), float(y)), 0.12, f"depth points at ({x:.2f}, {y:.2f})") for x, y in cells]
+        return WorldMap(self.scene, obstacles)
+
+    def _remembered_points(self) -> np.ndarray:
+        """The obstacle memory's points in the map ``(M, 2)``."""
+        return self.start.transform_points(self.memory.points()) if len(self.memory) else np.zeros((0, 2))
+
+    def _unexplained(self, pts: np.ndarray, rects: list[Pose2]) -> np.ndarray:
+        """Depth points (map) that are neither on a trolley at ``rects`` nor on the one we hold."""
+        if not len(pts):
+            return pts
+        free = np.ones(len(pts), bool)
+        for p in rects:
+            q = p.inverse().transform_points(pts)
+            free &= ~((np.abs(q[:, 0]) < self.trolley_cfg.length_m / 2 + 0.15) & (np.abs(q[:, 1]) < self.trolley_cfg.width_m / 2 + 0.15))
+        if self.machine.carrying:
+            free &= ~self._held_frame_points(pts)
+        return pts[free]
+
+    def _trolley_obstacles(self, with_target: bool) -> tuple[list[Rect | Disc], list[Pose2]]:
+        """Tracked and delivered trolleys as obstacles (grown by their uncertainty), and their poses."""
         obstacles: list[Rect | Disc] = []
         rects = []
         held = None
@@ -463,20 +579,7 @@ class MissionExecutive:
         for k, d in enumerate(self.delivered):
             rects.append(d)
             obstacles.append(trolley_obstacle(d, self.trolley_cfg, f"the trolley delivered to slot {k + 1}"))
-        base = self._static_map
-        pts = self.obstacles_map
-        if len(pts) and self.machine.entered_t - self.obstacles_t < 1.0:
-            # depth points not explained by the map or the trolleys (people, mostly), thinned
-            free = base.clearance(pts) > 0.15
-            for p in rects:
-                q = p.inverse().transform_points(pts)
-                free &= ~((np.abs(q[:, 0]) < self.trolley_cfg.length_m / 2 + 0.15) & (np.abs(q[:, 1]) < self.trolley_cfg.width_m / 2 + 0.15))
-            if self.machine.carrying:
-                q = self._held_frame_points(pts)
-                free &= ~q
-            cells = np.unique(np.round(pts[free] / 0.15).astype(int), axis=0) * 0.15
-            obstacles += [Disc((float(x), float(y)), 0.12, f"depth points at ({x:.2f}, {y:.2f})") for x, y in cells]
-        return WorldMap(self.scene, obstacles)
+        return obstacles, rects
 
     def _held_frame_points(self, pts: np.ndarray, pose: Pose2 | None = None) -> np.ndarray:
         """Mask of map points on the trolley the robot holds (at ``pose``, default: last known)."""
@@ -513,6 +616,9 @@ class MissionExecutive:
         try:
             path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
         except GoalOccupied:
+            tr = self._target_track()
+            if self._target_from_panel or (tr is not None and tr.method == "rear_plane"):
+                raise  # the panel was seen: this is the rear, and something stands behind it
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
             flipped = Pose2(self.target.x, self.target.y, float(wrap_angle(self.target.yaw + math.pi)))
@@ -609,6 +715,7 @@ class MissionExecutive:
         t_fit = max(self.machine.entered_t, self._phase_t)  # the fits' clock starts once we face the trolley
         if len(self.dock_samples) >= self.cfg.refine_samples:
             self.target = self._mean_sample()
+            self._target_from_panel = True
             off = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg).inverse().compose(pose)
             where = f"trolley at ({self.target.x:.3f}, {self.target.y:.3f}) m, {math.degrees(self.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
             if (abs(off.y) > self.cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > self.cfg.restage_yaw_deg) and self._restages < self.cfg.max_restages:
@@ -684,6 +791,7 @@ class MissionExecutive:
             # the trolley leaves with us: its tracks would otherwise stay where it stood
             here = self.start.inverse().compose(self.target)
             self.tracker.forget_near(np.array([here.x, here.y]), self.cfg.target_match_m)
+            self.memory.forget_near(np.array([[here.x, here.y]]), 0.7)
             self.machine.handle(robot.t, "held", f"reach {closed[1] * 1000:.0f} mm")
         elif robot.grasp == "refused" or (finished and robot.t - self._phase_t > self.cfg.grasp_settle_s + self._move[0].duration_s):
             self._retry = True

@@ -6,7 +6,10 @@ event; ``MissionMachine.handle(t, event)`` returns the next state, applying the 
 - target lost (approach, refine, dock): search (turn and look), then observe again;
 - target moved (approach; refine that sees no rear panel): plan again to a new staging pose, up
   to ``max_replans`` times, then give the trolley up;
-- path blocked (approach, transport): wait, then plan again;
+- path blocked (approach, transport): wait, then plan again, up to ``max_replans`` times; then
+  give the trolley up (approach) or abort (transport: the held trolley cannot be left anywhere);
+- nothing found by a full turn, but something stood in the view: search from aside
+  (``view_blocked``) before concluding that no trolley is left;
 - dock out of tolerance or grasp refused: back off to the staging pose and refine again, up to
   ``max_dock_retries`` times, then give the trolley up (the mission goes on with the next one);
 - a state that outlasts its time limit: abort with the reason;
@@ -83,7 +86,10 @@ TABLE: dict[tuple[State, str], State] = {
     (State.OBSERVE, "trolley_found"): State.PLAN,
     (State.OBSERVE, "none_left"): State.DONE,
     (State.OBSERVE, "nothing_seen"): State.SEARCH,
+    (State.OBSERVE, "view_blocked"): State.SEARCH,  # look again from aside before "none left"
     (State.SEARCH, "trolley_found"): State.PLAN,
+    (State.SEARCH, "view_blocked"): State.SEARCH,
+    (State.SEARCH, "none_left"): State.DONE,
     (State.PLAN, "planned"): State.APPROACH,
     (State.PLAN, "no_path"): State.WAIT,
     (State.APPROACH, "arrived"): State.REFINE,
@@ -168,6 +174,8 @@ class MissionMachine:
         if event == "wait_over" and s == State.WAIT:
             self.replans += 1
             if self.replans > self.cfg.max_replans:
+                if not self.carrying:  # the way to this trolley stays blocked: try the next one
+                    return self._give_up(t, event, f"path still blocked after {self.cfg.max_replans} replans")
                 return self.abort(t, f"path still blocked after {self.cfg.max_replans} replans")
             return self._go(t, State.PLAN, event, "replan the transport leg" if self.carrying else "replan the approach")
         if (s, event) not in TABLE:

@@ -60,7 +60,7 @@ def test_a_trolley_that_stays_lost_is_given_up():
     assert m.given_up == 1 and "given up" in m.events[-1].detail
 
 
-def test_path_blocked_waits_then_replans_and_aborts_after_too_many():
+def test_an_approach_that_stays_blocked_gives_the_trolley_up():
     m = MissionMachine(MachineConfig(max_replans=2))
     _run(m, HAPPY[:2])
     for k in range(2):
@@ -68,8 +68,30 @@ def test_path_blocked_waits_then_replans_and_aborts_after_too_many():
         assert m.handle(10.5 + k, "wait_over") == State.PLAN
         assert m.handle(10.7 + k, "planned") == State.APPROACH
     m.handle(20, "path_blocked")
-    assert m.handle(21, "wait_over") == State.ABORTED
+    assert m.handle(21, "wait_over") == State.OBSERVE
+    assert m.given_up == 1 and "path still blocked after 2 replans" in m.events[-1].detail
+
+
+def test_a_transport_that_stays_blocked_aborts():
+    m = MissionMachine(MachineConfig(max_replans=1))
+    _run(m, HAPPY[:7])
+    m.handle(10, "path_blocked")
+    assert m.handle(11, "wait_over") == State.PLAN
+    m.handle(12, "planned")
+    m.handle(13, "path_blocked")
+    assert m.handle(14, "wait_over") == State.ABORTED
     assert "blocked" in m.abort_reason
+
+
+def test_a_blocked_view_searches_from_aside_before_none_left():
+    m = MissionMachine()
+    assert m.handle(1, "view_blocked") == State.SEARCH
+    assert m.handle(2, "view_blocked") == State.SEARCH
+    assert m.searches == 0  # looking aside is not a search for a lost target
+    assert m.handle(3, "none_left") == State.DONE
+    m = MissionMachine()
+    m.handle(1, "view_blocked")
+    assert m.handle(2, "trolley_found") == State.PLAN
 
 
 def test_no_path_waits_before_replanning():
