@@ -33,7 +33,7 @@ with the reason: nothing is left moving.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -102,6 +102,10 @@ class ExecutiveConfig:
     replan_min_distance_m: float = 1.2  # closer than this the dock corrects instead
     block_lookahead_m: float = 1.0  # path ahead checked against depth obstacles
     block_margin_m: float = 0.08  # around the footprint
+    dock_margin_m: float = 0.05  # the straight drive from staging to dock pose keeps this clear of depth points
+    # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
+    # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
+    staging_fallbacks_m: tuple[float, ...] = (0.65, 1.0, 1.2)
     obstacle_max_age_s: float = 0.35  # depth points older than this are not trusted
     wait_s: float = 2.0  # in wait, before planning again
     arrive_tolerance_m: float = 0.15  # end of a tracked path: close enough to the goal
@@ -563,9 +567,10 @@ class MissionExecutive:
             x = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
             held = self._last_pose.compose(Pose2(x, 0.0, 0.0))
         for tr in self.tracker.confirmed():
-            if tr.id == self.target_id and not with_target:
-                continue
             p = self._track_pose(tr)
+            if tr.id == self.target_id and not with_target:
+                rects.append(p)  # not an obstacle, but its depth points are the trolley's
+                continue
             if held is not None and math.hypot(p.x - held.x, p.y - held.y) < 0.8:
                 continue  # the trolley in the gripper (its track may have a new id by now)
             if self._in_corral(p) and any(math.hypot(p.x - d.x, p.y - d.y) < self.cfg.corral_track_match_m for d in self.delivered):
@@ -612,9 +617,8 @@ class MissionExecutive:
             path = planner.plan(pose, goal, transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m), straight_finish_m=finish, turning_radius_m=self.cfg.transport_turning_radius_m)
             return time_parameterise(path.poses, self.cfg.transport_limits, dt), goal
         planner = Planner(self._world(with_target=True), self.plan_cfg)
-        goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
         try:
-            path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
+            path, goal = self._plan_to_staging(planner, pose, self.target)
         except GoalOccupied:
             tr = self._target_track()
             if self._target_from_panel or (tr is not None and tr.method == "rear_plane"):
@@ -622,10 +626,22 @@ class MissionExecutive:
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
             flipped = Pose2(self.target.x, self.target.y, float(wrap_angle(self.target.yaw + math.pi)))
-            goal = staging_pose(flipped, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
-            path = planner.plan(pose, goal, robot_footprint(self.robot_cfg))
+            path, goal = self._plan_to_staging(planner, pose, flipped)
             self.target = flipped
         return time_parameterise(path.poses, self.cfg.approach_limits, dt), goal
+
+    def _plan_to_staging(self, planner: Planner, pose: Pose2, trolley: Pose2):
+        """A path to the first free staging pose behind ``trolley``: the configured distance,
+        then ``staging_fallbacks_m`` in order; GoalOccupied for the configured one when none is free."""
+        fp = robot_footprint(self.robot_cfg)
+        first = staging_pose(trolley, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        for d in self.cfg.staging_fallbacks_m:
+            if planner.is_free(first, fp):
+                break
+            goal = staging_pose(trolley, self.robot_cfg, self.trolley_cfg, replace(self.plan_cfg, staging_distance_m=d))
+            if planner.is_free(goal, fp):
+                return planner.plan(pose, goal, fp), goal
+        return planner.plan(pose, first, fp), first
 
     def _start_follow(self, t: float) -> None:
         self.controller.follow(self.trajectory, t)
@@ -637,13 +653,8 @@ class MissionExecutive:
             return False
         tr = self.trajectory
         pts = self.obstacles_map
-        b = self.robot_cfg.base
-        m = self.cfg.block_margin_m
-        x_lo, x_hi, hw = -b.length_m / 2 - m, b.length_m / 2 + m, b.width_m / 2 + m
         if self.machine.carrying:
             pts = pts[~self._held_frame_points(pts, pose)]
-            x_hi = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m) + self.trolley_cfg.length_m / 2 + m
-            hw = max(hw, self.trolley_cfg.width_m / 2 + m)
         if not len(pts):
             return False
         k0 = int(np.searchsorted(tr.t, t_rel))
@@ -652,11 +663,35 @@ class MissionExecutive:
         ahead = tr.poses[k0:]
         travelled = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(ahead[:, :2], axis=0).T))))
         ahead = ahead[travelled <= self.cfg.block_lookahead_m][::4]
-        for x, y, yaw in np.vstack((pose.as_array()[None], ahead)):
+        return self._sweep_hit(pts, np.vstack((pose.as_array()[None], ahead)), self.cfg.block_margin_m) is not None
+
+    def _sweep_hit(self, pts: np.ndarray, poses: np.ndarray, margin: float) -> np.ndarray | None:
+        """The first of the points ``(N, 2)`` (map) inside the footprint (with a held trolley,
+        if any) grown by ``margin`` at any of ``poses (K, 3)`` (map); None if all are clear."""
+        b = self.robot_cfg.base
+        x_lo, x_hi, hw = -b.length_m / 2 - margin, b.length_m / 2 + margin, b.width_m / 2 + margin
+        if self.machine.carrying:
+            x_hi = trolley_offset_when_held(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m) + self.trolley_cfg.length_m / 2 + margin
+            hw = max(hw, self.trolley_cfg.width_m / 2 + margin)
+        if not len(pts):
+            return None
+        for x, y, yaw in poses:
             q = Pose2(float(x), float(y), float(yaw)).inverse().transform_points(pts)
-            if np.any((q[:, 0] > x_lo) & (q[:, 0] < x_hi) & (np.abs(q[:, 1]) < hw)):
-                return True
-        return False
+            inside = (q[:, 0] > x_lo) & (q[:, 0] < x_hi) & (np.abs(q[:, 1]) < hw)
+            if np.any(inside):
+                return pts[np.argmax(inside)]
+        return None
+
+    def _dock_way_blocked(self, pose: Pose2, points: np.ndarray) -> str:
+        """Why the straight drive from ``pose`` to the dock pose is not clear of ``points``
+        (map; people, mostly: points on the trolleys are dropped), or "" when it is."""
+        goal = dock_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        _, rects = self._trolley_obstacles(with_target=True)
+        pts = points[self._static_map.clearance(points) > self.cfg.map_explained_m] if len(points) else points
+        pts = self._unexplained(pts, rects + [self.target])
+        line = np.array([[pose.x + (goal.x - pose.x) * k / 10, pose.y + (goal.y - pose.y) * k / 10, goal.yaw] for k in range(11)])
+        hit = self._sweep_hit(pts, line, self.cfg.dock_margin_m)
+        return "" if hit is None else f"depth points at ({hit[0]:.2f}, {hit[1]:.2f}) m on the way to the dock pose"
 
     def _follow(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         self._last_pose, self._last_t = pose, robot.t
@@ -722,6 +757,10 @@ class MissionExecutive:
                 self._restages += 1
                 self.machine.handle(robot.t, "target_moved", f"refined: {where}: stage again")
                 return RobotCommand()
+            why = self._dock_way_blocked(pose, self._remembered_points())
+            if why:
+                self.machine.handle(robot.t, "path_blocked", why)
+                return RobotCommand()
             self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
             return RobotCommand()
         if robot.t - t_fit > self.cfg.refine_restage_s:
@@ -743,6 +782,11 @@ class MissionExecutive:
         if self.dock_samples:
             self.target = self._mean_sample()
         goal = dock_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        if robot.t - self.obstacles_t <= self.cfg.obstacle_max_age_s and len(self.obstacles_map):
+            why = self._dock_way_blocked(pose, self.obstacles_map)
+            if why:
+                self.machine.handle(robot.t, "path_blocked", why)
+                return self._halt()
         self.controller.dock((goal.x, goal.y, goal.yaw))
         cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
         still = abs(cmd.v) < 0.01 and abs(cmd.omega) < 0.02 and abs(robot.twist[0]) < 0.01

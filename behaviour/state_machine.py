@@ -6,7 +6,7 @@ event; ``MissionMachine.handle(t, event)`` returns the next state, applying the 
 - target lost (approach, refine, dock): search (turn and look), then observe again;
 - target moved (approach; refine that sees no rear panel): plan again to a new staging pose, up
   to ``max_replans`` times, then give the trolley up;
-- path blocked (approach, transport): wait, then plan again, up to ``max_replans`` times; then
+- path blocked (approach, transport, and the straight way from staging to dock): wait, then plan again, up to ``max_replans`` times; then
   give the trolley up (approach) or abort (transport: the held trolley cannot be left anywhere);
 - nothing found by a full turn, but something stood in the view: search from aside
   (``view_blocked``) before concluding that no trolley is left;
@@ -99,8 +99,10 @@ TABLE: dict[tuple[State, str], State] = {
     (State.REFINE, "refined"): State.DOCK,
     (State.REFINE, "target_moved"): State.PLAN,
     (State.REFINE, "target_lost"): State.SEARCH,
+    (State.REFINE, "path_blocked"): State.WAIT,  # someone stands on the way to the dock pose
     (State.DOCK, "docked"): State.GRASP,
     (State.DOCK, "target_lost"): State.SEARCH,
+    (State.DOCK, "path_blocked"): State.WAIT,
     (State.GRASP, "held"): State.PLAN,  # the transport leg is planned like any other
     (State.TRANSPORT, "arrived"): State.RELEASE,
     (State.TRANSPORT, "path_blocked"): State.WAIT,

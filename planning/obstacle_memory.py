@@ -27,7 +27,9 @@ class ObstacleMemoryConfig:
     """Grid and forgetting rules (metres, seconds, degrees)."""
 
     cell_m: float = 0.15
-    memory_s: float = 20.0  # a cell not seen again this long is forgotten
+    # a cell not seen again this long is forgotten: longer than a refine at the staging pose
+    # (10-15 s facing the trolley) plus the approach that saw the people beside it
+    memory_s: float = 45.0
     view_half_angle_deg: float = 24.0  # within the image's 27.5 deg half width, less its edges
     view_range_m: tuple[float, float] = (0.7, 3.6)  # where depth sees the floor (obstacles to 4 m)
     clear_before_m: float = 0.3  # a cell this much nearer than depth's nearest return on its bearing is free

@@ -19,6 +19,8 @@ scenarios:
     trolleys: [{pose: {xy_m: [0.0, 0.0], yaw_deg: 0.0}, state: occupied, variant: steel_yellow}]
     people: [{waypoints_m: [[-2.0, 0.45]], speed_m_s: 0.0, height_m: 1.68, shirt_rgba: [0.70, 0.20, 0.20, 1]}]
     target_yaws_deg: [0, 60, 120, 180, 240, 300]
+  # at yaw 300 this person stands 0.54 m behind the trolley's rear, 0.19 m off its axis: where the
+  # docked robot would be. No dock is possible; the right outcome is the trolley given up untouched.
   - name: standing_by_the_trolley
     robot_start: {xy_m: [-5.0, 0.0], yaw_deg: 0.0}
     trolleys: [{pose: {xy_m: [0.0, 0.0], yaw_deg: 0.0}, state: idle, variant: black_red}]
@@ -43,4 +45,4 @@ scenarios:
       - {waypoints_m: [[1.2, 1.5], [-3.5, 1.5]], speed_m_s: 0.6, height_m: 1.72, shirt_rgba: [0.80, 0.60, 0.20, 1]}
     target_yaws_deg: [0, 60, 120, 180, 240, 300]
 bars: {success_rate: 0.95}
-ci: [walking_across_yaw000]
+ci: [walking_across_yaw000, standing_on_line_yaw000]

@@ -1,0 +1,64 @@
+"""The executive around people it saw in depth: staging poses, the dock's straight drive, memory.
+
+The executive is driven through its real planner with depth points put into its obstacle memory
+the way perception's frames would put them; no twin.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from trolleybot.behaviour.executive import MissionExecutive
+from trolleybot.frames import Pose2
+from trolleybot.planning.poses import dock_pose, staging_pose
+from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
+
+ROBOT, TROLLEY, PLANNING = load_robot(), load_trolley(), load_planning()
+TROLLEY_AT = Pose2(0.0, 0.0, 0.0)  # in the one_trolley hall's open middle
+
+
+def _executive() -> MissionExecutive:
+    ex = MissionExecutive(load_scene("one_trolley"), Pose2(-4.0, 0.0, 0.0), ROBOT, TROLLEY, PLANNING, 0.05)
+    ex.target = TROLLEY_AT
+    return ex
+
+
+def _see_person(ex: MissionExecutive, x: float, y: float, t: float = 0.0) -> None:
+    """Depth points on a person at (x, y) (map), seen by a camera 1.5 m away facing them."""
+    pts = np.array([[x + 0.2 * math.cos(a), y + 0.2 * math.sin(a)] for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)])
+    cam = Pose2(x - 1.5, y, 0.0)
+    odom = ex.start.inverse()
+    ex.memory.add(t, odom.transform_points(pts), odom.compose(cam))
+
+
+def test_a_person_behind_the_staging_pose_moves_it_along_the_axis_not_off_it():
+    ex = _executive()
+    default = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
+    _see_person(ex, default.x - 0.55, 0.35)  # just behind the robot's back corner at the default pose
+    trajectory, goal = ex._make_plan(Pose2(-4.0, 0.0, 0.0))
+    assert abs(goal.y) < 1e-9 and abs(goal.yaw) < 1e-9  # still on the trolley's axis, facing it
+    assert goal.x > default.x + 0.1  # nearer the trolley: room left behind the robot
+    assert trajectory.duration_s > 0
+
+
+def test_without_anyone_in_the_way_the_configured_staging_distance_is_used():
+    ex = _executive()
+    _, goal = ex._make_plan(Pose2(-4.0, 0.0, 0.0))
+    default = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
+    assert math.hypot(goal.x - default.x, goal.y - default.y) < 1e-9
+
+
+def test_the_straight_drive_to_the_dock_pose_is_checked_against_remembered_people():
+    ex = _executive()
+    at = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
+    assert ex._dock_way_blocked(at, ex._remembered_points()) == ""
+    dock = dock_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
+    _see_person(ex, (at.x + dock.x) / 2, 0.25)  # beside the way, overlapping the robot's side
+    why = ex._dock_way_blocked(at, ex._remembered_points())
+    assert "on the way to the dock pose" in why
+    # the trolley's own depth points (its rear panel, just ahead of the dock pose) block nothing
+    ex2 = _executive()
+    panel = np.array([[-TROLLEY.length_m / 2, y] for y in np.linspace(-0.25, 0.25, 8)])
+    assert ex2._dock_way_blocked(at, panel) == ""
