@@ -623,6 +623,9 @@ class MissionExecutive:
             tr = self._target_track()
             if self._target_from_panel or (tr is not None and tr.method == "rear_plane"):
                 raise  # the panel was seen: this is the rear, and something stands behind it
+            fixed = Planner(WorldMap(self.scene, self._trolley_obstacles(with_target=True)[0]), self.plan_cfg)
+            if fixed.is_free(staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg), robot_footprint(self.robot_cfg)):
+                raise  # only depth points (people) are in the way: wait for them; the side is not in doubt
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
             flipped = Pose2(self.target.x, self.target.y, float(wrap_angle(self.target.yaw + math.pi)))

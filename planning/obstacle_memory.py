@@ -9,7 +9,9 @@ the map correction of a relocalisation does not move them), and forgets a cell w
 - the camera looks at it again and sees past it (depth along that bearing reaches farther):
   whoever stood there has gone (the clearing of a costmap's obstacle layer, without ray casting:
   one nearest range per bearing bin), or
-- it has not been seen for ``memory_s``: walkers leave no trail for longer than that.
+- it has not been seen for ``memory_s`` (something that stood there: seen over at least
+  ``standing_s``), or for ``passing_s`` (seen only briefly: someone walking past, whose trail
+  would otherwise wall off the floor they crossed).
 """
 
 from __future__ import annotations
@@ -30,6 +32,10 @@ class ObstacleMemoryConfig:
     # a cell not seen again this long is forgotten: longer than a refine at the staging pose
     # (10-15 s facing the trolley) plus the approach that saw the people beside it
     memory_s: float = 45.0
+    # a cell seen over this long is something standing; one seen for less is someone walking
+    # through it (a 0.45 m wide person at 0.8 m/s covers a 15 cm cell for about 0.75 s) ...
+    standing_s: float = 1.0
+    passing_s: float = 2.0  # ... and is forgotten this soon
     view_half_angle_deg: float = 24.0  # within the image's 27.5 deg half width, less its edges
     view_range_m: tuple[float, float] = (0.7, 3.6)  # where depth sees the floor (obstacles to 4 m)
     clear_before_m: float = 0.3  # a cell this much nearer than depth's nearest return on its bearing is free
@@ -42,7 +48,8 @@ class ObstacleMemory:
     def __init__(self, cfg: ObstacleMemoryConfig = ObstacleMemoryConfig()) -> None:  # noqa: B008
         self.cfg = cfg
         self._cells = np.zeros((0, 2), np.int64)
-        self._seen_t = np.zeros(0)
+        self._seen_t = np.zeros(0)  # last seen
+        self._first_t = np.zeros(0)  # first seen, in the current spell of sightings
 
     def __len__(self) -> int:
         return len(self._cells)
@@ -57,20 +64,30 @@ class ObstacleMemory:
         if not np.all(np.isfinite(pts)):
             raise ValueError("obstacle points must be finite (odom, m)")
         cfg = self.cfg
+        new = np.unique(np.round(pts / cfg.cell_m).astype(np.int64), axis=0) if len(pts) else np.zeros((0, 2), np.int64)
         if len(self._cells):
-            self._clear_seen_through(pts, camera_odom)
+            self._clear_seen_through(pts, camera_odom, hit=np.isin(_key(self._cells), _key(new)))
         if len(pts):
-            new = np.unique(np.round(pts / cfg.cell_m).astype(np.int64), axis=0)
+            # a cell seen again after a gap starts a new spell: a second passer-by is not someone standing
+            lapsed = t - self._seen_t > cfg.passing_s
+            first_old = np.where(lapsed, t, self._first_t)
             cells = np.vstack((self._cells, new))
-            seen = np.concatenate((self._seen_t, np.full(len(new), t)))
+            last = np.concatenate((self._seen_t, np.full(len(new), t)))
+            first = np.concatenate((first_old, np.full(len(new), t)))
             cells, inverse = np.unique(cells, axis=0, return_inverse=True)
-            latest = np.full(len(cells), -math.inf)
-            np.maximum.at(latest, inverse.ravel(), seen)
-            self._cells, self._seen_t = cells, latest
-        keep = t - self._seen_t <= cfg.memory_s
-        self._cells, self._seen_t = self._cells[keep], self._seen_t[keep]
+            latest, earliest = np.full(len(cells), -math.inf), np.full(len(cells), math.inf)
+            np.maximum.at(latest, inverse.ravel(), last)
+            np.minimum.at(earliest, inverse.ravel(), first)
+            self._cells, self._seen_t, self._first_t = cells, latest, earliest
+        standing = self._seen_t - self._first_t >= cfg.standing_s
+        age = t - self._seen_t
+        self._keep((age <= cfg.passing_s) | (standing & (age <= cfg.memory_s)))
 
-    def _clear_seen_through(self, pts: np.ndarray, camera: Pose2) -> None:
+    def _keep(self, mask: np.ndarray) -> None:
+        self._cells, self._seen_t, self._first_t = self._cells[mask], self._seen_t[mask], self._first_t[mask]
+
+    def _clear_seen_through(self, pts: np.ndarray, camera: Pose2, hit: np.ndarray) -> None:
+        """Drop the cells in view that depth sees past, except those the frame ``hit``."""
         cfg = self.cfg
         lo, hi = cfg.view_range_m
         half = math.radians(cfg.view_half_angle_deg)
@@ -88,8 +105,9 @@ class ObstacleMemory:
         b = np.arctan2(c[:, 1], c[:, 0])
         in_view = (np.abs(b) < half) & (r > lo) & (r < hi)
         k = np.clip(((b + half) / width).astype(int), 0, n_bins - 1)
-        through = in_view & (r < nearest[k] - cfg.clear_before_m)
-        self._cells, self._seen_t = self._cells[~through], self._seen_t[~through]
+        # a cell the frame hit stays even when its centre's bearing sees past the body's edge
+        through = in_view & (r < nearest[k] - cfg.clear_before_m) & ~hit
+        self._keep(~through)
 
     def points(self) -> np.ndarray:
         """The remembered cell centres ``(M, 2)`` (odom, m)."""
@@ -103,4 +121,9 @@ class ObstacleMemory:
         near = np.zeros(len(c), bool)
         for p in np.atleast_2d(xy_odom):
             near |= np.hypot(c[:, 0] - p[0], c[:, 1] - p[1]) < radius_m
-        self._cells, self._seen_t = self._cells[~near], self._seen_t[~near]
+        self._keep(~near)
+
+
+def _key(cells: np.ndarray) -> np.ndarray:
+    """One int64 per cell ``(N, 2)`` for set lookups (cells within +-2^20 of the origin)."""
+    return (cells[:, 0] + (1 << 20)) * (1 << 21) + (cells[:, 1] + (1 << 20))

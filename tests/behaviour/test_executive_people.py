@@ -30,7 +30,8 @@ def _see_person(ex: MissionExecutive, x: float, y: float, t: float = 0.0) -> Non
     pts = np.array([[x + 0.2 * math.cos(a), y + 0.2 * math.sin(a)] for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)])
     cam = Pose2(x - 1.5, y, 0.0)
     odom = ex.start.inverse()
-    ex.memory.add(t, odom.transform_points(pts), odom.compose(cam))
+    for dt in np.arange(0.0, 1.5, 0.1):  # standing there: seen for 1.5 s
+        ex.memory.add(t + dt, odom.transform_points(pts), odom.compose(cam))
 
 
 def test_a_person_behind_the_staging_pose_moves_it_along_the_axis_not_off_it():
