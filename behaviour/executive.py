@@ -103,6 +103,7 @@ class ExecutiveConfig:
     block_lookahead_m: float = 1.0  # path ahead checked against depth obstacles
     block_margin_m: float = 0.08  # around the footprint
     dock_margin_m: float = 0.05  # the straight drive from staging to dock pose keeps this clear of depth points
+    dock_way_wait_s: float = 8.0  # someone on that drive: stand and wait this long before planning again
     # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
     # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
     staging_fallbacks_m: tuple[float, ...] = (0.65, 1.0, 1.2)
@@ -151,7 +152,7 @@ class ExecutiveConfig:
     min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
     # trolleys stand still, but far views are biased: the process noise lets closer views win
     tracker: TrackerConfig = TrackerConfig(position_noise_m_per_sqrt_s=0.1, yaw_noise_deg_per_sqrt_s=5.0, max_age_s=60.0, confirm_hits=3, merge_m=0.45)
-    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 45.0, "refine": 25.0}))
+    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 45.0, "refine": 35.0}))
 
 
 @dataclass
@@ -215,6 +216,7 @@ class MissionExecutive:
         self._staging_scanned = False  # the current target's staging scan is done
         self._target_from_panel = False  # the target's pose comes from rear-plane fits: its rear is known
         self._arrive_t: float | None = None
+        self._blocked_since: float | None = None  # the dock's way blocked since (refine, dock)
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
         self._net_t = -math.inf  # last frame the network ran on
@@ -410,7 +412,7 @@ class MissionExecutive:
         key = (self.state, len(self.machine.events))
         if key != self._state_seen:
             self._state_seen = key
-            self._phase, self._settled, self._arrive_t = "", 0.0, None
+            self._phase, self._settled, self._arrive_t, self._blocked_since = "", 0.0, None, None
             return True
         return False
 
@@ -685,6 +687,12 @@ class MissionExecutive:
                 return pts[np.argmax(inside)]
         return None
 
+    def _way_blocked_for(self, t: float) -> float:
+        """Seconds the dock's way has been blocked, this call included (the clock restarts on a clear check)."""
+        if self._blocked_since is None:
+            self._blocked_since = t
+        return t - self._blocked_since
+
     def _dock_way_blocked(self, pose: Pose2, points: np.ndarray) -> str:
         """Why the straight drive from ``pose`` to the dock pose is not clear of ``points``
         (map; people, mostly: points on the trolleys are dropped), or "" when it is."""
@@ -761,9 +769,12 @@ class MissionExecutive:
                 self.machine.handle(robot.t, "target_moved", f"refined: {where}: stage again")
                 return RobotCommand()
             why = self._dock_way_blocked(pose, self._remembered_points())
-            if why:
-                self.machine.handle(robot.t, "path_blocked", why)
+            if why and self._way_blocked_for(robot.t) > self.cfg.dock_way_wait_s:
+                self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
                 return RobotCommand()
+            if why:
+                return RobotCommand()  # someone passing, most likely: wait here for the way to clear
+            self._blocked_since = None
             self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
             return RobotCommand()
         if robot.t - t_fit > self.cfg.refine_restage_s:
@@ -787,9 +798,13 @@ class MissionExecutive:
         goal = dock_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
         if robot.t - self.obstacles_t <= self.cfg.obstacle_max_age_s and len(self.obstacles_map):
             why = self._dock_way_blocked(pose, self.obstacles_map)
-            if why:
-                self.machine.handle(robot.t, "path_blocked", why)
+            if why and self._way_blocked_for(robot.t) > self.cfg.dock_way_wait_s:
+                self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
                 return self._halt()
+            if why:
+                self._settled = 0.0
+                return self._halt()
+            self._blocked_since = None
         self.controller.dock((goal.x, goal.y, goal.yaw))
         cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
         still = abs(cmd.v) < 0.01 and abs(cmd.omega) < 0.02 and abs(robot.twist[0]) < 0.01
