@@ -104,6 +104,7 @@ class ExecutiveConfig:
     block_margin_m: float = 0.08  # around the footprint
     dock_margin_m: float = 0.05  # the straight drive from staging to dock pose keeps this clear of depth points
     dock_way_wait_s: float = 8.0  # someone on that drive: stand and wait this long before planning again
+    make_room_m: float = 1.0  # then back up this far (they may be waiting for the robot) before waiting
     # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
     # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
     staging_fallbacks_m: tuple[float, ...] = (0.65, 1.0, 1.2)
@@ -737,9 +738,27 @@ class MissionExecutive:
         return RobotCommand(cmd.v, cmd.omega)
 
     def _wait(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
+        """Stand for ``wait_s``, then plan again. Blocked on the way to the dock, first back up
+        ``make_room_m``: a person who stops for the robot there would otherwise wait for it
+        while it waits for them."""
         if new:
             self.controller.stop()
-        if robot.t - self.machine.entered_t >= self.cfg.wait_s:
+            self._phase_t = robot.t
+            last = self.machine.events[-1]
+            if last.event == "path_blocked" and last.source in (State.REFINE, State.DOCK) and not self.machine.carrying:
+                line = np.array([pose.compose(Pose2(-self.cfg.make_room_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
+                behind = self._unexplained(self._remembered_points(), self._trolley_obstacles(with_target=True)[1])
+                if self._sweep_hit(behind, line, self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
+                    self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
+                    self._start_follow(robot.t)
+                    self._phase = "make_room"
+        if self._phase == "make_room":
+            cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
+            if not self.controller.tracking_done(robot.t):
+                return RobotCommand(cmd.v, cmd.omega)
+            self.controller.stop()
+            self._phase, self._phase_t = "", robot.t
+        if robot.t - self._phase_t >= self.cfg.wait_s:
             self.machine.handle(robot.t, "wait_over")
         return RobotCommand()
 

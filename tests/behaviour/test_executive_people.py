@@ -10,7 +10,8 @@ import math
 
 import numpy as np
 
-from trolleybot.behaviour.executive import MissionExecutive
+from trolleybot.behaviour.executive import MissionExecutive, RobotState
+from trolleybot.behaviour.state_machine import State
 from trolleybot.frames import Pose2
 from trolleybot.planning.poses import dock_pose, staging_pose
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
@@ -63,3 +64,42 @@ def test_the_straight_drive_to_the_dock_pose_is_checked_against_remembered_peopl
     ex2 = _executive()
     panel = np.array([[-TROLLEY.length_m / 2, y] for y in np.linspace(-0.25, 0.25, 8)])
     assert ex2._dock_way_blocked(at, panel) == ""
+
+
+def _robot(t: float, odom: Pose2, twist: tuple[float, float] = (0.0, 0.0)) -> RobotState:
+    return RobotState(t, odom, twist, (0.0, 0.0, 0.0), "open")
+
+
+def test_blocked_on_the_way_to_the_dock_it_backs_up_to_make_room_then_plans_again():
+    ex = _executive()
+    ex.machine.state = State.REFINE
+    ex.machine.handle(10.0, "path_blocked", "depth points on the way to the dock pose")
+    assert ex.state == State.WAIT
+    here = Pose2(0.0, 0.0, 0.0)  # odom
+    commands = [0.0]
+    t, twist = 10.0, (0.0, 0.0)
+    while ex.state == State.WAIT and t < 40.0:
+        t += 0.05
+        cmd = ex.step(_robot(t, here, twist), None)
+        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))  # a perfect drive
+        twist = (cmd.v, cmd.omega)
+        commands.append(cmd.v)
+    assert min(commands) < -0.1  # it reversed
+    assert abs(here.x + ex.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02
+    assert ex.state == State.PLAN and ex.machine.events[-1].detail == "replan the approach"
+    ex.step(_robot(t + 0.05, here), None)
+    assert ex.state == State.APPROACH  # back to the staging pose
+
+
+def test_no_room_behind_means_it_waits_in_place():
+    ex = _executive()
+    ex.machine.state = State.REFINE
+    ex.machine.handle(10.0, "path_blocked", "depth points on the way to the dock pose")
+    _see_person(ex, -4.8, 0.0)  # right behind the robot (map x = -4 + odom x)
+    here = Pose2(0.0, 0.0, 0.0)
+    t = 10.0
+    while ex.state == State.WAIT and t < 40.0:
+        t += 0.05
+        cmd = ex.step(_robot(t, here), None)
+        assert cmd.v == 0.0 and cmd.omega == 0.0
+    assert ex.machine.events[-1].event == "wait_over"
