@@ -105,6 +105,7 @@ class ExecutiveConfig:
     dock_margin_m: float = 0.05  # the straight drive from staging to dock pose keeps this clear of depth points
     dock_way_wait_s: float = 8.0  # someone on that drive: stand and wait this long before planning again
     make_room_m: float = 1.0  # then back up this far (they may be waiting for the robot) before waiting
+    look_turn_s: float = 8.0  # no path: turn this long at most to face what blocks the goal
     # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
     # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
     staging_fallbacks_m: tuple[float, ...] = (0.65, 1.0, 1.2)
@@ -144,6 +145,7 @@ class ExecutiveConfig:
     relocalise: RelocaliseConfig = RelocaliseConfig()
     memory: ObstacleMemoryConfig = ObstacleMemoryConfig()
     map_explained_m: float = 0.15  # depth points this close to map structure are the map
+    body_depth_m: float = 0.25  # what depth sees of a person is their front; the rest is this deep behind it
     viewpoint: ViewpointConfig = ViewpointConfig()
     max_viewpoints: int = 2  # looks from aside before "no trolley left" (per trolley found)
     max_give_ups: int = 2  # a trolley given up this often is not taken again
@@ -218,6 +220,7 @@ class MissionExecutive:
         self._target_from_panel = False  # the target's pose comes from rear-plane fits: its rear is known
         self._arrive_t: float | None = None
         self._blocked_since: float | None = None  # the dock's way blocked since (refine, dock)
+        self._look_at: np.ndarray | None = None  # a remembered point blocking the goal (map), to look at
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
         self._net_t = -math.inf  # last frame the network ran on
@@ -324,13 +327,23 @@ class MissionExecutive:
         self._forget_unseen(percept.t, robot.odom)
 
     def _remember(self, percept: Percept, robot: RobotState, pose: Pose2) -> None:
-        """Keep the frame's depth points that the map does not explain (nor the held trolley)."""
-        pts = pose.transform_points(percept.obstacles) if len(percept.obstacles) else np.zeros((0, 2))
+        """Keep the frame's depth points that the map does not explain (nor the held trolley).
+
+        Depth sees the near surface only; a person is a body ``body_depth_m`` deep behind it. Each
+        point is kept with a second one that far on along its ray, so a path planned past
+        someone seen face on keeps clear of their side too.
+        """
+        cam = self.robot_cfg.camera_mount
+        base = percept.obstacles
+        if len(base):
+            ray = base - (cam.x_m, cam.y_m)
+            ray /= np.maximum(np.hypot(ray[:, 0], ray[:, 1]), 1e-6)[:, None]
+            base = np.vstack((base, base + self.cfg.body_depth_m * ray))
+        pts = pose.transform_points(base) if len(base) else np.zeros((0, 2))
         keep = self._static_map.clearance(pts) > self.cfg.map_explained_m if len(pts) else np.zeros(0, bool)
         if self.machine.carrying and len(pts):
             keep &= ~self._held_frame_points(pts, pose)
-        cam = self.robot_cfg.camera_mount
-        self.memory.add(percept.t, robot.odom.transform_points(percept.obstacles[keep]) if len(pts) else pts, robot.odom.compose(Pose2(cam.x_m, cam.y_m, 0.0)))
+        self.memory.add(percept.t, robot.odom.transform_points(base[keep]) if len(pts) else pts, robot.odom.compose(Pose2(cam.x_m, cam.y_m, 0.0)))
 
     def _scanning(self) -> bool:
         """Whether the robot is turning in place to match its depth to the map."""
@@ -601,12 +614,25 @@ class MissionExecutive:
         try:
             self.trajectory, self.plan_goal = self._make_plan(pose)
         except PlanningError as e:
+            self._look_at = self._blocker_near_goal()
             self.machine.handle(robot.t, "no_path", str(e))
             return self._halt()
         self._start_follow(robot.t)
         goal = self.plan_goal
         self.machine.handle(robot.t, "planned", f"{'transport' if self.machine.carrying else 'approach'} to ({goal.x:.2f}, {goal.y:.2f}) m, {self.trajectory.duration_s:.1f} s")
         return RobotCommand()
+
+    def _blocker_near_goal(self) -> np.ndarray | None:
+        """The remembered depth point nearest the staging pose (map), within 1.5 m: what to look
+        at while waiting, so the memory learns whether they are still there."""
+        if self.machine.carrying or self.target is None:
+            return None
+        goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+        pts = self._unexplained(self._remembered_points(), self._trolley_obstacles(with_target=True)[1])
+        if not len(pts):
+            return None
+        d = np.hypot(pts[:, 0] - goal.x, pts[:, 1] - goal.y)
+        return pts[int(np.argmin(d))] if d.min() < 1.5 else None
 
     def _make_plan(self, pose: Pose2) -> tuple[Trajectory, Pose2]:
         dt = self.dt
@@ -752,12 +778,21 @@ class MissionExecutive:
                     self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
                     self._start_follow(robot.t)
                     self._phase = "make_room"
+            elif last.event == "no_path" and self._look_at is not None:
+                self._phase = "look"
         if self._phase == "make_room":
             cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
             if not self.controller.tracking_done(robot.t):
                 return RobotCommand(cmd.v, cmd.omega)
             self.controller.stop()
             self._phase, self._phase_t = "", robot.t
+        if self._phase == "look":
+            # turn to face what blocks the goal: out of view, the memory can only time it out
+            cam = pose.compose(Pose2(self.robot_cfg.camera_mount.x_m, self.robot_cfg.camera_mount.y_m, 0.0))
+            err = float(wrap_angle(math.atan2(self._look_at[1] - cam.y, self._look_at[0] - cam.x) - pose.yaw))
+            if abs(err) > math.radians(10.0) and robot.t - self.machine.entered_t < self.cfg.look_turn_s:
+                return RobotCommand(0.0, float(np.clip(1.5 * err, -self.cfg.scan_rate_rad_s, self.cfg.scan_rate_rad_s)))
+            self._phase, self._phase_t, self._look_at = "", robot.t, None
         if robot.t - self._phase_t >= self.cfg.wait_s:
             self.machine.handle(robot.t, "wait_over")
         return RobotCommand()
@@ -797,6 +832,15 @@ class MissionExecutive:
             self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
             return RobotCommand()
         if robot.t - t_fit > self.cfg.refine_restage_s:
+            # someone between the robot and the trolley hides it (a walker stops for the robot
+            # there): that is a blocked way, not a lost trolley; make room for them to pass
+            why = self._dock_way_blocked(pose, self._remembered_points())
+            if why and self._way_blocked_for(robot.t) > self.cfg.dock_way_wait_s:
+                self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
+                return RobotCommand()
+            if why:
+                return RobotCommand()
+            self._blocked_since = None
             if robot.t - self._seen_t > 1.0:
                 self.machine.handle(robot.t, "target_lost", "no detection of the target at the staging pose")
             else:

@@ -13,6 +13,7 @@ import numpy as np
 from trolleybot.behaviour.executive import MissionExecutive, RobotState
 from trolleybot.behaviour.state_machine import State
 from trolleybot.frames import Pose2
+from trolleybot.perception.pipeline import Percept
 from trolleybot.planning.poses import dock_pose, staging_pose
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
 
@@ -103,3 +104,14 @@ def test_no_room_behind_means_it_waits_in_place():
         cmd = ex.step(_robot(t, here), None)
         assert cmd.v == 0.0 and cmd.omega == 0.0
     assert ex.machine.events[-1].event == "wait_over"
+
+
+def test_a_person_seen_face_on_is_remembered_as_a_body_not_a_surface():
+    ex = _executive()
+    front = np.array([[2.0, y] for y in np.linspace(-0.2, 0.2, 9)])  # base_link: someone 2 m ahead
+    for k in range(15):  # 1.5 s of frames: someone standing
+        t = 0.1 * k
+        ex.step(_robot(t, Pose2(0.0, 0.0, 0.0)), Percept(t, (), (), front, (), False))
+    xs = ex._remembered_points()[:, 0] - ex.start.x  # map -> base_link (the robot has not moved)
+    assert xs.min() < 2.05 and xs.max() > 2.15  # the seen front and the body behind it
+    assert xs.max() < 2.0 + ex.cfg.body_depth_m + 0.1
