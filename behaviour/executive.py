@@ -822,31 +822,32 @@ class MissionExecutive:
                 self._restages += 1
                 self.machine.handle(robot.t, "target_moved", f"refined: {where}: stage again")
                 return RobotCommand()
-            why = self._dock_way_blocked(pose, self._remembered_points())
-            if why and self._way_blocked_for(robot.t) > self.cfg.dock_way_wait_s:
-                self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
+            if self._way_held(robot, pose):
                 return RobotCommand()
-            if why:
-                return RobotCommand()  # someone passing, most likely: wait here for the way to clear
-            self._blocked_since = None
             self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
             return RobotCommand()
         if robot.t - t_fit > self.cfg.refine_restage_s:
             # someone between the robot and the trolley hides it (a walker stops for the robot
             # there): that is a blocked way, not a lost trolley; make room for them to pass
-            why = self._dock_way_blocked(pose, self._remembered_points())
-            if why and self._way_blocked_for(robot.t) > self.cfg.dock_way_wait_s:
-                self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
+            if self._way_held(robot, pose):
                 return RobotCommand()
-            if why:
-                return RobotCommand()
-            self._blocked_since = None
             if robot.t - self._seen_t > 1.0:
                 self.machine.handle(robot.t, "target_lost", "no detection of the target at the staging pose")
             else:
                 self.target = self._seen_pose
                 self.machine.handle(robot.t, "target_moved", f"no rear-plane fit from here ({self._rear_reason}): new staging pose from the keypoint estimate")
         return RobotCommand()
+
+    def _way_held(self, robot: RobotState, pose: Pose2) -> bool:
+        """Whether refine must hold because remembered points block the drive to the dock pose:
+        True while it waits for them (``dock_way_wait_s``) and once it has reported ``path_blocked``."""
+        why = self._dock_way_blocked(pose, self._remembered_points())
+        if not why:
+            self._blocked_since = None
+            return False
+        if self._way_blocked_for(robot.t) > self.cfg.dock_way_wait_s:
+            self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
+        return True  # someone passing, most likely: wait here for the way to clear
 
     def _mean_sample(self) -> Pose2:
         a = np.array(self.dock_samples[-20:])
