@@ -521,13 +521,19 @@ class MissionExecutive:
         if self._blocked(pose, robot.t - self._follow_t0) or self._candidates():
             return None
         cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
-        if self.controller.tracking_done(robot.t):
-            if self._arrive_t is None:
-                self._arrive_t = robot.t
-            err = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y)
-            if err < self.cfg.arrive_tolerance_m or robot.t - self._arrive_t > self.cfg.arrive_extra_s:
-                return None
+        if self._arrived(robot, pose) is not None:
+            return None
         return RobotCommand(cmd.v, cmd.omega)
+
+    def _arrived(self, robot: RobotState, pose: Pose2) -> float | None:
+        """Distance (m) to the tracked path's goal once the robot has got there (or the reference
+        ended ``arrive_extra_s`` ago); None while still on the way."""
+        if not self.controller.tracking_done(robot.t):
+            return None
+        if self._arrive_t is None:
+            self._arrive_t = robot.t
+        err = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y)
+        return err if err < self.cfg.arrive_tolerance_m or robot.t - self._arrive_t > self.cfg.arrive_extra_s else None
 
     def _relocalise(self, t: float) -> None:
         """Match the scan's depth points to the map; correct map <- odom when the match is good."""
@@ -753,14 +759,11 @@ class MissionExecutive:
                     self.machine.handle(robot.t, "target_moved", f"staging pose moved {shift:.2f} m, {turn:.0f} deg")
                     return self._halt()
         cmd = self.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
-        if self.controller.tracking_done(robot.t):
-            if self._arrive_t is None:
-                self._arrive_t = robot.t
-            err = math.hypot(pose.x - self.plan_goal.x, pose.y - self.plan_goal.y)
-            if err < self.cfg.arrive_tolerance_m or robot.t - self._arrive_t > self.cfg.arrive_extra_s:
-                self.trajectory = None
-                self.machine.handle(robot.t, "arrived", f"{err:.3f} m from the goal")
-                return self._halt()
+        err = self._arrived(robot, pose)
+        if err is not None:
+            self.trajectory = None
+            self.machine.handle(robot.t, "arrived", f"{err:.3f} m from the goal")
+            return self._halt()
         return RobotCommand(cmd.v, cmd.omega)
 
     def _wait(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
