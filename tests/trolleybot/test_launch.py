@@ -68,7 +68,10 @@ def test_a_killed_process_is_respawned_and_the_others_stay_up():
 def test_stop_escalates_until_every_process_is_gone(ignores):
     code = f"import signal, time\nfor s in (signal.{ignores},): signal.signal(s, signal.SIG_IGN)\nprint('ready', flush=True)\ntime.sleep(60)"
     out = io.StringIO()
-    sup = Supervisor([ProcessSpec("stubborn", (PY, "-c", code)), ProcessSpec("polite", (PY, "-c", "import time; time.sleep(60)"))], FAST, out)
+    # the polite stub, like a node (rclpy installs its own handlers), takes SIGINT even when the
+    # test runs in a background job that inherited it ignored
+    polite = "import signal, time\nsignal.signal(signal.SIGINT, signal.default_int_handler)\ntime.sleep(60)"
+    sup = Supervisor([ProcessSpec("stubborn", (PY, "-c", code)), ProcessSpec("polite", (PY, "-c", polite))], FAST, out)
     sup.start()
     assert _wait(lambda: "[stubborn] ready" in out.getvalue())
     pids = [sup.pid("stubborn"), sup.pid("polite")]
