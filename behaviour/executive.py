@@ -601,11 +601,6 @@ class MissionExecutive:
             # a trolley is where the track says within its uncertainty: keep clear of all of it
             sigma = math.sqrt(float(np.linalg.eigvalsh(tr.covariance[:2, :2]).max()))
             grow = float(np.clip(2.0 * sigma, self.cfg.trolley_inflate_m[0], self.cfg.trolley_inflate_m[1]))
-            # ... except where the robot stands: that floor is not a trolley, whatever a far or
-            # flipped estimate says (left in, the start is occupied and no plan can leave it)
-            body = robot_footprint(self.robot_cfg).in_map(self._last_pose)
-            room = float(Rect(p, self.trolley_cfg.length_m, self.trolley_cfg.width_m).distance(body).min()) - self.plan_cfg.clearance_margin_m - 0.02
-            grow = min(grow, max(room, 0.0))
             label = f"tracked trolley {tr.id} at ({p.x:.2f}, {p.y:.2f}) +- {grow:.2f} m"
             obstacles.append(Rect(p, self.trolley_cfg.length_m + 2 * grow, self.trolley_cfg.width_m + 2 * grow, label))
         for k, d in enumerate(self.delivered):

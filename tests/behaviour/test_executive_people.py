@@ -13,9 +13,7 @@ import numpy as np
 from trolleybot.behaviour.executive import MissionExecutive, RobotState
 from trolleybot.behaviour.state_machine import State
 from trolleybot.frames import Pose2
-from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
-from trolleybot.planning.footprint import robot_footprint
 from trolleybot.planning.poses import dock_pose, staging_pose
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
 
@@ -117,21 +115,3 @@ def test_a_person_seen_face_on_is_remembered_as_a_body_not_a_surface():
     xs = ex._remembered_points()[:, 0] - ex.start.x  # map -> base_link (the robot has not moved)
     assert xs.min() < 2.05 and xs.max() > 2.15  # the seen front and the body behind it
     assert xs.max() < 2.0 + ex.cfg.body_depth_m + 0.1
-
-
-def test_an_uncertain_trolley_track_does_not_claim_the_floor_the_robot_stands_on():
-    ex = _executive()
-    # a far, uncertain view of a trolley 0.9 m beside the robot: grown by its 2 sigma (0.45 m),
-    # its rectangle would cover the robot's own footprint and leave no start to plan from
-    seen = TrolleyPose(0.0, 0.95, math.pi / 2, np.diag([0.25**2, 0.25**2, 0.3**2]), "umcp", 6, 0.9)
-    for k in range(4):
-        ex.tracker.update(0.2 * k, [seen], Pose2(0.0, 0.0, 0.0))
-    assert ex.tracker.confirmed()
-    ex._last_pose = Pose2(-4.0, 0.0, 0.0)
-    obstacles, _ = ex._trolley_obstacles(with_target=True)
-    (rect,) = obstacles
-    assert rect.width_m > TROLLEY.width_m  # still grown where the robot is not ...
-    assert float(rect.distance(robot_footprint(ROBOT).in_map(ex._last_pose)).min()) > PLANNING.clearance_margin_m  # ... but clear of it
-    ex.target = Pose2(2.0, -2.0, 0.0)
-    trajectory, _ = ex._make_plan(Pose2(0.0, 0.0, 0.0))
-    assert trajectory.duration_s > 0
