@@ -174,6 +174,11 @@ class _Scan:
         return self.turned >= 2 * math.pi
 
 
+def _reverse_line(pose: Pose2, distance_m: float) -> np.ndarray:
+    """Poses ``(11, 3)`` (map) straight back from ``pose`` over ``distance_m``, same heading."""
+    return np.array([pose.compose(Pose2(-distance_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
+
+
 class MissionExecutive:
     """Runs one mission: collect every trolley it finds and bring it to the corral.
 
@@ -496,8 +501,7 @@ class MissionExecutive:
 
     def _next_viewpoint(self, pose: Pose2):
         """A viewpoint behind the nearest occluder of the scan just done, or None."""
-        _, rects = self._trolley_obstacles(with_target=True)
-        pts = self._unexplained(self._remembered_points(), rects + list(self.given_up))
+        pts = self._remembered_people(also=self.given_up)
         if not len(pts):
             return None
         found = viewpoints(pose, occluders(pts, pose, self.cfg.viewpoint), self._static_map, pts, self._viewpoints_used, self.cfg.viewpoint)
@@ -568,6 +572,11 @@ class MissionExecutive:
         """The obstacle memory's points in the map ``(M, 2)``."""
         return self.start.transform_points(self.memory.points()) if len(self.memory) else np.zeros((0, 2))
 
+    def _remembered_people(self, also: list[Pose2] = ()) -> np.ndarray:
+        """The remembered depth points (map) on none of the trolleys (tracked, delivered, held,
+        or at ``also``): people, mostly."""
+        return self._unexplained(self._remembered_points(), self._trolley_obstacles(with_target=True)[1] + list(also))
+
     def _unexplained(self, pts: np.ndarray, rects: list[Pose2]) -> np.ndarray:
         """Depth points (map) that are neither on a trolley at ``rects`` nor on the one we hold."""
         if not len(pts):
@@ -634,7 +643,7 @@ class MissionExecutive:
         if self.machine.carrying or self.target is None:
             return None
         goal = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
-        pts = self._unexplained(self._remembered_points(), self._trolley_obstacles(with_target=True)[1])
+        pts = self._remembered_people()
         if not len(pts):
             return None
         d = np.hypot(pts[:, 0] - goal.x, pts[:, 1] - goal.y)
@@ -775,9 +784,8 @@ class MissionExecutive:
             self._phase_t = robot.t
             last = self.machine.events[-1]
             if last.event == "path_blocked" and last.source in (State.REFINE, State.DOCK) and not self.machine.carrying:
-                line = np.array([pose.compose(Pose2(-self.cfg.make_room_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
-                behind = self._unexplained(self._remembered_points(), self._trolley_obstacles(with_target=True)[1])
-                if self._sweep_hit(behind, line, self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
+                line = _reverse_line(pose, self.cfg.make_room_m)
+                if self._sweep_hit(self._remembered_people(), line, self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
                     self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
                     self._start_follow(robot.t)
                     self._phase = "make_room"
@@ -952,7 +960,7 @@ class MissionExecutive:
             joints, finished = self._joint_command(robot, self._open_target)
             if finished and robot.grasp == "open":
                 back = pose.compose(Pose2(-self.cfg.back_off_m, 0.0, 0.0))
-                line = np.array([pose.compose(Pose2(-self.cfg.back_off_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
+                line = _reverse_line(pose, self.cfg.back_off_m)
                 self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), back
                 self._start_follow(robot.t)
                 self._phase = "reverse"

@@ -72,12 +72,12 @@ def occluders(points_map: np.ndarray, robot: Pose2, cfg: ViewpointConfig = Viewp
         if len(c) < cfg.min_points:
             continue
         centre = c.mean(axis=0)
-        u = (centre - (robot.x, robot.y)) / max(float(np.hypot(*(centre - (robot.x, robot.y)))), 1e-9)
-        across = (c - centre) @ np.array([-u[1], u[0]])
-        half = float(np.max(np.abs(across))) if len(c) else 0.0
+        rng = float(np.hypot(*(centre - (robot.x, robot.y))))
+        u = (centre - (robot.x, robot.y)) / max(rng, 1e-9)
+        half = float(np.max(np.abs((c - centre) @ np.array([-u[1], u[0]]))))
         if 2 * half > cfg.max_width_m:
             continue
-        out.append(Occluder((float(centre[0]), float(centre[1])), half, float(np.hypot(*(centre - (robot.x, robot.y))))))
+        out.append(Occluder((float(centre[0]), float(centre[1])), half, rng))
     return sorted(out, key=lambda o: o.range_m)
 
 
