@@ -32,11 +32,13 @@ def _reason(report: dict) -> str:
         c = report["collisions"][0]
         article = "an" if c["kind"][0] in "aeiou" else "a"
         return f"collision with {article} {c['kind']}: at t={c['t']:.1f} s"
+    gave_up = next((ev for ev in reversed(report["events"]) if "given up" in ev["detail"]), None)
+    why = f"trolley given up after {gave_up['event']}: {gave_up['detail'].split('given up: ', 1)[-1]}" if gave_up else ""
     if report.get("abort_reason"):
-        return report["abort_reason"]
-    for ev in reversed(report["events"]):
-        if "given up" in ev["detail"]:
-            return f"trolley given up after {ev['event']}: {ev['detail'].split('given up: ', 1)[-1]}"
+        # a time limit after a give-up (the trolley taken again, as the only one left) is that give-up's story
+        return f"{report['abort_reason']}; before it, {why}" if why else report["abort_reason"]
+    if why:
+        return why
     if not any(ev["event"] == "trolley_found" for ev in report["events"]):
         return "no trolley found"
     return f"ended in {report['outcome']} without a grasp"

@@ -154,6 +154,8 @@ def test_failure_reasons_from_mission_reports():
     assert _reason({**base, "abort_reason": "sim time limit 150 s reached"}) == "sim time limit 150 s reached"
     gave_up = {**base, "events": [{"event": "trolley_found", "detail": "track 1"}, {"event": "dock_out_of_tolerance", "detail": "trolley given up: +9.0 mm along; 2 retries used"}]}
     assert _reason(gave_up) == "trolley given up after dock_out_of_tolerance: +9.0 mm along; 2 retries used"
+    timed_out = {**gave_up, "abort_reason": "sim time limit 150 s reached"}
+    assert _reason(timed_out) == "sim time limit 150 s reached; before it, trolley given up after dock_out_of_tolerance: +9.0 mm along; 2 retries used"
     assert _reason(base) == "no trolley found"
     assert reason_key("sim time limit 150 s reached") == "sim time limit # s reached"
 
