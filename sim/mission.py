@@ -142,6 +142,7 @@ def run_mission(
         snaps: list[str] = []
         frames = rejected = dropped = 0
         net_ms: list[float] = []
+        step_ms: list[tuple[float, bool]] = []  # the executive's step (wall ms) and whether it had a percept
         seen_events = 0
         localisation_error: list[dict] = []  # the executive's map pose against the truth, at each event
         last_percept: Percept | None = None
@@ -164,7 +165,9 @@ def run_mission(
                             print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
                 j = obs.joints
                 robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
+                t_step = time.perf_counter()
                 cmd = mission.step(robot, percept)
+                step_ms.append((1e3 * (time.perf_counter() - t_step), percept is not None))
                 joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
                 if recorder is not None:
                     recorder.odom(robot.t, robot.odom, robot.twist)
@@ -271,6 +274,7 @@ def run_mission(
                 "network_frames": len(net_ms),
                 "frame_ms_median": float(np.median(net_ms)) if net_ms else None,
             },
+            "executive": _step_stats(step_ms),
             "faults": fs.log,
             "relocalisations": mission.relocalisations,
             "localisation_error": localisation_error,
@@ -280,6 +284,22 @@ def run_mission(
         }
     write_json(out / "mission.json", report)
     return report
+
+
+def _step_stats(step_ms: list[tuple[float, bool]]) -> dict:
+    """Wall time of the executive's steps (ms): all of them (plans included) and those given a
+    percept (tracking, the obstacle memory, the dock-way checks)."""
+    all_ms = np.array([m for m, _ in step_ms])
+    with_frame = np.array([m for m, f in step_ms if f])
+    if not len(all_ms):
+        return {"steps": 0, "step_ms_median": None, "step_ms_p95": None, "step_ms_max": None, "frame_step_ms_median": None}
+    return {
+        "steps": len(all_ms),
+        "step_ms_median": float(np.median(all_ms)),
+        "step_ms_p95": float(np.percentile(all_ms, 95)),
+        "step_ms_max": float(all_ms.max()),
+        "frame_step_ms_median": float(np.median(with_frame)) if len(with_frame) else None,
+    }
 
 
 def _found_time(mission: MissionExecutive) -> float:

@@ -56,6 +56,8 @@ def summarise(suite: str, results: list[dict], bars: dict[str, float] | None = N
         "longitudinal_m": lon,
         "yaw_deg": yaw,
         "time_to_dock_s": {"mean": float(np.mean(ttd)) if ttd else None, "p95": float(np.percentile(ttd, 95)) if ttd else None},
+        # per run: the executive's step time (ms), 95th percentile and worst (a plan, mostly)
+        "executive_step_ms": _step_summary(results),
         "failures": failures,
         "failures_by_reason": dict(Counter(reason_key(f["reason"]) for f in failures).most_common()),
         "unexplained_failures": sum(1 for f in failures if not f["reason"]),
@@ -63,6 +65,12 @@ def summarise(suite: str, results: list[dict], bars: dict[str, float] | None = N
     if bars:
         summary["bars"] = check_bars(summary, bars)
     return summary
+
+
+def _step_summary(results: list[dict]) -> dict:
+    p95 = [r["executive_step_ms_p95"] for r in results if r.get("executive_step_ms_p95") is not None]
+    worst = [r["executive_step_ms_max"] for r in results if r.get("executive_step_ms_max") is not None]
+    return {"p95_median_over_runs": float(np.median(p95)) if p95 else None, "p95_max_over_runs": max(p95) if p95 else None, "max": max(worst) if worst else None}
 
 
 def check_bars(summary: dict, bars: dict[str, float]) -> dict[str, bool]:
@@ -122,6 +130,9 @@ def _markdown(r: dict, description: str, cost_note: str) -> str:
         f"| longitudinal (cm) | {_fmt(r['longitudinal_m']['mean'], 100)} | {_fmt(r['longitudinal_m']['p95'], 100)} | {_fmt(r['longitudinal_m']['max'], 100)} |",
         f"| yaw (deg) | {_fmt(r['yaw_deg']['mean'])} | {_fmt(r['yaw_deg']['p95'])} | {_fmt(r['yaw_deg']['max'])} |",
         f"| time to dock (s) | {_fmt(r['time_to_dock_s']['mean'], 1, 1)} | {_fmt(r['time_to_dock_s']['p95'], 1, 1)} | |",
+        "",
+        f"Executive step (wall ms, 20 Hz control): p95 {_fmt(r['executive_step_ms']['p95_median_over_runs'])} in the median run, "
+        f"{_fmt(r['executive_step_ms']['p95_max_over_runs'])} in the worst; slowest step {_fmt(r['executive_step_ms']['max'])} (plans included).",
         "",
     ]
     if "bars" in r:

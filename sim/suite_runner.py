@@ -12,6 +12,7 @@ import json
 import multiprocessing
 import os
 import shutil
+import threading
 import time
 import traceback
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -65,6 +66,8 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
         "sim_time_s": report["sim_time_s"],
         "wall_time_s": report["wall_time_s"],
         "frame_ms_median": report["perception"]["frame_ms_median"],
+        "executive_step_ms_p95": report.get("executive", {}).get("step_ms_p95"),
+        "executive_step_ms_max": report.get("executive", {}).get("step_ms_max"),
     }
 
 
@@ -113,6 +116,18 @@ def load_results(out: Path, scenarios: list[Scenario]) -> dict[str, dict]:
     return done
 
 
+def _exit_with_parent(parent_pid: int, poll_s: float = 1.0) -> None:
+    """Worker initializer: end this worker once the suite's process is gone (killed by SIGTERM
+    or SIGKILL, it cannot stop its pool, and an orphaned worker would run its scenario on)."""
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(poll_s)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True) -> dict[str, dict]:
     """Run every scenario that has no result in ``out`` yet, ``workers`` at a time.
 
@@ -129,7 +144,7 @@ def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Pat
     bar = tqdm(total=len(scenarios), initial=len(results), desc=scenarios[0].suite if scenarios else "scenarios", unit="run", disable=not progress)
     if todo:
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=ctx) as pool:
+        with ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=ctx, initializer=_exit_with_parent, initargs=(os.getpid(),)) as pool:
             pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads): sc for sc in todo}
             while pending:
                 finished, _ = wait(pending, return_when=FIRST_COMPLETED)

@@ -46,6 +46,9 @@ def test_one_trolley_mission_delivers_with_the_shipped_model(tmp_path):
     assert report["collisions"] == []
     _within_bars(report["trolleys"][0]["dock_error"])
     assert report["perception"]["network_frames"] > 50  # the model really ran
+    ex = report["executive"]
+    assert ex["steps"] == pytest.approx(report["sim_time_s"] * 20, abs=30)
+    assert 0 < ex["step_ms_median"] <= ex["step_ms_p95"] <= ex["step_ms_max"] and ex["frame_step_ms_median"] > 0
     on_disk = json.loads((tmp_path / "mission.json").read_text())
     assert all(k in on_disk for k in KEYS)
     assert set(on_disk["trolleys"][0]["dock_error"]) == {"lateral_m", "longitudinal_m", "yaw_deg"}

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -125,6 +128,8 @@ def _result(name: str, success: bool, err=None, reason: str = "", ttd: float | N
         "sim_time_s": 40.0,
         "wall_time_s": 30.0,
         "frame_ms_median": 20.0,
+        "executive_step_ms_p95": {"a": 3.0, "b": 5.0, "c": 4.0}.get(name),  # runs without the figure count out
+        "executive_step_ms_max": {"a": 40.0, "b": 90.0, "c": 30.0}.get(name),
     }
 
 
@@ -146,6 +151,7 @@ def test_summary_figures_against_hand_computed_values():
     assert s["failures_by_reason"] == {"collision with a person": 2}
     assert [f["name"] for f in s["failures"]] == ["e", "f"] and s["unexplained_failures"] == 0
     assert s["bars"] == {"success_rate": True, "lateral_m_p95": True, "yaw_deg_p95": False}
+    assert s["executive_step_ms"] == {"p95_median_over_runs": 4.0, "p95_max_over_runs": 5.0, "max": 90.0}
 
 
 def test_failure_reasons_from_mission_reports():
@@ -188,6 +194,45 @@ def test_a_suite_resumes_from_the_results_on_disk(tmp_path):
     code = main(["scenarios", "run", "paper_grid", "--only", scenarios[0].name, scenarios[1].name, "--out", str(tmp_path)])
     assert code == 0
     assert json.loads((tmp_path / "suite.json").read_text())["successes"] == 2
+
+
+_POOL_THEN_WAIT = """
+import multiprocessing, os, time
+from concurrent.futures import ProcessPoolExecutor
+from trolleybot.sim.suite_runner import _exit_with_parent
+
+if __name__ == "__main__":
+    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"), initializer=_exit_with_parent, initargs=(os.getpid(), 0.1))
+    print(pool.submit(os.getpid).result(), flush=True)
+    pool.submit(time.sleep, 120)  # a scenario still running
+    time.sleep(120)
+"""
+
+
+def _running(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads process states from /proc")
+def test_a_worker_ends_when_the_suite_process_is_killed(tmp_path):
+    script = tmp_path / "pool.py"
+    script.write_text(_POOL_THEN_WAIT)
+    suite = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        worker = int(suite.stdout.readline())
+        assert _running(worker)
+        suite.kill()  # as SIGKILL or an unhandled SIGTERM would: no pool shutdown runs
+        suite.wait(10)
+        deadline = time.monotonic() + 10
+        while _running(worker) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not _running(worker)
+    finally:
+        suite.kill()
 
 
 def test_selection_by_name_and_ci():
