@@ -33,10 +33,12 @@ with the reason: nothing is left moving.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
+from trolleybot.config import ConfigError, config_path, load, quantity
 from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
 from trolleybot.control.controller import MotionController
 from trolleybot.control.manipulator import JointMove, plan_move
@@ -86,76 +88,79 @@ class RobotCommand:
 
 @dataclass(frozen=True)
 class ExecutiveConfig:
-    """How the executive does each state (SI units)."""
+    """How the executive does each state (``config/executive.yaml``, where each value's reason is).
 
-    observe_still_s: float = 1.0  # stand and look before turning
-    coarse_network_period_s: float = 0.2  # network rate while scanning and approaching (refine, dock: every frame)
-    scan_rate_rad_s: float = 0.6  # turning in place while scanning for trolleys
-    approach_limits: ProfileLimits = ProfileLimits(0.5, 0.4, 2.0, 0.9, 1.5, 6.0)
-    # with a trolley: gentle turns, or its casters drag the drive wheels sideways and odometry
-    # drifts (4-5 deg over a mission measured with 0.25 m turns at 0.6 rad/s)
-    transport_limits: ProfileLimits = ProfileLimits(0.35, 0.25, 1.5, 0.35, 0.6, 3.0)
-    transport_turning_radius_m: float = 0.7
-    back_off_limits: ProfileLimits = ProfileLimits(0.2, 0.2, 1.0, 0.5, 1.0, 4.0)
-    replan_shift_m: float = 0.4  # the target's staging pose moved this much: plan again
-    replan_turn_deg: float = 25.0
-    replan_min_distance_m: float = 1.2  # closer than this the dock corrects instead
-    block_lookahead_m: float = 1.0  # path ahead checked against depth obstacles
-    block_margin_m: float = 0.08  # around the footprint
-    dock_margin_m: float = 0.05  # the straight drive from staging to dock pose keeps this clear of depth points
-    dock_way_wait_s: float = 8.0  # someone on that drive: stand and wait this long before planning again
-    make_room_m: float = 1.0  # then back up this far (they may be waiting for the robot) before waiting
-    look_turn_s: float = 8.0  # no path: turn this long at most to face what blocks the goal
-    # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
-    # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
-    staging_fallbacks_m: tuple[float, ...] = (0.65, 1.0, 1.2)
-    obstacle_max_age_s: float = 0.35  # depth points older than this are not trusted
-    wait_s: float = 2.0  # in wait, before planning again
-    arrive_tolerance_m: float = 0.15  # end of a tracked path: close enough to the goal
-    arrive_extra_s: float = 4.0  # after the reference ends, time to catch up with it
-    refine_samples: int = 5  # rear-plane fits averaged at the staging pose
-    # a full turn at the staging pose, its depth matched to the map, before the first dock of a
-    # trolley: the transport leg that follows is driven blind (the held trolley fills the image),
-    # so it should start from a map pose without the approach's odometry drift (1-2 deg measured)
-    scan_at_staging: bool = True
-    refine_restage_s: float = 3.0  # no fit this long: plan a new staging pose
-    # the refined trolley puts the robot this far off its staging pose: stage again, so the dock
-    # is a short straight drive (a dock that corrects 5 cm sideways swings a corner into the trolley)
-    restage_lateral_m: float = 0.04
-    restage_yaw_deg: float = 5.0
-    max_restages: int = 2  # per trolley
-    refine_match_m: float = 0.5  # a fit belongs to the target within this distance
-    target_match_m: float = 1.0  # a track this close to the target's estimate is the target
-    dock_refresh_min_m: float = 0.45  # camera to panel: closer, depth is too near to fit
-    dock_tolerance_m: float = 0.008  # odometry against the refined dock pose, to grasp
-    dock_tolerance_deg: float = 0.6
-    dock_settle_s: float = 0.5
-    grasp_lateral_max_m: float = 0.012  # grasp bar off the gripper axis beyond this: do not try
-    grasp_settle_s: float = 1.0  # after closing, time for the switch to say holding
-    back_off_m: float = 0.75  # from the dock gap back to the staging distance
-    corral_margin_m: float = 0.3  # trolleys this close to the corral count as delivered
-    # a track in the corral this close to a slot we filled is that trolley: keypoint poses from
-    # the back-off pose, 1-2 m away with the wheels out of view, are 0.2-0.4 m off (bench localise)
-    corral_track_match_m: float = 0.8
-    min_score: float = 0.5  # detections below this do not reach the tracker
-    trolley_inflate_m: tuple[float, float] = (0.15, 0.45)  # tracked trolleys grow by 2 sigma, within these bounds
-    unseen_s: float = 1.5  # a track in plain view and not detected this long is dropped
-    unseen_range_m: tuple[float, float] = (1.2, 6.0)  # "plain view": this range from the camera
-    unseen_bearing_deg: float = 20.0  # and within this bearing (the image's half width is 27 deg)
-    relocalise: RelocaliseConfig = RelocaliseConfig()
-    memory: ObstacleMemoryConfig = ObstacleMemoryConfig()
-    map_explained_m: float = 0.15  # depth points this close to map structure are the map
-    body_depth_m: float = 0.25  # what depth sees of a person is their front; the rest is this deep behind it
-    viewpoint: ViewpointConfig = ViewpointConfig()
-    max_viewpoints: int = 2  # looks from aside before "no trolley left" (per trolley found)
-    max_give_ups: int = 2  # a trolley given up this often is not taken again
-    scan_point_stride: int = 3  # keep every 3rd depth obstacle point of a scan frame
-    scan_trolley_clear_m: float = 0.7  # scan points this close to a trolley are not map structure
-    min_track_score: float = 0.7  # a trolley to collect: its detections scored this on average
-    min_wall_clearance_m: float = 0.15  # a trolley centre closer to a wall or furniture is a false pose
-    # trolleys stand still, but far views are biased: the process noise lets closer views win
-    tracker: TrackerConfig = TrackerConfig(position_noise_m_per_sqrt_s=0.1, yaw_noise_deg_per_sqrt_s=5.0, max_age_s=60.0, confirm_hits=3, merge_m=0.45)
-    machine: MachineConfig = field(default_factory=lambda: MachineConfig(timeouts_s={**MachineConfig().timeouts_s, "observe": 30.0, "search": 45.0, "refine": 35.0}))
+    The nested configs are the components' own: the tracker, the obstacle memory, the viewpoint
+    search, the map match and the state machine's recovery limits.
+    """
+
+    observe_still_s: float = quantity("s", ge=0)  # stand and look before turning
+    coarse_network_period_s: float = quantity("s", ge=0)  # network period while scanning and approaching
+    scan_rate_rad_s: float = quantity("rad/s", gt=0)  # turning in place while scanning
+    min_score: float = quantity("", ge=0, le=1)  # detections below this do not reach the tracker
+    min_track_score: float = quantity("", ge=0, le=1)  # a trolley to collect: mean detection score
+    min_wall_clearance_m: float = quantity("m", ge=0)  # a trolley centre closer to the map is a false pose
+    unseen_s: float = quantity("s", gt=0)  # a track in plain view, undetected this long, is dropped
+    unseen_range_m: tuple[float, float] = quantity("m", ge=0)  # "plain view": range from the camera
+    unseen_bearing_deg: float = quantity("deg", gt=0, le=90)  # and bearing
+    tracker: TrackerConfig
+    approach_limits: ProfileLimits
+    transport_limits: ProfileLimits
+    transport_turning_radius_m: float = quantity("m", gt=0)
+    back_off_limits: ProfileLimits
+    replan_shift_m: float = quantity("m", gt=0)  # the target's staging pose moved this much: plan again
+    replan_turn_deg: float = quantity("deg", gt=0)
+    replan_min_distance_m: float = quantity("m", ge=0)  # closer than this the dock corrects instead
+    arrive_tolerance_m: float = quantity("m", gt=0)  # end of a tracked path: close enough to the goal
+    arrive_extra_s: float = quantity("s", ge=0)  # after the reference ends, time to catch up with it
+    trolley_inflate_m: tuple[float, float] = quantity("m", ge=0)  # tracked trolleys grow by 2 sigma within these
+    block_lookahead_m: float = quantity("m", gt=0)  # path ahead checked against depth obstacles
+    block_margin_m: float = quantity("m", ge=0)  # around the footprint
+    obstacle_max_age_s: float = quantity("s", gt=0)  # depth points older than this are not trusted
+    map_explained_m: float = quantity("m", ge=0)  # depth points this close to map structure are the map
+    body_depth_m: float = quantity("m", ge=0)  # a person's body behind the front depth sees
+    memory: ObstacleMemoryConfig
+    dock_margin_m: float = quantity("m", ge=0)  # staging -> dock drive clear of depth points by this
+    dock_way_wait_s: float = quantity("s", ge=0)  # that drive blocked: wait this long, then plan again
+    make_room_m: float = quantity("m", ge=0)  # after that wait, back up this far
+    look_turn_s: float = quantity("s", ge=0)  # no path: turn this long at most to face the blocker
+    wait_s: float = quantity("s", ge=0)  # in wait, before planning again
+    staging_fallbacks_m: tuple[float, ...] = quantity("m", gt=0)  # staging distances tried when the configured one is occupied
+    viewpoint: ViewpointConfig
+    max_viewpoints: int = quantity("", ge=0)  # looks from aside before "no trolley left"
+    max_give_ups: int = quantity("", ge=1)  # a trolley given up this often is not taken again
+    refine_samples: int = quantity("", ge=1)  # rear-plane fits averaged at the staging pose
+    scan_at_staging: bool  # a full turn matched to the map at the staging pose before the first dock
+    scan_point_stride: int = quantity("", ge=1)  # keep every n-th depth point of a scan frame
+    scan_trolley_clear_m: float = quantity("m", ge=0)  # scan points this close to a trolley are not map
+    relocalise: RelocaliseConfig
+    refine_restage_s: float = quantity("s", gt=0)  # no fit this long: plan a new staging pose
+    restage_lateral_m: float = quantity("m", gt=0)  # the robot this far off the refined axis: stage again
+    restage_yaw_deg: float = quantity("deg", gt=0)
+    max_restages: int = quantity("", ge=0)  # per trolley
+    refine_match_m: float = quantity("m", gt=0)  # a fit belongs to the target within this distance
+    target_match_m: float = quantity("m", gt=0)  # a track this close to the target's estimate is the target
+    dock_refresh_min_m: float = quantity("m", ge=0)  # camera to panel: closer, depth is too near to fit
+    dock_tolerance_m: float = quantity("m", gt=0)  # odometry against the refined dock pose, to grasp
+    dock_tolerance_deg: float = quantity("deg", gt=0)
+    dock_settle_s: float = quantity("s", ge=0)
+    grasp_lateral_max_m: float = quantity("m", gt=0)  # grasp bar off the gripper axis beyond this: do not try
+    grasp_settle_s: float = quantity("s", ge=0)  # after closing, time for the switch to say holding
+    back_off_m: float = quantity("m", ge=0)  # from the dock gap back to the staging distance
+    corral_margin_m: float = quantity("m", ge=0)  # trolleys this close to the corral count as delivered
+    corral_track_match_m: float = quantity("m", ge=0)  # a corral track this close to a filled slot is that trolley
+    machine: MachineConfig
+
+    def __post_init__(self) -> None:
+        for key in ("unseen_range_m", "trolley_inflate_m"):
+            lo, hi = getattr(self, key)
+            if lo > hi:
+                raise ConfigError("the first bound must not exceed the second", key=key, value=[lo, hi])
+
+
+def load_executive(path: str | Path | None = None) -> ExecutiveConfig:
+    """``config/executive.yaml`` (or ``path``)."""
+    return load(ExecutiveConfig, path or config_path("executive.yaml"))
 
 
 @dataclass
@@ -187,13 +192,14 @@ class MissionExecutive:
     scene : the map (hall, furniture, corral); its trolleys and people are not read
     start : the robot's start pose in the map
     control_dt_s : the control period, s
+    cfg : default ``config/executive.yaml``
     """
 
-    def __init__(self, scene: SceneConfig, start: Pose2, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, control_dt_s: float, cfg: ExecutiveConfig = ExecutiveConfig()) -> None:  # noqa: B008
+    def __init__(self, scene: SceneConfig, start: Pose2, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, control_dt_s: float, cfg: ExecutiveConfig | None = None) -> None:
         self.scene, self.start, self.dt = scene, start, control_dt_s
-        self.robot_cfg, self.trolley_cfg, self.plan_cfg, self.cfg = robot, trolley, planning, cfg
-        self.machine = MissionMachine(cfg.machine)
-        self.tracker = Tracker(cfg.tracker)
+        self.robot_cfg, self.trolley_cfg, self.plan_cfg, self.cfg = robot, trolley, planning, cfg or load_executive()
+        self.machine = MissionMachine(self.cfg.machine)
+        self.tracker = Tracker(self.cfg.tracker)
         self._static_map = WorldMap(scene)
         self.controller = MotionController()
         self.slots = corral_slots(scene, trolley, planning)
@@ -207,7 +213,7 @@ class MissionExecutive:
         self.dock_samples: list[np.ndarray] = []
         self.obstacles_map = np.zeros((0, 2))
         self.obstacles_t = -math.inf
-        self.memory = ObstacleMemory(cfg.memory)
+        self.memory = ObstacleMemory(self.cfg.memory)
         self._viewpoint: Pose2 | None = None  # where the next search looks from (map)
         self._viewpoints_used: list[Pose2] = []
         self._given_up_seen = 0  # the machine's give-ups already recorded in given_up

@@ -35,7 +35,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from trolleybot.node import spin
-from trolleybot.behaviour.executive import MissionExecutive, RobotState
+from trolleybot.behaviour.executive import MissionExecutive, RobotState, load_executive
 from trolleybot.frames import Pose2, yaw_from_quaternion
 from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, percept_from_records
 from trolleybot.perception.pipeline import Percept, percept_moved
@@ -61,7 +61,9 @@ class MissionNode(Node):
         super().__init__("mission")
         self.declare_parameter("scene", "default")  # the map: hall, furniture, corral
         self.declare_parameter("autostart", False)  # start without waiting for the start service
+        self.declare_parameter("executive", "")  # an executive YAML; default config/executive.yaml
         self.scene = load_scene(self.get_parameter("scene").value)
+        self.executive_cfg = load_executive(self.get_parameter("executive").value or None)
         self.executive: MissionExecutive | None = None
         self.odom: tuple[float, Pose2, tuple[float, float]] | None = None
         self.joints = (0.0, 0.0, 0.0)
@@ -103,7 +105,7 @@ class MissionNode(Node):
         here = Pose2(s.xy_m[0], s.xy_m[1], s.yaw)  # the robot's map pose now
         map_from_odom = here.compose(self.odom[1].inverse())
         control_dt = 1.0 / load_mission().timing.control_rate_hz
-        self.executive = MissionExecutive(self.scene, map_from_odom, load_robot(), load_trolley(), load_planning(), control_dt)
+        self.executive = MissionExecutive(self.scene, map_from_odom, load_robot(), load_trolley(), load_planning(), control_dt, self.executive_cfg)
         self._events_sent = 0
         self.get_logger().info(f"mission started in scene {self.scene.name!r}")
         return ""

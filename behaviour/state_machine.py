@@ -23,6 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
+from trolleybot.config import ConfigError
+
 
 class State(str, Enum):
     OBSERVE = "observe"
@@ -65,6 +67,14 @@ class MachineConfig:
             "wait": 30.0,
         }
     )
+
+    def __post_init__(self) -> None:
+        states = {s.value for s in State if s not in TERMINAL}
+        for name, limit in self.timeouts_s.items():
+            if name not in states:
+                raise ConfigError(f"not a state with a timeout; expected one of {sorted(states)}", key=f"timeouts_s.{name}", value=name)
+            if not limit > 0:
+                raise ConfigError("a timeout must be > 0 s", key=f"timeouts_s.{name}", value=limit)
 
 
 @dataclass(frozen=True)

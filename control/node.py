@@ -18,7 +18,7 @@ from std_msgs.msg import String
 
 from trolleybot.frames import yaw_from_quaternion
 from trolleybot.node import spin
-from trolleybot.behaviour.executive import ExecutiveConfig
+from trolleybot.behaviour.executive import load_executive
 from trolleybot.control.controller import MotionController
 from trolleybot.planning.profile import time_parameterise
 
@@ -32,7 +32,7 @@ class PathFollowerNode(Node):
         super().__init__("path_follower")
         self.declare_parameter("control_dt_s", 0.05)
         self.dt = float(self.get_parameter("control_dt_s").value)
-        self.limits = ExecutiveConfig().approach_limits
+        self.limits = load_executive().approach_limits
         self.controller = MotionController()
         self._pending: np.ndarray | None = None
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)

@@ -19,18 +19,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from trolleybot.config import quantity
+
 
 @dataclass(frozen=True)
 class ProfileLimits:
     """Kinematic limits for the reference (SI units)."""
 
-    v_max_m_s: float
-    a_max_m_s2: float
-    j_max_m_s3: float
-    omega_max_rad_s: float
-    alpha_max_rad_s2: float
-    jerk_angular_rad_s3: float
-    v_reverse_max_m_s: float = 0.25  # reversing is slower (the MPC allows -0.3 m/s)
+    v_max_m_s: float = quantity("m/s", gt=0)
+    a_max_m_s2: float = quantity("m/s^2", gt=0)
+    j_max_m_s3: float = quantity("m/s^3", gt=0)
+    omega_max_rad_s: float = quantity("rad/s", gt=0)
+    alpha_max_rad_s2: float = quantity("rad/s^2", gt=0)
+    jerk_angular_rad_s3: float = quantity("rad/s^3", gt=0)
+    v_reverse_max_m_s: float = quantity("m/s", gt=0, default=0.25)  # reversing is slower (the MPC allows -0.3 m/s)
 
 
 @dataclass(frozen=True)

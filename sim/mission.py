@@ -21,7 +21,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from trolleybot.behaviour.executive import ExecutiveConfig, MissionExecutive, RobotState
+from trolleybot.behaviour.executive import ExecutiveConfig, MissionExecutive, RobotState, load_executive
 from trolleybot.behaviour.state_machine import State
 from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detector, ImageError, default_model
@@ -106,7 +106,7 @@ def run_mission(
     max_sim_s: float = 600.0,
     faults: Faults = Faults(),  # noqa: B008
     progress: bool = True,
-    executive: ExecutiveConfig = ExecutiveConfig(),  # noqa: B008
+    executive: ExecutiveConfig | None = None,
     stop_event: str | None = None,
     bag: bool = True,
     threads: int = 2,
@@ -116,13 +116,14 @@ def run_mission(
     ``stop_event`` ends the run after the first event of that name (tests that need only the
     docking, say); the outcome is then ``stopped``. ``bag`` records the run as a ROS 2 bag
     (MCAP) in ``out/bag`` (see ``bag.py`` for its topics). ``threads``: onnxruntime's intra-op
-    threads (parallel runs share the cores).
+    threads (parallel runs share the cores). ``executive``: default ``config/executive.yaml``.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     scene = load_scene(scene) if isinstance(scene, str) else scene
     wall0 = time.perf_counter()
     live = progress and sys.stdout.isatty()  # the per-step line only on a terminal; events always
+    executive = executive or load_executive()  # a bad file fails here, before the twin starts
     detector = Detector(model, threads=threads)
     timing = load_mission().timing
     seed_planners(seed)

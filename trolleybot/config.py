@@ -2,7 +2,7 @@
 
 Every config component is a frozen dataclass whose fields are declared with :func:`quantity`
 (a number with a unit and a valid range) or with a plain type (str, bool, Literal, tuples,
-nested dataclasses). :func:`load` reads a YAML file with ``yaml.safe_load`` and builds the
+string-keyed dicts, nested dataclasses). :func:`load` reads a YAML file with ``yaml.safe_load`` and builds the
 dataclass, rejecting unknown keys, missing keys, wrong types and out-of-range values with a
 :class:`ConfigError` (a ``ValueError``) that names the file, the dotted key and the value.
 
@@ -146,6 +146,11 @@ def _convert(tp: Any, value: Any, key: str, meta: typing.Mapping[str, Any]) -> A
         if len(value) != len(args):
             raise ConfigError(f"expected a list of {len(args)} items", key=key, value=value)
         return tuple(_convert(a, v, f"{key}[{i}]", meta) for i, (a, v) in enumerate(zip(args, value)))
+    if origin is dict:
+        key_type, value_type = get_args(tp)
+        if not isinstance(value, dict):
+            raise ConfigError("wrong type: expected a mapping", key=key, value=value)
+        return {_convert(key_type, k, key, {}): _convert(value_type, v, f"{key}.{k}", meta) for k, v in value.items()}
     if origin in (typing.Union, types.UnionType):
         args = [a for a in get_args(tp) if a is not type(None)]
         if value is None and len(args) < len(get_args(tp)):

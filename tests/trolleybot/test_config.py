@@ -14,6 +14,7 @@ from typing import Any, Callable
 import pytest
 import yaml
 
+from trolleybot.behaviour.executive import ExecutiveConfig, load_executive
 from trolleybot.config import ConfigError, config_path, from_mapping, load
 from trolleybot.settings import (
     KEYPOINT_NAMES,
@@ -37,6 +38,7 @@ CLASSES = {
     "trolley.yaml": TrolleyConfig,
     "mission.yaml": MissionConfig,
     "scenes/default.yaml": SceneConfig,
+    "executive.yaml": ExecutiveConfig,
 }
 
 Mutation = Callable[[dict], Any]
@@ -96,8 +98,8 @@ def test_config_error_is_a_value_error():
 
 @pytest.mark.parametrize(
     "loader, cls",
-    [(load_robot, RobotConfig), (load_camera, CameraConfig), (load_trolley, TrolleyConfig), (load_mission, MissionConfig)],
-    ids=["robot", "camera", "trolley", "mission"],
+    [(load_robot, RobotConfig), (load_camera, CameraConfig), (load_trolley, TrolleyConfig), (load_mission, MissionConfig), (load_executive, ExecutiveConfig)],
+    ids=["robot", "camera", "trolley", "mission", "executive"],
 )
 def test_shipped_config_loads(loader, cls):
     cfg = loader()
@@ -160,6 +162,14 @@ def test_mission_values():
     assert mission.default_scene in scene_names()
 
 
+def test_executive_values():
+    ex = load_executive()
+    assert ex.approach_limits.v_max_m_s == 0.5 and ex.transport_limits.omega_max_rad_s == 0.35
+    assert ex.staging_fallbacks_m == (0.65, 1.0, 1.2)
+    assert ex.memory.memory_s == 45.0 and ex.tracker.yaw_ambiguous_methods == ("umcp", "epnp")
+    assert ex.machine.timeouts_s["refine"] == 35.0 and ex.machine.timeouts_s["search"] == 45.0
+
+
 def test_default_scene_values():
     scene = load_scene("default")
     assert scene.hall.size_m == (20.0, 14.0)
@@ -184,8 +194,9 @@ def test_configs_are_frozen():
         ("robot.yaml", setitem(("colour",), "red"), "colour", "red"),
         ("robot.yaml", setitem(("wheels", "radius_mm"), 80), "wheels.radius_mm", 80),
         ("scenes/default.yaml", setitem(("trolleys", 1, "colour"), "blue"), "trolleys[1].colour", "blue"),
+        ("executive.yaml", setitem(("memory", "memory_seconds"), 4), "memory.memory_seconds", 4),
     ],
-    ids=["top-level", "nested", "in-list"],
+    ids=["top-level", "nested", "in-list", "executive-nested"],
 )
 def test_unknown_key(tmp_path, name, mutate, key, value):
     path = write_modified(tmp_path, name, mutate)
@@ -205,9 +216,11 @@ def test_unknown_key(tmp_path, name, mutate, key, value):
         ("scenes/default.yaml", setitem(("name",), 7), "name", 7, "expected a string"),
         ("trolley.yaml", setitem(("keypoints", 0, "offset_m"), [1.0, 2.0]), "keypoints[0].offset_m", [1.0, 2.0], "3 items"),
         ("camera.yaml", setitem(("renderer",), "vulkan"), "renderer", "vulkan", "must be one of"),
+        ("executive.yaml", setitem(("machine", "timeouts_s"), 30), "machine.timeouts_s", 30, "expected a mapping"),
+        ("executive.yaml", setitem(("machine", "timeouts_s", "dock"), "long"), "machine.timeouts_s.dock", "long", "expected a number"),
     ],
     ids=["str-for-number", "number-for-list", "bool-for-number", "float-for-int", "number-for-mapping",
-         "number-for-str", "short-list", "not-a-choice"],
+         "number-for-str", "short-list", "not-a-choice", "number-for-dict", "str-in-dict"],
 )
 def test_wrong_type(tmp_path, name, mutate, key, value, reason):
     path = write_modified(tmp_path, name, mutate)
@@ -223,8 +236,9 @@ def test_wrong_type(tmp_path, name, mutate, key, value, reason):
         ("camera.yaml", setitem(("depth", "edge_dropout_prob"), 1.5), "depth.edge_dropout_prob", 1.5),
         ("camera.yaml", setitem(("width_px",), 0), "width_px", 0),
         ("scenes/default.yaml", setitem(("hall", "floor_rgba", 0), 1.2), "hall.floor_rgba[0]", 1.2),
+        ("executive.yaml", setitem(("approach_limits", "v_max_m_s"), -0.5), "approach_limits.v_max_m_s", -0.5),
     ],
-    ids=["negative-radius", "probability-above-1", "zero-width", "list-element"],
+    ids=["negative-radius", "probability-above-1", "zero-width", "list-element", "negative-speed-limit"],
 )
 def test_out_of_range(tmp_path, name, mutate, key, value):
     path = write_modified(tmp_path, name, mutate)
@@ -251,8 +265,9 @@ def test_non_finite_number(tmp_path, text):
         ("robot.yaml", ("wheels", "track_m"), "wheels.track_m"),
         ("camera.yaml", ("depth",), "depth"),
         ("trolley.yaml", ("keypoints", 2, "offset_m"), "keypoints[2].offset_m"),
+        ("executive.yaml", ("dock_tolerance_m",), "dock_tolerance_m"),
     ],
-    ids=["top-level", "nested", "whole-section", "in-list"],
+    ids=["top-level", "nested", "whole-section", "in-list", "executive"],
 )
 def test_missing_key(tmp_path, name, keys, key):
     path = write_modified(tmp_path, name, delitem(keys))
@@ -366,6 +381,9 @@ def _duplicate_variant(data: dict) -> None:
             "min < max",
         ),
         ("mission.yaml", setitem(("timing", "physics_rate_hz"), 250.0), "timing.physics_rate_hz", 250.0, "whole multiple"),
+        ("executive.yaml", setitem(("machine", "timeouts_s", "docking"), 40.0), "machine.timeouts_s.docking", "docking", "not a state with a timeout"),
+        ("executive.yaml", setitem(("machine", "timeouts_s", "dock"), 0.0), "machine.timeouts_s.dock", 0.0, "must be > 0 s"),
+        ("executive.yaml", setitem(("trolley_inflate_m",), [0.5, 0.2]), "trolley_inflate_m", [0.5, 0.2], "must not exceed"),
     ],
     ids=[
         "keypoint-off-model",
@@ -381,6 +399,9 @@ def _duplicate_variant(data: dict) -> None:
         "lift-range-inverted",
         "reach-range-empty",
         "physics-not-multiple-of-control",
+        "timeout-for-no-state",
+        "zero-timeout",
+        "inflation-bounds-inverted",
     ],
 )
 def test_cross_field_check(tmp_path, name, mutate, key, value, reason):
