@@ -47,7 +47,7 @@ from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.perception.tracker import Tracker, TrackerConfig
 from trolleybot.planning.footprint import robot_footprint, transport_footprint, trolley_offset_when_held
-from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError
+from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError, StartOccupied
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
 from trolleybot.planning.obstacle_memory import ObstacleMemory, ObstacleMemoryConfig
@@ -181,7 +181,12 @@ class _Scan:
 
 def _reverse_line(pose: Pose2, distance_m: float) -> np.ndarray:
     """Poses ``(11, 3)`` (map) straight back from ``pose`` over ``distance_m``, same heading."""
-    return np.array([pose.compose(Pose2(-distance_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
+    return _straight_line(pose, -distance_m)
+
+
+def _straight_line(pose: Pose2, along_m: float) -> np.ndarray:
+    """Poses ``(11, 3)`` (map) from ``pose`` along its heading over ``along_m`` (negative: back)."""
+    return np.array([pose.compose(Pose2(along_m * k / 10, 0.0, 0.0)).as_array() for k in range(11)])
 
 
 class MissionExecutive:
@@ -232,6 +237,7 @@ class MissionExecutive:
         self._arrive_t: float | None = None
         self._blocked_since: float | None = None  # the dock's way blocked since (refine, dock)
         self._look_at: np.ndarray | None = None  # a remembered point blocking the goal (map), to look at
+        self._step_away_from: Pose2 | None = None  # a trolley estimate over the robot's start (map)
         self._grasp_open = self._open_target = (0.0, 0.0, 0.0)
         self._seen_t, self._seen_pose, self._rear_reason = -math.inf, start, ""  # the target, as seen in refine
         self._net_t = -math.inf  # last frame the network ran on
@@ -636,12 +642,27 @@ class MissionExecutive:
             self.trajectory, self.plan_goal = self._make_plan(pose)
         except PlanningError as e:
             self._look_at = self._blocker_near_goal()
+            self._step_away_from = self._track_over_robot(pose) if isinstance(e, StartOccupied) else None
             self.machine.handle(robot.t, "no_path", str(e))
             return self._halt()
         self._start_follow(robot.t)
         goal = self.plan_goal
         self.machine.handle(robot.t, "planned", f"{'transport' if self.machine.carrying else 'approach'} to ({goal.x:.2f}, {goal.y:.2f}) m, {self.trajectory.duration_s:.1f} s")
         return RobotCommand()
+
+    def _track_over_robot(self, pose: Pose2) -> Pose2 | None:
+        """The tracked trolley (map) whose uncertainty-grown box takes in the robot at ``pose``.
+
+        The robot stands there, so that estimate is off, as keypoint poses from close by often
+        are (0.7-1.7 m, or half a turn, with the wheels out of view): plans cannot leave a start
+        inside it, and a better view needs distance."""
+        if self.machine.carrying:
+            return None
+        pts = robot_footprint(self.robot_cfg).in_map(pose)
+        for ob, p in zip(*self._trolley_obstacles(with_target=True)):
+            if isinstance(ob, Rect) and ob.label.startswith("tracked trolley") and float(ob.distance(pts).min()) <= self.plan_cfg.clearance_margin_m:
+                return p
+        return None
 
     def _blocker_near_goal(self) -> np.ndarray | None:
         """The remembered depth point nearest the staging pose (map), within 1.5 m: what to look
@@ -795,6 +816,8 @@ class MissionExecutive:
                     self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
                     self._start_follow(robot.t)
                     self._phase = "make_room"
+            elif last.event == "no_path" and self._step_away_from is not None:
+                self._step_away(robot, pose)
             elif last.event == "no_path" and self._look_at is not None:
                 self._phase = "look"
         if self._phase == "make_room":
@@ -813,6 +836,20 @@ class MissionExecutive:
         if robot.t - self._phase_t >= self.cfg.wait_s:
             self.machine.handle(robot.t, "wait_over")
         return RobotCommand()
+
+    def _step_away(self, robot: RobotState, pose: Pose2) -> None:
+        """Drive ``make_room_m`` straight ahead or back, whichever leaves the trolley estimate
+        that takes in the robot, when the map and the remembered depth points allow: the view
+        from there is farther, and the next plan starts outside that estimate's box."""
+        c = self._step_away_from
+        ahead = math.cos(pose.yaw) * (pose.x - c.x) + math.sin(pose.yaw) * (pose.y - c.y) >= 0.0
+        line = _straight_line(pose, self.cfg.make_room_m if ahead else -self.cfg.make_room_m)
+        pts = self._remembered_points()
+        if self._sweep_hit(pts, line[1:], self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
+            self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
+            self._start_follow(robot.t)
+            self._phase = "make_room"
+        self._step_away_from = None
 
     def _refine(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         if new:

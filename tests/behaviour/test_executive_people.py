@@ -13,6 +13,7 @@ import numpy as np
 from trolleybot.behaviour.executive import MissionExecutive, RobotState
 from trolleybot.behaviour.state_machine import State
 from trolleybot.frames import Pose2
+from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.planning.poses import dock_pose, staging_pose
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
@@ -115,3 +116,39 @@ def test_a_person_seen_face_on_is_remembered_as_a_body_not_a_surface():
     xs = ex._remembered_points()[:, 0] - ex.start.x  # map -> base_link (the robot has not moved)
     assert xs.min() < 2.05 and xs.max() > 2.15  # the seen front and the body behind it
     assert xs.max() < 2.0 + ex.cfg.body_depth_m + 0.1
+
+
+def test_a_trolley_estimate_over_the_robot_makes_it_step_away_then_plan_again():
+    ex = _executive()
+    # a close keypoint estimate just behind the robot, sideways: its grown box takes in the robot
+    behind = TrolleyPose(-0.55, 0.0, math.pi / 2, np.diag([0.2**2, 0.2**2, 0.01]), "umcp", 2, 0.9)
+    for k in range(3):
+        ex.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
+    ex.machine.state = State.PLAN
+    here, t, twist = Pose2(0.0, 0.0, 0.0), 0.3, (0.0, 0.0)
+    ex.step(_robot(t, here), None)
+    assert ex.state == State.WAIT
+    assert "start" in ex.machine.events[-1].detail and "tracked trolley" in ex.machine.events[-1].detail
+    while ex.state == State.WAIT and t < 30.0:
+        t += 0.05
+        cmd = ex.step(_robot(t, here, twist), None)
+        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
+        twist = (cmd.v, cmd.omega)
+    assert abs(here.x - ex.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02  # ahead: away from the estimate
+    assert ex.state == State.PLAN
+    ex.step(_robot(t + 0.05, here), None)
+    assert ex.state == State.APPROACH  # the start is clear of the estimate now
+
+
+def test_no_step_away_into_someone():
+    ex = _executive()
+    behind = TrolleyPose(-0.55, 0.0, math.pi / 2, np.diag([0.2**2, 0.2**2, 0.01]), "umcp", 2, 0.9)
+    for k in range(3):
+        ex.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
+    _see_person(ex, -4.0 + 0.9, 0.0)  # right ahead of the robot
+    ex.machine.state = State.PLAN
+    ex.step(_robot(0.3, Pose2(0.0, 0.0, 0.0)), None)
+    assert ex.state == State.WAIT
+    for k in range(20):
+        cmd = ex.step(_robot(0.35 + 0.05 * k, Pose2(0.0, 0.0, 0.0)), None)
+        assert cmd.v == 0.0
