@@ -122,7 +122,7 @@ class ExecutiveConfig:
     memory: ObstacleMemoryConfig
     dock_margin_m: float = quantity("m", ge=0)  # staging -> dock drive clear of depth points by this
     dock_way_wait_s: float = quantity("s", ge=0)  # that drive blocked: wait this long, then plan again
-    make_room_m: float = quantity("m", ge=0)  # after that wait, back up this far
+    make_room_m: float = quantity("m", ge=0)  # after that wait, back up this far; also the step away from a trolley estimate over the robot
     look_turn_s: float = quantity("s", ge=0)  # no path: turn this long at most to face the blocker
     wait_s: float = quantity("s", ge=0)  # in wait, before planning again
     staging_fallbacks_m: tuple[float, ...] = quantity("m", gt=0)  # staging distances tried when the configured one is occupied
@@ -805,7 +805,8 @@ class MissionExecutive:
     def _wait(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         """Stand for ``wait_s``, then plan again. Blocked on the way to the dock, first back up
         ``make_room_m``: a person who stops for the robot there would otherwise wait for it
-        while it waits for them."""
+        while it waits for them. With no path because a trolley estimate takes in the robot's
+        start, first step away from it (``_step_away``)."""
         if new:
             self.controller.stop()
             self._phase_t = robot.t

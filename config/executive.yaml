@@ -56,7 +56,8 @@ memory:
   bearing_bin_deg: 1.5
 dock_margin_m: 0.05             # the straight drive from staging to dock pose keeps this clear of depth points
 dock_way_wait_s: 8.0            # someone on that drive: stand and wait this long before planning again
-make_room_m: 1.0                # then back up this far (they may be waiting for the robot) before waiting
+make_room_m: 1.0                # then back up this far (they may be waiting for the robot) before waiting;
+                                # also the straight step away from a trolley estimate whose box takes in the robot
 look_turn_s: 8.0                # no path: turn this long at most to face what blocks the goal
 wait_s: 2.0                     # in wait, before planning again
 # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
