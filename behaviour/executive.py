@@ -812,11 +812,7 @@ class MissionExecutive:
             self._phase_t = robot.t
             last = self.machine.events[-1]
             if last.event == "path_blocked" and last.source in (State.REFINE, State.DOCK) and not self.machine.carrying:
-                line = _reverse_line(pose, self.cfg.make_room_m)
-                if self._sweep_hit(self._remembered_people(), line, self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
-                    self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
-                    self._start_follow(robot.t)
-                    self._phase = "make_room"
+                self._drive_if_clear(robot, _reverse_line(pose, self.cfg.make_room_m), self._remembered_people())
             elif last.event == "no_path" and self._step_away_from is not None:
                 self._step_away(robot, pose)
             elif last.event == "no_path" and self._look_at is not None:
@@ -844,13 +840,17 @@ class MissionExecutive:
         from there is farther, and the next plan starts outside that estimate's box."""
         c = self._step_away_from
         ahead = math.cos(pose.yaw) * (pose.x - c.x) + math.sin(pose.yaw) * (pose.y - c.y) >= 0.0
-        line = _straight_line(pose, self.cfg.make_room_m if ahead else -self.cfg.make_room_m)
-        pts = self._remembered_points()
-        if self._sweep_hit(pts, line[1:], self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
+        # every remembered point counts here, the trolley's own too: the estimate is off
+        self._drive_if_clear(robot, _straight_line(pose, self.cfg.make_room_m if ahead else -self.cfg.make_room_m), self._remembered_points(), first=1)
+        self._step_away_from = None
+
+    def _drive_if_clear(self, robot: RobotState, line: np.ndarray, pts: np.ndarray, first: int = 0) -> None:
+        """Follow the straight ``line (K, 3)`` (map) at back-off limits (phase ``make_room``) when
+        the depth points ``pts (N, 2)`` clear its poses from ``first`` on and the map its end."""
+        if self._sweep_hit(pts, line[first:], self.cfg.block_margin_m) is None and Planner(self._static_map, self.plan_cfg).is_free(Pose2(*line[-1]), robot_footprint(self.robot_cfg)):
             self.trajectory, self.plan_goal = time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1])
             self._start_follow(robot.t)
             self._phase = "make_room"
-        self._step_away_from = None
 
     def _refine(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         if new:
