@@ -56,7 +56,7 @@ def summarise(suite: str, results: list[dict], bars: dict[str, float] | None = N
         "longitudinal_m": lon,
         "yaw_deg": yaw,
         "time_to_dock_s": {"mean": float(np.mean(ttd)) if ttd else None, "p95": float(np.percentile(ttd, 95)) if ttd else None},
-        # per run: the executive's step time (ms), 95th percentile and worst (a plan, mostly)
+        # per run: the executive's step time (ms), 95th percentile and worst (plans included)
         "executive_step_ms": _step_summary(results),
         "failures": failures,
         "failures_by_reason": dict(Counter(reason_key(f["reason"]) for f in failures).most_common()),
