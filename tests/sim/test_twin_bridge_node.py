@@ -44,7 +44,9 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     node.create_subscription(CameraInfo, "camera/color/camera_info", lambda m: got["info"].append(m), qos_profile_sensor_data)
     try:
         t0 = time.monotonic()
-        while time.monotonic() - t0 < 120 and not (got["odom"] and got["odom"][-1].header.stamp.sec >= 3):
+        # Sensor QoS is best effort: a loaded machine drops frames, so the test runs until it has
+        # 10 colour frames as well as 3 s of sim time (the robot stands still after 2 s).
+        while time.monotonic() - t0 < 120 and not (got["odom"] and got["odom"][-1].header.stamp.sec >= 3 and len(got["rgb"]) >= 10):
             rclpy.spin_once(node, timeout_sec=0.1)
             assert bridge.poll() is None, bridge.stdout.read()
     finally:
