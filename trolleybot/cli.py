@@ -31,6 +31,7 @@ examples:
   trolleybot export runs/umcp/best.pt --out models/umcp.onnx
   trolleybot evaluate --data data/trolleys --model models/umcp.onnx --out out/evaluate
   trolleybot bench sim --out out/bench       render / physics / real-time-factor benchmark
+  trolleybot bench train --out out/bench     training steps per second, fp32 against bf16 autocast
   trolleybot scenarios run paper_grid --workers 2   docking accuracy over the paper's grid
 """
 
@@ -171,6 +172,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         ablation=args.ablation,
         warm_start=args.warm_start,
         lr=args.lr,
+        bf16={"auto": None, "bf16": True, "fp32": False}[args.precision],
     )
     summary = train(cfg, resume=args.resume, progress=not args.quiet)
     best = summary["best"]
@@ -271,6 +273,22 @@ def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_train(args: argparse.Namespace) -> int:
+    try:
+        from trolleybot.perception.umcp.bench_train import run_bench_train
+    except ImportError as e:
+        print(f"trolleybot bench train: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+        return 2
+    report = run_bench_train(Path(args.out), _parse_hw(args.input), args.batch, args.steps)
+    r = report["results"]
+    print(
+        f"stage-1 training step, {args.input}, batch {args.batch}: fp32 {r['fp32']['images_per_s']} img/s, "
+        f"bf16 autocast {r['bf16']['images_per_s']} img/s (x{report['bf16_speedup']}); --precision auto picks {report['auto_picks']} here"
+    )
+    print(f"wrote {Path(args.out) / 'train.json'}")
+    return 0
+
+
 def _cmd_bench_plan(args: argparse.Namespace) -> int:
     from trolleybot.control.bench import run_bench_plan
 
@@ -349,6 +367,12 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--init", default=None, help="stage-1 checkpoint to start stage 2 from (ablations)")
     tr.add_argument("--warm-start", default=None, help="start stage 1 from this checkpoint's weights with a fresh schedule (train longer)")
     tr.add_argument("--lr", type=float, default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")
+    tr.add_argument(
+        "--precision",
+        default="auto",
+        choices=["auto", "bf16", "fp32"],
+        help="bf16 autocast or fp32; auto: bf16 only where the CPU has it in hardware (AVX512-BF16, AMX), it is several times slower emulated (default: auto)",
+    )
     tr.add_argument("--ablation", action="store_true", help="stage 2 also trains the other variants' orientation branches (ablation)")
     tr.add_argument("--limit-train", type=int, default=None, help="use only the first N training images")
     tr.add_argument("--seed", type=int, default=0)
@@ -427,6 +451,12 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--frames", type=int, default=60)
     bp.add_argument("--seed", type=int, default=0)
     bp.set_defaults(func=_cmd_bench_perceive)
+    btr = bench_sub.add_parser("train", help="UMCP stage-1 training steps: fp32 against bf16 autocast on this CPU")
+    btr.add_argument("--out", default="out/bench", help="output folder for train.json (default: out/bench)")
+    btr.add_argument("--input", default="384x288", help="network input WIDTHxHEIGHT (default: 384x288)")
+    btr.add_argument("--batch", type=int, default=16)
+    btr.add_argument("--steps", type=int, default=4, help="steps per precision, the first a warm-up (default: 4)")
+    btr.set_defaults(func=_cmd_bench_train)
     sim = bench_sub.add_parser("sim", help="twin: render ms per frame, physics us per step, real-time factor")
     sim.add_argument("--out", default="out/bench", help="output folder for sim.json (default: out/bench)")
     sim.add_argument("--frames", type=int, default=30, help="frames to time per renderer (default: 30)")

@@ -31,6 +31,7 @@ from trolleybot.perception.umcp.model import (
     get_variant,
     make_anchors,
 )
+from trolleybot.perception.umcp.precision import resolve_bf16
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
 
 
@@ -52,7 +53,7 @@ class Stage2Config:
     ema_decay: float = 0.999
     seed: int = 0
     threads: int = 2
-    bf16: bool = True
+    bf16: bool | None = None  # bf16 autocast; None: where the CPU has bf16 natively (precision.py)
     limit_train: int | None = None
     limit_val: int | None = 400
 
@@ -95,6 +96,7 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
     )
 
     torch.set_num_threads(cfg.threads)
+    bf16 = resolve_bf16(cfg.bf16)
     out = Path(cfg.out) / "stage2"
     out.mkdir(parents=True, exist_ok=True)
     init = torch.load(cfg.init, map_location="cpu", weights_only=False)
@@ -139,14 +141,14 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
             if k + 1 < iters:
                 pending = pool.submit(_batch_pair, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
             lr = cfg.lr * min(1.0, (state["iter"] + 1) / cfg.warmup_iters) * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * min(1.0, state["iter"] / total))))
-            with torch.no_grad(), torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
+            with torch.no_grad(), torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                 feats = base.backbone(batch["images"])
                 sh = base.head.shared_features(feats)
             points, stride = make_anchors([f.shape[2:] for f in feats], STRIDES)
             sh_out = {"box_dist": sh["box_dist"], "score_logit": sh["score_logit"], "points": points, "stride": stride}
             fg, gi, _ = loss_helper.assign(sh_out, batch)
             for n in active:
-                with torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
+                with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                     logits = models[n].head.yaw_logits(feats, sh["kfeats"])
                 loss = LossWeights().yaw * yaw_loss(logits, fg, gi, _targets(batch, yaw_obs, yaw_cam, n))
                 if not torch.isfinite(loss):

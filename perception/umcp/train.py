@@ -27,6 +27,7 @@ from trolleybot.perception.postprocess import NmsConfig, postprocess
 from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_batch
 from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
 from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
+from trolleybot.perception.umcp.precision import resolve_bf16
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,7 @@ class TrainConfig:
     ema_decay: float = 0.999
     seed: int = 0
     threads: int = 2
-    bf16: bool = True  # bf16 autocast (CPU); fp32 master weights
+    bf16: bool | None = None  # bf16 autocast, fp32 master weights; None: where the CPU has bf16 natively (precision.py)
     limit_train: int | None = None  # images, for quick runs and tests
     limit_val: int | None = 400
     init: str | None = None  # stage-1 checkpoint to start stage 2 from (skips stage 1)
@@ -80,7 +81,7 @@ class EMA:
                 v.copy_(msd[k])
 
 
-def _stage1_parameters(model: UMCP) -> list[torch.nn.Parameter]:
+def stage1_parameters(model: UMCP) -> list[torch.nn.Parameter]:
     """Everything but the orientation branch (which stage 2 trains)."""
     yaw_ids = {id(p) for p in model.orientation_parameters()}
     for p in model.parameters():
@@ -204,6 +205,9 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
     out = Path(cfg.out)
     variant = get_variant(cfg.variant)
     spec = TargetSpec(variant.yaw_target, variant.yaw_loss, variant.yaw_sigma_deg)
+    bf16 = resolve_bf16(cfg.bf16)
+    if progress:
+        print(f"stage 1: {'bf16 autocast' if bf16 else 'fp32'} on the CPU", flush=True)
     train_split = load_split(Path(cfg.data), "train", cfg.input_hw, cfg.limit_train)
     val_split = load_split(Path(cfg.data), "val", cfg.input_hw, cfg.limit_val)
     model = build_model(cfg.variant, cfg.input_hw)
@@ -224,7 +228,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
         ema = EMA(model, cfg.ema_decay, updates=10_000)  # the weights are trained: no EMA warm-up
     if state["stage_index"] > 0:
         return state["history"]  # stage 1 finished before
-    params = _stage1_parameters(model)
+    params = stage1_parameters(model)
     optimizer = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay, betas=(0.9, 0.999))
     if optimizer_state is not None:
         optimizer.load_state_dict(optimizer_state)
@@ -247,7 +251,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
             batch = pending.result()
             if k + 1 < iters_per_epoch:
                 pending = pool.submit(make_batch, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
-            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                 raw = model(batch["images"], with_yaw=False)
             loss, parts = loss_fn(raw, batch, stage)
             if not torch.isfinite(loss):
@@ -274,6 +278,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
             "lr": optimizer.param_groups[0]["lr"],
             "train_s": round(train_time, 1),
             "images_per_s": round(iters_per_epoch * cfg.batch / train_time, 2),
+            "bf16": bf16,
             **{f"train_{k}": v / iters_per_epoch for k, v in sums.items()},
             **{f"val_{k}": metrics[k] for k in ("precision", "recall", "map50", "map50_95", "pck_0_01", "aae_deg")},
         }

@@ -7,7 +7,7 @@ torch = pytest.importorskip("torch")
 
 from trolleybot.perception.umcp.data import FLIP_INDEX, flip_sample
 from trolleybot.perception.umcp.model import VARIANTS, build_model, get_variant
-from trolleybot.perception.umcp.train import _stage1_parameters
+from trolleybot.perception.umcp.train import stage1_parameters
 
 
 @pytest.mark.parametrize("name", sorted(VARIANTS))
@@ -50,7 +50,7 @@ def test_parameter_budget_of_the_paper():
 
 def test_stage1_leaves_the_orientation_branch_alone():
     model = build_model("umcp", (64, 96))
-    params = _stage1_parameters(model)
+    params = stage1_parameters(model)
     yaw = {id(p) for p in model.orientation_parameters()}
     assert params and not any(id(p) in yaw for p in params)
     assert not any(p.requires_grad for p in model.orientation_parameters())

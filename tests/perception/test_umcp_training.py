@@ -13,6 +13,7 @@ from trolleybot.perception.metrics import evaluate
 from trolleybot.perception.umcp.data import TargetSpec, load_split, make_batch
 from trolleybot.perception.umcp.loss import UMCPLoss
 from trolleybot.perception.umcp.model import build_model
+from trolleybot.perception.umcp.precision import resolve_bf16
 from trolleybot.perception.umcp.train import GROUPS, image_results, predict_split
 
 HW = (192, 256)
@@ -37,7 +38,7 @@ def overfit(tiny_dataset):
     losses = []
     for _ in range(120):
         model.train()
-        with torch.autocast("cpu", dtype=torch.bfloat16):
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=resolve_bf16(None)):
             out = model(batch["images"])
         loss, _ = loss_fn(out, batch, 0)
         opt.zero_grad()
