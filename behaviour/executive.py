@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from trolleybot.config import ConfigError, config_path, load, quantity
+from trolleybot.behaviour.dock_fits import DockDriftConfig, DockFits
 from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
 from trolleybot.control.controller import MotionController
 from trolleybot.control.manipulator import JointMove, plan_move
@@ -144,6 +145,7 @@ class ExecutiveConfig:
     dock_tolerance_m: float = quantity("m", gt=0)  # odometry against the refined dock pose, to grasp
     dock_tolerance_deg: float = quantity("deg", gt=0)
     dock_settle_s: float = quantity("s", ge=0)
+    dock_drift: DockDriftConfig  # the dock target carried through odometry drift (dock_fits.py)
     grasp_lateral_max_m: float = quantity("m", gt=0)  # grasp bar off the gripper axis beyond this: do not try
     grasp_settle_s: float = quantity("s", ge=0)  # after closing, time for the switch to say holding
     back_off_m: float = quantity("m", ge=0)  # from the dock gap back to the staging distance
@@ -215,7 +217,9 @@ class MissionExecutive:
         self.target: Pose2 | None = None  # trolley pose, map (best estimate)
         self.plan_goal: Pose2 | None = None
         self.trajectory: Trajectory | None = None
-        self.dock_samples: list[np.ndarray] = []
+        self.dock_fits = DockFits(self.cfg.dock_drift)  # rear-plane fits of the target, where each was taken
+        self._odometry_m = 0.0  # signed path length driven by odometry, forward positive (the fits' arc length)
+        self._last_odom: Pose2 | None = None
         self.obstacles_map = np.zeros((0, 2))
         self.obstacles_t = -math.inf
         self.memory = ObstacleMemory(self.cfg.memory)
@@ -291,6 +295,11 @@ class MissionExecutive:
         if self.done:
             return RobotCommand(0.0, 0.0, None)
         try:
+            if self._last_odom is not None:
+                # signed: a wheel's scale error turns the robot the other way when it backs up
+                step = self._last_odom.inverse().compose(robot.odom)
+                self._odometry_m += step.x
+            self._last_odom = robot.odom
             pose = self.pose_in_map(robot.odom)
             if percept is not None:
                 self._take_in(percept, robot, pose)
@@ -336,7 +345,7 @@ class MissionExecutive:
                 self._seen_t, self._seen_pose = percept.t, in_map
                 fit = percept.rear_plane[k] if k < len(percept.rear_plane) else None
                 if fit is not None and fit.used and fit.lateral_from_plane:
-                    self._collect_fit(p, in_map)
+                    self._collect_fit(p, in_map, pose)
                 elif fit is not None:
                     self._rear_reason = fit.reason or "the panel's edges were not both seen"
             return
@@ -386,15 +395,16 @@ class MissionExecutive:
         xy = pose.transform_points(np.array([[p.x_m, p.y_m]]))
         return bool(self._static_map.clearance(xy)[0] > self.cfg.min_wall_clearance_m)
 
-    def _collect_fit(self, p: TrolleyPose, in_map: Pose2) -> None:
-        """Keep a rear-plane fit of the target (both panel edges seen) taken from far enough for depth."""
+    def _collect_fit(self, p: TrolleyPose, in_map: Pose2, pose: Pose2) -> None:
+        """Keep a rear-plane fit of the target (both panel edges seen) taken from far enough for
+        depth, with the robot's map ``pose`` and odometry path length at the time."""
         cam_x = self.robot_cfg.camera_mount.x_m
         face = -self.trolley_cfg.panel_rear_face_x_m()
         if math.hypot(in_map.x - self.target.x, in_map.y - self.target.y) > self.cfg.refine_match_m:
             return
         if math.hypot(p.x_m - cam_x, p.y_m) - face < self.cfg.dock_refresh_min_m:
             return
-        self.dock_samples.append(in_map.as_array())
+        self.dock_fits.add(in_map, pose, self._odometry_m)
 
     def _track_pose(self, track) -> Pose2:
         return self.start.compose(track.pose)
@@ -855,7 +865,7 @@ class MissionExecutive:
     def _refine(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         if new:
             self.controller.stop()
-            self.dock_samples = []
+            self.dock_fits.clear()
             self._seen_t, self._seen_pose, self._rear_reason = -math.inf, self.target, "no fit tried"
             if self.cfg.scan_at_staging and not self._staging_scanned:
                 self._staging_scanned = True
@@ -868,8 +878,8 @@ class MissionExecutive:
             self.controller.stop()
             return RobotCommand()
         t_fit = max(self.machine.entered_t, self._phase_t)  # the fits' clock starts once we face the trolley
-        if len(self.dock_samples) >= self.cfg.refine_samples:
-            self.target = self._mean_sample()
+        if len(self.dock_fits) >= self.cfg.refine_samples:
+            self.target = self.dock_fits.estimate(self._odometry_m, (pose.x, pose.y)).target  # standing: the average
             self._target_from_panel = True
             off = staging_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg).inverse().compose(pose)
             where = f"trolley at ({self.target.x:.3f}, {self.target.y:.3f}) m, {math.degrees(self.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
@@ -879,7 +889,7 @@ class MissionExecutive:
                 return RobotCommand()
             if self._way_held(robot, pose):
                 return RobotCommand()
-            self.machine.handle(robot.t, "refined", f"{len(self.dock_samples)} rear-plane fits, {where}")
+            self.machine.handle(robot.t, "refined", f"{len(self.dock_fits)} rear-plane fits, {where}")
             return RobotCommand()
         if robot.t - t_fit > self.cfg.refine_restage_s:
             # someone between the robot and the trolley hides it (a walker stops for the robot
@@ -904,16 +914,16 @@ class MissionExecutive:
             self.machine.handle(robot.t, "path_blocked", f"{why} for {self.cfg.dock_way_wait_s:.0f} s")
         return True  # someone passing, most likely: wait here for the way to clear
 
-    def _mean_sample(self) -> Pose2:
-        a = np.array(self.dock_samples[-20:])
-        yaw = math.atan2(np.sin(a[:, 2]).mean(), np.cos(a[:, 2]).mean())
-        return Pose2(float(np.median(a[:, 0])), float(np.median(a[:, 1])), yaw)
-
     def _dock(self, robot: RobotState, pose: Pose2, new: bool) -> RobotCommand:
         if new:
             self.controller.stop()
-        if self.dock_samples:
-            self.target = self._mean_sample()
+        drift = None
+        if len(self.dock_fits):
+            # the fits carried to where odometry will stand at the dock pose (one fixed-point step:
+            # the dock pose moves by millimetres with the target)
+            goal = dock_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+            drift = self.dock_fits.estimate(self._odometry_m + pose.inverse().compose(goal).x, (goal.x, goal.y))
+            self.target = drift.target
         goal = dock_pose(self.target, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
         if robot.t - self.obstacles_t <= self.cfg.obstacle_max_age_s and len(self.obstacles_map):
             why = self._dock_way_blocked(pose, self.obstacles_map)
@@ -931,6 +941,8 @@ class MissionExecutive:
         if self._settled >= self.cfg.dock_settle_s:
             err = goal.inverse().compose(pose)
             detail = f"{err.x * 1000:+.1f} mm along, {err.y * 1000:+.1f} mm across, {math.degrees(err.yaw):+.2f} deg (odometry)"
+            if drift is not None and (drift.turn_rad_per_m or drift.scale):
+                detail += f"; odometry drift from {drift.fits} fits: {math.degrees(drift.turn_rad_per_m):+.2f} deg/m, scale {drift.scale * 100:+.2f} %"
             self.controller.stop()
             ok = abs(err.x) <= self.cfg.dock_tolerance_m and abs(err.y) <= self.cfg.dock_tolerance_m and abs(math.degrees(err.yaw)) <= self.cfg.dock_tolerance_deg
             self.machine.handle(robot.t, "docked" if ok else "dock_out_of_tolerance", detail)

@@ -41,4 +41,4 @@ scenarios:
     people: [{waypoints_m: [[-3.0, 4.0]], speed_m_s: 0.0, height_m: 1.75, shirt_rgba: [0.20, 0.30, 0.60, 1]}]
     faults: {person: {index: 0, after_s: 3.0, ahead_m: 1.2, hold_s: 6.0}}
     target_yaws_deg: [0, 120, 240]
-ci: [nudged_trolley_yaw000]
+ci: [odometry_drift_right_yaw000]  # the nudge, dropouts and a person stepping in are tests/e2e/test_mission.py

@@ -20,4 +20,4 @@ grid:
   state: idle
   variants: [steel_blue, steel_yellow, black_red]
 bars: {success_rate: 0.98, lateral_m_p95: 0.02, longitudinal_m_p95: 0.02, yaw_deg_p95: 1.0}
-ci: [dir000_d03.0_yaw000, dir015_d06.0_yaw210]
+ci: [dir015_d06.0_yaw210]  # a near frontal dock is tests/e2e/test_mission.py
