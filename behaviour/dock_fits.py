@@ -6,12 +6,17 @@ per metre driven. The fits stop once the camera is closer to the panel than dept
 (``dock_refresh_min_m``), and an average of the last fits lags behind them; both leave the robot
 docked off by the drift of the last few decimetres.
 
-The estimate here models that drift over odometry arc length ``s``: per metre driven, the world
-seen from the robot turns by ``k`` rad about the robot and shifts by ``sigma`` along the trolley's
-axis (a wheel scale error common to both wheels). ``k`` and ``sigma`` are the least-squares slopes
-of the fits' yaw and along-axis position against ``s``; each fit is then carried from where it was
-taken to the end of the dock and the carried fits are averaged. Slopes below their noise floor
-count as zero, so without drift the estimate is the plain average of the last fits.
+The estimate here models the heading drift over odometry arc length ``s``: per metre driven, the
+world seen from the robot turns by ``k`` rad about the robot. ``k`` is the least-squares slope of
+the fits' yaw against ``s``; each fit is then turned from where it was taken to the end of the
+dock and the carried fits are averaged. A slope below the floor counts as zero, so without drift
+the estimate is the plain average of the last fits. The floor sits above what the twin's nominal
+odometry (a random walk per wheel) and fit noise give over a dock: measured on paper_grid docks,
+those read 0.7-1.8 deg/m, and carrying fits by a random walk's slope made docks worse, not better.
+
+A scale error common to both wheels only shifts the dock along the trolley's axis, which the
+grasp's reach takes up; it is not modelled: the fits' along-axis position also drifts with range
+by about 1 % of the distance driven (depth bias), which a scale estimate would take for odometry.
 """
 
 from __future__ import annotations
@@ -33,8 +38,6 @@ class DockDriftConfig:
     min_span_m: float = quantity("m", gt=0)  # odometry driven between the first and last fit, for a slope
     turn_floor_deg_per_m: float = quantity("deg/m", ge=0)  # a smaller turn rate is fit noise: zero
     turn_max_deg_per_m: float = quantity("deg/m", gt=0)  # turn rates are clipped to this
-    scale_floor: float = quantity("", ge=0)  # along-axis shift per metre driven below this: zero
-    scale_max: float = quantity("", gt=0)  # and clipped to this
 
 
 @dataclass(frozen=True)
@@ -43,7 +46,6 @@ class DriftEstimate:
 
     target: Pose2  # trolley pose in the map, as it will appear at the end of the dock
     turn_rad_per_m: float  # world turn about the robot per metre of odometry (0 if not estimated)
-    scale: float  # along-axis shift of the world per metre of odometry (0 if not estimated)
     fits: int
 
 
@@ -68,46 +70,34 @@ class DockFits:
         self._robot_xy.append((robot.x, robot.y))
         self._s.append(float(s_m))
 
-    def rates(self) -> tuple[float, float]:
-        """Turn (rad/m) and along-axis scale (m/m) of the apparent trolley against odometry; 0 where unknown or below the floors.
-
-        The turn comes from the fits' yaw. The scale comes from their along-axis position once the
-        turn is taken out (turning about the robot moves a trolley that stands off its path along
-        its own axis too).
-        """
+    def turn_rate(self) -> float:
+        """Turn of the apparent trolley per metre of odometry (rad/m); 0 where unknown or below the floor."""
         c = self.cfg
         if len(self._s) < c.min_fits:
-            return 0.0, 0.0
+            return 0.0
         s = np.asarray(self._s)
         if s.max() - s.min() < c.min_span_m:
-            return 0.0, 0.0
-        a = np.asarray(self._poses)
-        k = _slope(s, np.unwrap(a[:, 2]))
+            return 0.0
+        k = _slope(s, np.unwrap(np.asarray(self._poses)[:, 2]))
         k_floor, k_max = math.radians(c.turn_floor_deg_per_m), math.radians(c.turn_max_deg_per_m)
-        k = 0.0 if abs(k) < k_floor else float(np.clip(k, -k_max, k_max))
-        xy = _turned(a[:, :2], np.asarray(self._robot_xy), k * (s[-1] - s), np.asarray(self._robot_xy[-1]))
-        sigma = _slope(s, xy @ _axis(a[:, 2]))
-        sigma = 0.0 if abs(sigma) < c.scale_floor else float(np.clip(sigma, -c.scale_max, c.scale_max))
-        return k, sigma
+        return 0.0 if abs(k) < k_floor else float(np.clip(k, -k_max, k_max))
 
     def estimate(self, s_end_m: float, end_xy: tuple[float, float]) -> DriftEstimate:
         """The trolley as it will appear once odometry reads ``s_end_m`` with the robot at ``end_xy`` (map).
 
         Each fit of the window is turned by ``k (s_end - s_i)`` about the middle of its robot
-        position and ``end_xy`` (the drift accrues along the way between them) and shifted by
-        ``sigma (s_end - s_i)`` along the trolley's axis; the result is the median position and
-        circular-mean yaw of the carried fits.
+        position and ``end_xy`` (the drift accrues along the way between them); the result is the
+        median position and circular-mean yaw of the carried fits.
         """
         if not self._poses:
             raise ValueError("no rear-plane fit to dock on")
-        k, sigma = self.rates()
+        k = self.turn_rate()
         w = self.cfg.window
         a = np.asarray(self._poses[-w:])
-        gap = s_end_m - np.asarray(self._s[-w:])
-        xy = _turned(a[:, :2], np.asarray(self._robot_xy[-w:]), k * gap, np.asarray(end_xy, np.float64))
-        xy += (sigma * gap)[:, None] * _axis(a[:, 2])[None, :]
-        target = Pose2(float(np.median(xy[:, 0])), float(np.median(xy[:, 1])), _circular_mean(a[:, 2] + k * gap))
-        return DriftEstimate(target, k, sigma, len(self._poses))
+        turn = k * (s_end_m - np.asarray(self._s[-w:]))
+        xy = _turned(a[:, :2], np.asarray(self._robot_xy[-w:]), turn, np.asarray(end_xy, np.float64))
+        target = Pose2(float(np.median(xy[:, 0])), float(np.median(xy[:, 1])), _circular_mean(a[:, 2] + turn))
+        return DriftEstimate(target, k, len(self._poses))
 
 
 def _slope(x: np.ndarray, y: np.ndarray) -> float:
@@ -122,12 +112,6 @@ def _turned(xy: np.ndarray, robot_xy: np.ndarray, turn: np.ndarray, end_xy: np.n
     rel = xy - centre
     cos, sin = np.cos(turn), np.sin(turn)
     return centre + np.stack((cos * rel[:, 0] - sin * rel[:, 1], sin * rel[:, 0] + cos * rel[:, 1]), 1)
-
-
-def _axis(yaws: np.ndarray) -> np.ndarray:
-    """Unit vector ``(2,)`` along the mean of ``yaws``."""
-    m = _circular_mean(yaws)
-    return np.array([math.cos(m), math.sin(m)])
 
 
 def _circular_mean(angles: np.ndarray) -> float:

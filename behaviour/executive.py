@@ -21,7 +21,8 @@ Per state (``state_machine.py`` holds the transitions and recovery rules):
   re-plan when the target's estimate has moved;
 - refine: stand at the staging pose and average rear-plane fits of the target;
 - dock: MPC docking onto the refined pose, refreshed by rear-plane fits while the panel is far
-  enough for depth;
+  enough for depth, each fit carried through the odometry heading drift the fits show
+  (``dock_fits.py``) to the end of the dock;
 - grasp: reach to the grasp bar (Ruckig joint moves) and close; the grasp switch says whether it
   holds;
 - release, back off: open, retract, reverse to the staging distance.
@@ -941,8 +942,8 @@ class MissionExecutive:
         if self._settled >= self.cfg.dock_settle_s:
             err = goal.inverse().compose(pose)
             detail = f"{err.x * 1000:+.1f} mm along, {err.y * 1000:+.1f} mm across, {math.degrees(err.yaw):+.2f} deg (odometry)"
-            if drift is not None and (drift.turn_rad_per_m or drift.scale):
-                detail += f"; odometry drift from {drift.fits} fits: {math.degrees(drift.turn_rad_per_m):+.2f} deg/m, scale {drift.scale * 100:+.2f} %"
+            if drift is not None and drift.turn_rad_per_m:
+                detail += f"; odometry heading drift from {drift.fits} fits: {math.degrees(drift.turn_rad_per_m):+.2f} deg/m"
             self.controller.stop()
             ok = abs(err.x) <= self.cfg.dock_tolerance_m and abs(err.y) <= self.cfg.dock_tolerance_m and abs(math.degrees(err.yaw)) <= self.cfg.dock_tolerance_deg
             self.machine.handle(robot.t, "docked" if ok else "dock_out_of_tolerance", detail)

@@ -109,17 +109,15 @@ dock_refresh_min_m: 0.45        # camera to panel: closer, depth is too near to 
 dock_tolerance_m: 0.008         # odometry against the refined dock pose, to grasp
 dock_tolerance_deg: 0.6
 dock_settle_s: 0.5
-# The trolley stands still while the robot docks, so a drift of its fitted pose against the
-# odometry path length is odometry error (one wheel 2 % large turns the robot's view ~3 deg per
-# metre). The dock target is each fit carried to the dock's end by that drift, then averaged.
+# The trolley stands still while the robot docks, so a turn of its fitted pose against the
+# odometry path length is odometry heading drift (one wheel 2 % large: ~3 deg per metre). The dock
+# target is each fit carried to the dock's end by that turn, then averaged.
 dock_drift:
   window: 20                    # the last fits averaged into the target
   min_fits: 5
   min_span_m: 0.15              # odometry driven between the first and last fit before a slope counts
-  turn_floor_deg_per_m: 0.5     # rear-plane yaw noise (~0.05 deg) gives ~0.05 deg/m over a dock: 10x that
+  turn_floor_deg_per_m: 2.0     # nominal odometry and fit noise read 0.7-1.8 deg/m on paper_grid docks
   turn_max_deg_per_m: 10.0      # a 6 % wheel mismatch; larger is not odometry
-  scale_floor: 0.01             # along-axis shift per metre: below 1 % it is within fit noise and depth bias
-  scale_max: 0.05
 
 # grasp, transport, release
 grasp_lateral_max_m: 0.012      # grasp bar off the gripper axis beyond this: do not try
