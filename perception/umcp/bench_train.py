@@ -18,7 +18,7 @@ import torch
 from trolleybot.perception.umcp.loss import UMCPLoss
 from trolleybot.perception.umcp.model import build_model
 from trolleybot.perception.umcp.precision import NATIVE_BF16_FLAGS, cpu_flags, native_bf16
-from trolleybot.perception.umcp.train import stage1_parameters
+from trolleybot.perception.umcp.train import stage1_parameters, stage1_step
 from trolleybot.perception.yaw_bins import gaussian_targets
 
 from trolleybot.report import command_line, machine_info, versions, write_json
@@ -60,13 +60,7 @@ def time_steps(bf16: bool, input_hw: tuple[int, int], batch: int, steps: int, th
     times = []
     for _ in range(steps):
         t0 = time.perf_counter()
-        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-            raw = model(data["images"], with_yaw=False)
-        loss, _ = loss_fn(raw, data, 1)
-        optimizer.zero_grad(set_to_none=True)
-        loss.backward()
-        torch.nn.utils.clip_grad_norm_(params, 10.0)
-        optimizer.step()
+        stage1_step(model, loss_fn, optimizer, params, data, bf16, "bench train")
         times.append(time.perf_counter() - t0)
     return times
 

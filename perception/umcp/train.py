@@ -89,6 +89,23 @@ def stage1_parameters(model: UMCP) -> list[torch.nn.Parameter]:
     return [p for p in model.parameters() if p.requires_grad]
 
 
+def stage1_step(model: UMCP, loss_fn: UMCPLoss, optimizer: torch.optim.Optimizer, params: list[torch.nn.Parameter], batch: dict[str, torch.Tensor], bf16: bool, where: str = "stage 1") -> tuple[torch.Tensor, dict[str, float]]:
+    """One stage-1 update on ``batch``: forward without the yaw branch, loss, backward, clipping, step.
+
+    Returns the loss and its parts; a non-finite loss raises ``FloatingPointError`` naming ``where``.
+    """
+    with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+        raw = model(batch["images"], with_yaw=False)
+    loss, parts = loss_fn(raw, batch, 1)
+    if not torch.isfinite(loss):
+        raise FloatingPointError(f"{where}: loss is {float(loss)}; parts {parts}")
+    optimizer.zero_grad(set_to_none=True)
+    loss.backward()
+    torch.nn.utils.clip_grad_norm_(params, 10.0)
+    optimizer.step()
+    return loss, parts
+
+
 EVAL_NMS = NmsConfig(score_threshold=0.001)  # keep low-score boxes: AP integrates over all of them
 
 
@@ -251,15 +268,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
             batch = pending.result()
             if k + 1 < iters_per_epoch:
                 pending = pool.submit(make_batch, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
-            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
-                raw = model(batch["images"], with_yaw=False)
-            loss, parts = loss_fn(raw, batch, stage)
-            if not torch.isfinite(loss):
-                raise FloatingPointError(f"stage 1 epoch {state['epoch'] + 1} iteration {k}: loss is {float(loss)}; parts {parts}")
-            optimizer.zero_grad(set_to_none=True)
-            loss.backward()
-            torch.nn.utils.clip_grad_norm_(params, 10.0)
-            optimizer.step()
+            loss, parts = stage1_step(model, loss_fn, optimizer, params, batch, bf16, f"stage 1 epoch {state['epoch'] + 1} iteration {k}")
             ema.update(model)
             state["iter"] += 1
             for name, v in parts.items():
