@@ -42,7 +42,7 @@ class DockDriftConfig:
 
 @dataclass(frozen=True)
 class DriftEstimate:
-    """The dock target and the drift rates it was carried with."""
+    """The dock target and the turn rate it was carried with."""
 
     target: Pose2  # trolley pose in the map, as it will appear at the end of the dock
     turn_rad_per_m: float  # world turn about the robot per metre of odometry (0 if not estimated)
