@@ -27,6 +27,11 @@ def _drive(turn_per_m: float, scale: float, s_end: float = 1.0, ds: float = 0.01
     return out
 
 
+def _plain_average(drive) -> Pose2:
+    """What docking used before the drift model: median position, mean yaw of the fits."""
+    return Pose2(float(np.median([f.x for _, _, f in drive])), float(np.median([f.y for _, _, f in drive])), float(np.mean([f.yaw for _, _, f in drive])))
+
+
 def _error(a: Pose2, b: Pose2) -> tuple[float, float]:
     return math.hypot(a.x - b.x, a.y - b.y), abs(math.degrees(math.atan2(math.sin(a.yaw - b.yaw), math.cos(a.yaw - b.yaw))))
 
@@ -44,7 +49,7 @@ def test_fits_carried_to_the_end_of_the_dock_match_the_trolley_seen_from_there(t
     assert est.turn_rad_per_m == pytest.approx(math.radians(turn_deg_per_m), abs=1e-3)
     assert est.fits == 7
     # the plain average of the same fits is what docking used before: centimetres off
-    plain = Pose2(np.median([f.x for _, _, f in drive[::10][:7]]), np.median([f.y for _, _, f in drive[::10][:7]]), float(np.mean([f.yaw for _, _, f in drive[::10][:7]])))
+    plain = _plain_average(drive[::10][:7])
     assert _error(plain, seen_end)[0] > 0.008 or _error(plain, seen_end)[1] > 0.8
 
 
@@ -57,7 +62,7 @@ def test_a_turn_below_the_floor_or_a_common_scale_error_is_not_carried():
             fits.add(fit, odo, s)
         assert fits.turn_rate() == 0.0
         est = fits.estimate(1.0, (drive[-1][1].x, drive[-1][1].y))
-        plain = Pose2(np.median([f.x for _, _, f in drive[::10][:7]]), np.median([f.y for _, _, f in drive[::10][:7]]), float(np.mean([f.yaw for _, _, f in drive[::10][:7]])))
+        plain = _plain_average(drive[::10][:7])
         assert _error(est.target, plain)[0] < 1e-9 and _error(est.target, plain)[1] < 1e-6
 
 
