@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import hashlib
 import os
 import sys
 import tempfile
@@ -86,8 +87,12 @@ def link_indices(client: BulletClient, body: int) -> dict[str, int]:
 
 
 def load_urdf_text(client: BulletClient, text: str, folder: Path, name: str, pose: np.ndarray, fixed: bool = False) -> int:
-    """Write URDF ``text`` to ``folder/name.urdf`` and load it with its link frame at ``pose``."""
-    path = folder / f"{name}.urdf"
+    """Write URDF ``text`` to ``folder/name-<hash>.urdf`` and load it with its link frame at ``pose``.
+
+    The file name carries a hash of the text because Bullet caches what it loaded by file name:
+    a second body written to the same name in one client would come back as the first.
+    """
+    path = folder / f"{name}-{hashlib.sha1(text.encode()).hexdigest()[:12]}.urdf"
     path.write_text(text)
     body = client.loadURDF(str(path), useFixedBase=fixed, flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
     set_base_frame(client, body, pose)

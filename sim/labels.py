@@ -8,7 +8,6 @@ import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.frames import transform_points
-from trolleybot.settings import TrolleyConfig
 from trolleybot.sim.camera import RenderTruth
 from trolleybot.sim.trolley import TrolleyTruth
 
@@ -40,18 +39,6 @@ class KeypointLabels:
     depth: np.ndarray
 
 
-def keypoint_tolerances(cfg: TrolleyConfig) -> np.ndarray:
-    """``(6,)`` how far (m) the surface the camera sees may lie in front of each keypoint.
-
-    Handle keypoints sit on the tube's axis, one tube radius behind its surface; wheel
-    keypoints sit on the swivel axis, behind a wheel that trails it, so the wheel's tread can
-    be up to trail + radius nearer. A few cm are added for the slant of the surface.
-    """
-    handle = 1.2 * cfg.tube_radius_m + 0.03
-    wheel = cfg.caster_trail_m + cfg.wheel_radius_m + 0.02
-    return np.array([handle, handle, wheel, wheel, wheel, wheel])
-
-
 def keypoint_labels(
     camera: PinholeCamera,
     render: RenderTruth,
@@ -63,7 +50,7 @@ def keypoint_labels(
 
     A keypoint in frame is visible when, somewhere within ``window_px`` of its pixel, the camera
     sees the trolley itself at a depth within ``tolerance_m[i]`` of the keypoint (see
-    :func:`keypoint_tolerances`): its own surface there, not something in front of it, and not a
+    :meth:`TrolleyBuild.keypoint_tolerances`): its own surface there, not something in front of it, and not a
     background seen past a tube too thin to rasterise at that range. Otherwise it is occluded, by
     whatever body the centre pixel shows (the trolley itself for self-occlusion).
     """

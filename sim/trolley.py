@@ -13,6 +13,7 @@ from pybullet_utils.bullet_client import BulletClient
 from trolleybot.frames import Pose2, transform_points, yaw_from_rotation
 from trolleybot.settings import TrolleyConfig
 from trolleybot.sim.bullet import base_frame, joint_indices, load_urdf_text
+from trolleybot.sim.trolley_build import TrolleyBuild
 from trolleybot.sim.urdf import Shape, trolley_urdf
 
 LUGGAGE_COLOURS = (
@@ -26,27 +27,29 @@ LUGGAGE_COLOURS = (
 )
 
 
-def random_luggage(cfg: TrolleyConfig, rng: np.random.Generator) -> list[Shape]:
-    """One to three suitcases standing on the deck, and sometimes a bag in the basket."""
+def random_luggage(build: TrolleyBuild, rng: np.random.Generator) -> list[Shape]:
+    """One to three suitcases standing on the deck (lower under a basket), and sometimes a bag
+    in the basket."""
     shapes: list[Shape] = []
-    x = cfg.rear_frame_x_m + 0.05
-    x_end = cfg.length_m / 2 - 0.05
+    x = build.rear_frame_x_m + 0.05
+    x_end = build.length_m / 2 - 0.05
+    basket = build.basket
     for _ in range(int(rng.integers(1, 4))):
         depth = float(rng.uniform(0.18, 0.30))
         if x + depth > x_end:
             break
         width = float(rng.uniform(0.30, 0.46))
         height = float(rng.uniform(0.35, 0.62))
-        if x < cfg.basket_x_range_m[1] + 0.02:
-            height = min(height, cfg.basket_z_range_m[0] - cfg.deck_height_m - 0.02)
+        if basket is not None and x < basket.x_range_m[1] + 0.02 and x + depth > basket.x_range_m[0] - 0.02:
+            height = min(height, basket.z_range_m[0] - build.deck_height_m - 0.02)
         colour = LUGGAGE_COLOURS[int(rng.integers(len(LUGGAGE_COLOURS)))]
         y = float(rng.uniform(-0.03, 0.03))
-        shapes.append(Shape("box", (depth, width, height), (x + depth / 2, y, cfg.deck_height_m + height / 2), rgba=colour))
+        shapes.append(Shape("box", (depth, width, height), (x + depth / 2, y, build.deck_height_m + height / 2), rgba=colour))
         x += depth + 0.01
-    if rng.random() < 0.5:
-        b0, b1 = cfg.basket_x_range_m
+    if basket is not None and rng.random() < 0.5:
+        b0, b1 = basket.x_range_m
         colour = LUGGAGE_COLOURS[int(rng.integers(len(LUGGAGE_COLOURS)))]
-        shapes.append(Shape("box", (0.6 * (b1 - b0), 0.3, 0.18), ((b0 + b1) / 2, 0.0, cfg.basket_z_range_m[0] + 0.1), rgba=colour))
+        shapes.append(Shape("box", (0.6 * (b1 - b0), 0.3, 0.18), ((b0 + b1) / 2, 0.0, basket.z_range_m[0] + 0.1), rgba=colour))
     return shapes
 
 
@@ -59,13 +62,17 @@ class TrolleyTruth:
     pose: Pose2  # trolley frame in world (map)
     state: Literal["idle", "occupied"]
     variant: str
+    family: str  # "config" for the build config/trolley.yaml describes
     keypoints_in_world: np.ndarray  # (6, 3) m, in KEYPOINT_NAMES order
     grasp_feature_in_world: np.ndarray  # (3,) m
 
 
 class SimTrolley:
     """One trolley body. Its casters are unpowered: they swivel and roll against a small
-    friction torque, so a pushed trolley behaves like a real one."""
+    friction torque, so a pushed trolley behaves like a real one.
+
+    ``build`` gives its geometry and looks; the config trolley in colour ``variant`` when None.
+    """
 
     def __init__(
         self,
@@ -77,18 +84,20 @@ class SimTrolley:
         variant: str,
         rng: np.random.Generator,
         workdir: Path,
+        build: TrolleyBuild | None = None,
     ):
         self.client = client
         self.cfg = cfg
         self.index = index
         self.state = state
-        self.variant = variant
-        luggage = random_luggage(cfg, rng) if state == "occupied" else []
-        text = trolley_urdf(cfg, cfg.variant(variant), luggage)
+        self.build = build or TrolleyBuild.from_config(cfg, cfg.variant(variant))
+        self.variant = self.build.variant
+        luggage = random_luggage(self.build, rng) if state == "occupied" else []
+        text = trolley_urdf(self.build, cfg.mass_kg, luggage)
         self.body = load_urdf_text(client, text, workdir, f"trolley_{index}", pose.to_transform())
         mass = cfg.mass_kg + (cfg.luggage_mass_kg if state == "occupied" else 0.0)
         client.changeDynamics(self.body, -1, mass=mass)
-        spec = cfg.variant(variant).specular
+        spec = self.build.specular
         for j in range(-1, client.getNumJoints(self.body)):
             client.changeVisualShape(self.body, j, specularColor=[spec, spec, spec])
         joints = joint_indices(client, self.body)
@@ -98,7 +107,7 @@ class SimTrolley:
             client.setJointMotorControl2(self.body, j, pybullet.VELOCITY_CONTROL, targetVelocity=0.0, force=cfg.caster_friction_nm)
             if name.endswith("wheel_joint"):
                 client.changeDynamics(self.body, j, lateralFriction=0.9, rollingFriction=0.0005)
-        self._keypoints_local = np.array([k.offset_m for k in cfg.keypoints])
+        self._keypoints_local = self.build.keypoints()
 
     def frame(self) -> np.ndarray:
         """``(4, 4)`` trolley frame in world."""
@@ -108,5 +117,5 @@ class SimTrolley:
         frame = self.frame()
         pose = Pose2(float(frame[0, 3]), float(frame[1, 3]), yaw_from_rotation(frame[:3, :3]))
         kps = transform_points(frame, self._keypoints_local)
-        grasp = transform_points(frame, np.array([self.cfg.grasp_feature_m]))[0]
-        return TrolleyTruth(self.index, self.body, pose, self.state, self.variant, kps, grasp)
+        grasp = transform_points(frame, np.array([self.build.grasp_feature_m]))[0]
+        return TrolleyTruth(self.index, self.body, pose, self.state, self.variant, self.build.family, kps, grasp)

@@ -10,6 +10,7 @@ tests only.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from dataclasses import dataclass, field
 from typing import Literal
@@ -35,10 +36,11 @@ from trolleybot.settings import (
 from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame
 from trolleybot.sim.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.hall import HallBodies, build_hall
-from trolleybot.sim.labels import KeypointLabels, keypoint_labels, keypoint_tolerances
+from trolleybot.sim.labels import KeypointLabels, keypoint_labels
 from trolleybot.sim.people import SimPerson
 from trolleybot.sim.robot import JointStates, JointTargets, SimRobot
 from trolleybot.sim.trolley import SimTrolley, TrolleyTruth
+from trolleybot.sim.trolley_build import TrolleyBuild
 from trolleybot.sim.urdf import robot_urdf
 
 GraspState = Literal["open", "closing", "holding", "refused"]
@@ -207,10 +209,17 @@ class Twin:
         """``"egl"`` or ``"tiny"``: the renderer in use."""
         return self.camera.renderer
 
-    def reset(self, seed: int, scene: SceneConfig | str = "default") -> Observation:
-        """Build ``scene`` from scratch with randomness from ``seed``; returns the first observation."""
+    def reset(self, seed: int, scene: SceneConfig | str = "default", builds: Sequence[TrolleyBuild | None] | None = None) -> Observation:
+        """Build ``scene`` from scratch with randomness from ``seed``; returns the first observation.
+
+        ``builds`` gives trolley ``i`` of the scene its own geometry (procedural builds, dataset
+        rendering); the config trolley in the placement's colour variant where it is None.
+        """
         if isinstance(scene, str):
             scene = load_scene(scene)
+        builds = list(builds) if builds is not None else [None] * len(scene.trolleys)
+        if len(builds) != len(scene.trolleys):
+            raise TwinError(f"scene {scene.name!r} has {len(scene.trolleys)} trolleys but {len(builds)} builds were given")
         for i, t in enumerate(scene.trolleys):
             try:
                 self.trolley_cfg.variant(t.variant)
@@ -227,8 +236,8 @@ class Twin:
         robot_body = load_urdf_text(c, robot_urdf(self.robot_cfg), workdir, "robot", start.to_transform())
         robot = SimRobot(c, robot_body, self.robot_cfg, np.random.default_rng(rng.integers(2**63)))
         trolleys = [
-            SimTrolley(c, self.trolley_cfg, i, Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw), t.state, t.variant, rng, workdir)
-            for i, t in enumerate(scene.trolleys)
+            SimTrolley(c, self.trolley_cfg, i, Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw), t.state, t.variant, rng, workdir, build)
+            for i, (t, build) in enumerate(zip(scene.trolleys, builds))
         ]
         people = [SimPerson(c, p, rng) for p in scene.people]
         self._ep = _Episode(scene, hall, robot, trolleys, people, np.random.default_rng(rng.integers(2**63)), start)
@@ -379,8 +388,8 @@ class Twin:
         ep = self._episode()
         if ep.last_render is None:
             raise TwinError("no frame rendered yet")
-        tol = keypoint_tolerances(self.trolley_cfg)
-        labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t, tol) for t in ep.last_render_trolleys)
+        tol = [t.build.keypoint_tolerances() for t in ep.trolleys]
+        labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t, tol[t.index]) for t in ep.last_render_trolleys)
         return FrameTruth(ep.last_render, ep.last_camera, labels, tuple(t.body for t in ep.trolleys))
 
     def place_robot(self, pose: Pose2) -> None:

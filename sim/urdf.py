@@ -1,4 +1,4 @@
-"""URDF text for the robot and the trolley, generated from their configs.
+"""URDF text for the robot and the trolley, generated from their configs and builds.
 
 The twin builds its articulated bodies from these strings, so the geometry in ``config/`` is the
 one place the dimensions live. Link and joint names here are what the rest of the twin looks up.
@@ -8,8 +8,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from trolleybot.settings import RobotConfig, TrolleyConfig, TrolleyVariant
+from trolleybot.settings import RobotConfig
+
+if TYPE_CHECKING:  # the build module imports Shape from here
+    from trolleybot.sim.trolley_build import TrolleyBuild
 
 Rgba = tuple[float, float, float, float]
 
@@ -153,69 +157,23 @@ def robot_urdf(cfg: RobotConfig) -> str:
     return _lines(parts)
 
 
-def trolley_urdf(cfg: TrolleyConfig, variant: TrolleyVariant, luggage: list[Shape] | None = None) -> str:
-    """URDF of a luggage trolley with four swivelling, rolling casters.
+def trolley_urdf(build: TrolleyBuild, mass_kg: float, luggage: list[Shape] | None = None) -> str:
+    """URDF of a luggage trolley ``build`` with four swivelling, rolling casters.
 
     ``luggage`` adds boxes (trolley frame) to the body when the trolley is occupied.
     """
-    fr, panel, basket = variant.frame_rgba, variant.panel_rgba, variant.basket_rgba
-    r = cfg.tube_radius_m
-    L, W = cfg.length_m, cfg.width_m
-    xr, hz, hw = cfg.rear_frame_x_m, cfg.handle_height_m, cfg.handle_half_width_m
-    deck_top = cfg.deck_height_m
-    deck_t = 0.02
-    up_y = hw  # uprights carry the handle ends
-    up_len = hz - (deck_top - deck_t)
-    bx0, bx1 = cfg.basket_x_range_m
-    bz0, bz1 = cfg.basket_z_range_m
-    pz0, pz1 = cfg.panel_z_range_m
-    gx, gy, gz = cfg.grasp_feature_m
-    half_pi = math.pi / 2
-    shapes = [
-        # luggage deck and its side rails and nose
-        Shape("box", (L - 0.08, W - 0.06, deck_t), (0.02, 0.0, deck_top - deck_t / 2), rgba=fr),
-        Shape("cylinder", (r, L - 0.03), (0.0, W / 2 - 0.03, deck_top - deck_t / 2), (0.0, half_pi, 0.0), rgba=fr),
-        Shape("cylinder", (r, L - 0.03), (0.0, -(W / 2 - 0.03), deck_top - deck_t / 2), (0.0, half_pi, 0.0), rgba=fr),
-        Shape("cylinder", (r, W - 0.06), (L / 2 - r, 0.0, deck_top - deck_t / 2), (half_pi, 0.0, 0.0), rgba=fr),
-        # rear uprights, push handle (grip colour), grasp bar
-        Shape("cylinder", (r, up_len), (xr, up_y, deck_top - deck_t + up_len / 2), rgba=fr),
-        Shape("cylinder", (r, up_len), (xr, -up_y, deck_top - deck_t + up_len / 2), rgba=fr),
-        Shape("cylinder", (r * 1.2, 2 * hw + 2 * r), (xr, 0.0, hz), (half_pi, 0.0, 0.0), rgba=(0.1, 0.1, 0.1, 1.0)),
-        Shape("cylinder", (r, 2 * hw), (gx, gy, gz), (half_pi, 0.0, 0.0), rgba=(0.85, 0.75, 0.1, 1.0)),
-        # the planar rear panel (advertising board), the plane the robot refines its pose on
-        Shape("box", (cfg.panel_thickness_m, 2 * cfg.panel_half_width_m, pz1 - pz0), (cfg.panel_x_m, 0.0, (pz0 + pz1) / 2), rgba=panel),
-        # basket: floor, front wall and two side walls, open at the top
-        Shape("box", (bx1 - bx0, 2 * (hw - r), 0.01), ((bx0 + bx1) / 2, 0.0, bz0), rgba=basket),
-        Shape("box", (0.01, 2 * (hw - r), bz1 - bz0), (bx1, 0.0, (bz0 + bz1) / 2), rgba=basket),
-        Shape("box", (bx1 - bx0, 0.01, bz1 - bz0), ((bx0 + bx1) / 2, hw - r, (bz0 + bz1) / 2), rgba=basket),
-        Shape("box", (bx1 - bx0, 0.01, bz1 - bz0), ((bx0 + bx1) / 2, -(hw - r), (bz0 + bz1) / 2), rgba=basket),
-        # basket struts down to the deck
-        Shape("cylinder", (r * 0.7, bz0 - deck_top), (bx1, hw - r, (bz0 + deck_top) / 2), rgba=fr),
-        Shape("cylinder", (r * 0.7, bz0 - deck_top), (bx1, -(hw - r), (bz0 + deck_top) / 2), rgba=fr),
-    ]
-    shapes += luggage or []
-    mass = cfg.mass_kg
+    shapes = build.shapes() + list(luggage or [])
+    L, W = build.length_m, build.width_m
     parts = ['<?xml version="1.0"?><robot name="trolley">']
-    parts.append(link("trolley_base", shapes, mass, (-0.05, 0.0, 0.45), _box_inertia(mass, L, W, 0.9)))
-    swivel_z = cfg.wheel_radius_m + 0.07
-    fork = [
-        Shape("box", (0.05, 0.05, 0.01), (0.0, 0.0, 0.0), rgba=fr, collide=False),
-        Shape("box", (cfg.caster_trail_m + 0.02, 0.006, 0.07), (-cfg.caster_trail_m / 2, cfg.wheel_width_m / 2 + 0.004, -0.035), rgba=fr, collide=False),
-        Shape("box", (cfg.caster_trail_m + 0.02, 0.006, 0.07), (-cfg.caster_trail_m / 2, -cfg.wheel_width_m / 2 - 0.004, -0.035), rgba=fr, collide=False),
-    ]
-    # sphere contact for the same reason as the robot's wheels (see robot_urdf)
-    wheel = [
-        Shape("cylinder", (cfg.wheel_radius_m, cfg.wheel_width_m), rpy=(half_pi, 0.0, 0.0), rgba=(0.05, 0.05, 0.05, 1.0), collide=False),
-        Shape("sphere", (cfg.wheel_radius_m,)),
-    ]
-    for name, sx, sy in (("rear_left", -1, 1), ("rear_right", -1, -1), ("front_left", 1, 1), ("front_right", 1, -1)):
+    parts.append(link("trolley_base", shapes, mass_kg, (-0.05, 0.0, 0.45), _box_inertia(mass_kg, L, W, 0.9)))
+    swivel_z = build.swivel_height_m()
+    fork, wheel = build.caster_shapes()
+    for name, (x, y) in build.caster_axes().items():
         parts.append(link(f"{name}_swivel", fork, 0.2, inertia=(2e-4, 2e-4, 2e-4)))
-        parts.append(
-            joint(f"{name}_swivel_joint", "continuous", "trolley_base", f"{name}_swivel", (sx * cfg.caster_x_m, sy * cfg.caster_y_m, swivel_z), (0, 0, 1))
-        )
+        parts.append(joint(f"{name}_swivel_joint", "continuous", "trolley_base", f"{name}_swivel", (x, y, swivel_z), (0, 0, 1)))
         parts.append(link(f"{name}_wheel", wheel, 0.3, inertia=(3e-4, 6e-4, 3e-4)))
         parts.append(
-            joint(f"{name}_wheel_joint", "continuous", f"{name}_swivel", f"{name}_wheel", (-cfg.caster_trail_m, 0.0, cfg.wheel_radius_m - swivel_z), (0, 1, 0))
+            joint(f"{name}_wheel_joint", "continuous", f"{name}_swivel", f"{name}_wheel", (-build.caster_trail_m, 0.0, build.wheel_radius_m - swivel_z), (0, 1, 0))
         )
     parts.append("</robot>")
     return _lines(parts)
