@@ -1,9 +1,12 @@
 """`trolleybot evaluate`: the UMCP paper's tables for an ONNX model on a dataset's test split.
 
-The model runs under onnxruntime exactly as on the robot (letterbox, inference, NMS, yaw decoding).
-Yaw is scored in the camera ground frame: a model that predicts the observation angle is converted
-with the ray through the trolley's centre from its own keypoints (``geometry``), so every variant
-is compared on the quantity the robot uses. Writes ``evaluate.json`` and ``evaluate.md``.
+The model runs under onnxruntime exactly as on the robot (letterbox, inference, NMS, yaw decoding,
+boxes clipped to the image). Yaw is scored in the camera ground frame: a model that predicts the
+observation angle is converted with the ray through the trolley's centre from its own keypoints
+(``geometry``), so every variant is compared on the quantity the robot uses. Tables are by
+visibility, trolley count, state, ground distance and build family; when the dataset has an
+``unseen_family`` split (a build family never trained on) the same tables are made for it. Writes
+``evaluate.json`` and ``evaluate.md``; the metrics are defined in ``metrics``.
 """
 
 from __future__ import annotations
@@ -14,13 +17,19 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from trolleybot.perception.coco import read_coco
+from trolleybot.perception.coco import UNSEEN_FAMILY_SPLIT, has_split, read_coco
 from trolleybot.perception.geometry import (
     FloorCamera,
     GeometryError,
     camera_yaw_from_observation,
 )
-from trolleybot.perception.metrics import ImageResult, evaluate, match_image
+from trolleybot.perception.metrics import (
+    DISTANCE_GROUPS,
+    ImageResult,
+    evaluate,
+    family_groups,
+    match_image,
+)
 from trolleybot.perception.onnx_model import UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, RawDetections, postprocess
 from trolleybot.perception.yaw_bins import angular_error_deg
@@ -32,7 +41,9 @@ GROUPS = {
     "visibility": ["vis_gt80", "vis_40_80", "vis_lt40"],
     "count": ["count_1", "count_2", "count_3"],
     "state": ["idle", "occupied"],
+    "distance": DISTANCE_GROUPS,
 }
+"""The fixed groups by kind; build-family groups come from the data (``family_<name>``)."""
 GROUP_LABELS = {
     "vis_gt80": "> 80 %",
     "vis_40_80": "40-80 %",
@@ -42,10 +53,16 @@ GROUP_LABELS = {
     "count_3": "three",
     "idle": "idle",
     "occupied": "occupied",
+    "dist_1_3": "1-3 m",
+    "dist_3_6": "3-6 m",
+    "dist_6_9": "6-9 m",
+    "dist_9_12": "9-12 m",
     "overall": "overall",
 }
+ACCURACY_KEYS = ("map50", "map50_95", "pck_0_01", "pck_0_01_visible", "aae_deg", "flip_rate", "swap_rate", "recall")
+"""The overall figures ``evaluate.json`` reports for the evaluated split and for ``unseen_family``."""
 EVAL_NMS = NmsConfig(score_threshold=0.001, iou_threshold=0.6, max_detections=20)
-RUNTIME_SCORE = 0.25  # precision / recall / PCK / AAE are taken at the runtime's threshold
+RUNTIME_SCORE = 0.25  # precision / recall / PCK / AAE / flips / swaps are taken at the runtime's threshold
 
 
 def camera_frame_yaw(model: UmcpOnnx, det: RawDetections, kpts_image: np.ndarray, camera: FloorCamera, prior: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -93,7 +110,8 @@ def run_model(model: UmcpOnnx, data: Path, records: list[dict], anns: list[list[
         result = ImageResult.from_labels(rec, a_list, "yaw_deg", boxes, det.scores, kpts, yaw)
         results.append(result)
         if model.yaw_target == "observation" and len(det):
-            m = match_image(boxes, det.scores, result.gt_boxes)[0]
+            # matched on the clipped boxes, as the tables are
+            m = match_image(result.pred_boxes, det.scores, result.gt_boxes)[0]
             for i in np.flatnonzero(keep & (m >= 0)):
                 obs_err.append(float(angular_error_deg(obs[i], a_list[m[i]]["observation_angle_deg"])))
     return results, obs_err, times
@@ -112,16 +130,34 @@ def latency(model: UmcpOnnx, runs: int = 100) -> dict:
     return {"median_ms": float(np.median(ts)), "p90_ms": float(np.percentile(ts, 90)), "runs": runs}
 
 
-def evaluate_model(model_path: Path, data: Path, split: str = "test", threads: int = 2, limit: int | None = None) -> dict:
-    """All tables for one model: detection, keypoints and yaw by group, complexity."""
-    model = UmcpOnnx(model_path, threads=threads)
+def split_labels(data: Path, split: str, limit: int | None = None) -> tuple[list[dict], list[list[dict]]]:
+    """Image records and their annotations of one split (the first ``limit`` images if given).
+
+    Raises ``ValueError`` naming the split and the data folder when no image is left, so that no
+    report or card is written from an empty evaluation.
+    """
     records, anns = read_coco(data, split)
     if limit is not None:
         records, anns = records[:limit], anns[:limit]
+    if not records:
+        raise ValueError(f"no images to evaluate in split {split!r} of {data}")
+    return records, anns
+
+
+def split_tables(model: UmcpOnnx, data: Path, records: list[dict], anns: list[list[dict]]) -> tuple[dict[str, dict], list[float], list[float]]:
+    """The metrics by group (fixed groups, then the build families present) of one split, the
+    observation-angle errors (deg) and the per-frame end-to-end times (s)."""
     prior = np.array([k.offset_m for k in load_trolley().keypoints])
     results, obs_err, times = run_model(model, data, records, anns, prior)
-    groups = [g for gs in GROUPS.values() for g in gs]
-    table = evaluate(results, groups, RUNTIME_SCORE)
+    groups = [*(g for gs in GROUPS.values() for g in gs), *family_groups(results)]
+    return evaluate(results, groups, RUNTIME_SCORE), obs_err, times
+
+
+def evaluate_model(model_path: Path, data: Path, split: str = "test", threads: int = 2, limit: int | None = None) -> dict:
+    """All tables for one model: detection, keypoints and yaw by group, complexity."""
+    records, anns = split_labels(data, split, limit)
+    model = UmcpOnnx(model_path, threads=threads)
+    table, obs_err, times = split_tables(model, data, records, anns)
     meta = model.metadata
     return {
         "model": str(model_path),
@@ -147,14 +183,39 @@ def evaluate_model(model_path: Path, data: Path, split: str = "test", threads: i
     }
 
 
+def unseen_family_tables(model_path: Path, data: Path, threads: int = 2, limit: int | None = None) -> dict | None:
+    """``{"images": n, "groups": tables}`` on the ``unseen_family`` split, ``None`` when the
+    dataset has no such split (rendered before build families were held out) or it holds no
+    image (a small dataset whose blocks all drew training families)."""
+    if not has_split(data, UNSEEN_FAMILY_SPLIT) or not read_coco(data, UNSEEN_FAMILY_SPLIT)[0]:
+        return None
+    records, anns = split_labels(data, UNSEEN_FAMILY_SPLIT, limit)
+    table, _, _ = split_tables(UmcpOnnx(model_path, threads=threads), data, records, anns)
+    return {"images": len(records), "groups": table}
+
+
+def accuracy_summary(overall: dict) -> dict:
+    """The ``ACCURACY_KEYS`` figures of one ``"overall"`` group table."""
+    return {k: overall[k] for k in ACCURACY_KEYS}
+
+
+def unseen_family_summary(unseen: dict | None) -> dict | None:
+    """The overall figures and image count of ``unseen_family_tables``'s result (``None`` stays)."""
+    return None if unseen is None else {**accuracy_summary(unseen["groups"]["overall"]), "images": unseen["images"]}
+
+
 def run_evaluate(model_path: Path, data: Path, out: Path, ablation: list[Path] = (), split: str = "test", threads: int = 2, limit: int | None = None) -> dict:
-    """Evaluate the main model (and ablation models), write ``evaluate.json`` and ``evaluate.md``."""
+    """Evaluate the main model (and ablation models), write ``evaluate.json`` and ``evaluate.md``.
+
+    The main model is also evaluated on the ``unseen_family`` split when the dataset has one
+    (``limit`` caps both splits). Raises ``ValueError`` before writing anything when a split to evaluate has no image.
+    """
     main = evaluate_model(model_path, data, split, threads, limit)
+    unseen = {"images": main["images"], "groups": main["groups"]} if split == UNSEEN_FAMILY_SPLIT else unseen_family_tables(model_path, data, threads, limit)
     rows = []
     for p in [model_path, *ablation]:
         r = main if p == model_path else evaluate_model(p, data, split, threads, limit)
         rows.append({"model": str(p), "variant": r["variant"], **r["design"], "aae_deg": r["groups"]["overall"]["aae_deg"], "observation_aae_deg": r["observation_aae_deg"], "groups_aae_deg": {g: v["aae_deg"] for g, v in r["groups"].items()}})
-    o = main["groups"]["overall"]
     c = main["complexity"]
     report = {
         "command": command_line(),
@@ -163,14 +224,14 @@ def run_evaluate(model_path: Path, data: Path, out: Path, ablation: list[Path] =
         "data": str(data),
         "split": split,
         "overall": {
-            "map50_95": o["map50_95"],
-            "pck_0_01": o["pck_0_01"],
-            "aae_deg": o["aae_deg"],
+            **accuracy_summary(main["groups"]["overall"]),
             "params_m": c["params_m"],
             "gflops": c["gflops"],
             "latency_ms": c["latency"]["median_ms"],
+            "unseen_family": unseen_family_summary(unseen),
         },
         "main": main,
+        "unseen_family": unseen,
         "ablation": rows,
     }
     out.mkdir(parents=True, exist_ok=True)
@@ -183,10 +244,59 @@ def _f(v: float | None, digits: int = 3) -> str:
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{digits}f}"
 
 
+def _group_rows(groups: dict[str, dict]) -> list[tuple[str, str, str]]:
+    """``(kind, label, name)`` of each group of a table, fixed kinds first, then build families,
+    then overall."""
+    rows = [(kind, GROUP_LABELS[n], n) for kind, names in GROUPS.items() for n in names]
+    rows += [("family", n.removeprefix("family_"), n) for n in sorted(groups) if n.startswith("family_")]
+    return [*rows, ("", "overall", "overall")]
+
+
+def group_tables(groups: dict[str, dict], level: str = "##") -> list[str]:
+    """The detection, keypoint and yaw tables of one split's groups, as Markdown lines under
+    headings of ``level``."""
+    rows = _group_rows(groups)
+    lines = [
+        f"{level} Detection",
+        "",
+        "| group | scenario | trolleys | P | R | mAP50 | mAP50-95 |",
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for kind, label, n in rows:
+        r = groups[n]
+        lines.append(f"| {kind} | {label} | {r['instances']} | {_f(r['precision'])} | {_f(r['recall'])} | {_f(r['map50'])} | {_f(r['map50_95'])} |")
+    lines += [
+        "",
+        f"{level} Keypoints: PCK@0.01 of the image diagonal, and left/right swaps",
+        "",
+        "PCK@0.01 visible (the paper's) is over visible keypoints (v = 2); PCK@0.01 labelled over visible and occluded ones (v > 0). "
+        "Swap rate: matched trolleys with a fully visible left/right pair whose keypoints fit the label better mirrored.",
+        "",
+        "| group | scenario | visible keypoints | PCK@0.01 visible | labelled keypoints | PCK@0.01 labelled | swap candidates | swap rate |",
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for kind, label, n in rows:
+        r = groups[n]
+        lines.append(
+            f"| {kind} | {label} | {r['keypoints_visible']} | {_f(r['pck_0_01_visible'])} | {r['keypoints']} | {_f(r['pck_0_01'])} | {r['swap_candidates']} | {_f(r['swap_rate'])} |"
+        )
+    lines += [
+        "",
+        f"{level} Yaw: AAE in the camera ground frame (degrees), and flips (error > 135 deg)",
+        "",
+        "| group | scenario | matched | AAE | p90 | flip rate |",
+        "| --- | --- | ---: | ---: | ---: | ---: |",
+    ]
+    for kind, label, n in rows:
+        r = groups[n]
+        lines.append(f"| {kind} | {label} | {r['matched']} | {_f(r['aae_deg'], 2)} | {_f(r['yaw_p90_deg'], 1)} | {_f(r['flip_rate'])} |")
+    return lines
+
+
 def markdown(report: dict) -> str:
     """The tables as Markdown."""
     m = report["main"]
-    g = m["groups"]
+    unseen = report["unseen_family"]
     lines = [
         f"# UMCP evaluation: {Path(m['model']).name} on {report['data']} ({report['split']}, {m['images']} images)",
         "",
@@ -196,25 +306,20 @@ def markdown(report: dict) -> str:
         "",
         (
             f"Variant `{m['variant']}`, input {m['input_hw'][1]}x{m['input_hw'][0]}, yaw target `{m['yaw_target']}`. "
-            f"P, R, PCK and AAE at score >= {RUNTIME_SCORE}; mAP over all detections (score >= {EVAL_NMS.score_threshold})."
+            f"P, R, PCK, AAE, flips and swaps at score >= {RUNTIME_SCORE}; mAP over all detections (score >= {EVAL_NMS.score_threshold}). "
+            "Predicted boxes are clipped to the image, as the runtime clips them. Distance groups are by ground distance from the camera; "
+            "trolleys nearer than 1 m or beyond 12 m count in overall only."
         ),
         "",
-        "## Detection",
+        *group_tables(m["groups"]),
         "",
-        "| group | scenario | trolleys | P | R | mAP50 | mAP50-95 |",
-        "| --- | --- | ---: | ---: | ---: | ---: | ---: |",
+        f"## Unseen build family ({UNSEEN_FAMILY_SPLIT} split)",
+        "",
     ]
-    for family, names in [*GROUPS.items(), ("", ["overall"])]:
-        for n in names:
-            r = g[n]
-            lines.append(f"| {family} | {GROUP_LABELS[n]} | {r['instances']} | {_f(r['precision'])} | {_f(r['recall'])} | {_f(r['map50'])} | {_f(r['map50_95'])} |")
-    lines += ["", "## Keypoints: PCK@0.01 of the image diagonal", "", "| visibility | keypoints | PCK@0.01 |", "| --- | ---: | ---: |"]
-    for n in [*GROUPS["visibility"], "overall"]:
-        lines.append(f"| {GROUP_LABELS[n]} | {g[n]['keypoints']} | {_f(g[n]['pck_0_01'])} |")
-    lines += ["", "## Yaw: AAE in the camera ground frame (degrees)", "", "| group | scenario | AAE | p90 |", "| --- | --- | ---: | ---: |"]
-    for family, names in [*GROUPS.items(), ("", ["overall"])]:
-        for n in names:
-            lines.append(f"| {family} | {GROUP_LABELS[n]} | {_f(g[n]['aae_deg'], 2)} | {_f(g[n]['yaw_p90_deg'], 1)} |")
+    if unseen is None:
+        lines.append(f"n/a: the dataset has no `{UNSEEN_FAMILY_SPLIT}` split.")
+    else:
+        lines += [f"{unseen['images']} images whose trolleys are all of one build family never used in training.", "", *group_tables(unseen["groups"], "###")]
     c = m["complexity"]
     lines += [
         "",

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import re
 from pathlib import Path
 
@@ -17,12 +18,41 @@ SHA_LINE = re.compile(r"^sha256:\s*`?([0-9a-f]{64})`?\s*$", re.MULTILINE)
 
 BARS = {
     "map50_95": (">=", 0.95),
-    "pck_0_01": (">=", 0.90),
+    "pck_0_01_visible": (">=", 0.90),
     "aae_deg": ("<=", 6.0),
     "params_m": ("<=", 3.62),
     "gflops": ("<=", 5.38),
     "latency_ms": ("<=", 15.0),
 }
+"""What the model must reach on the evaluated (test) split: ``(comparison, bar)`` per figure."""
+UNSEEN_FAMILY_BARS = {
+    "map50": (">=", 0.95),
+    "map50_95": (">=", 0.85),
+    "pck_0_01_visible": (">=", 0.80),
+    "aae_deg": ("<=", 10.0),
+    "flip_rate": ("<=", 0.02),
+}
+"""What the model must reach on the ``unseen_family`` split (a build family never trained on)."""
+RATE_KEYS = {"flip_rate", "swap_rate"}  # fractions, shown as percentages
+DIGITS = {"aae_deg": 2, "params_m": 2, "gflops": 2, "latency_ms": 1}  # 3 for the rest
+TEST_ROWS = (
+    ("map50_95", "mAP50-95"),
+    ("pck_0_01_visible", "PCK@0.01, visible keypoints (v = 2, the paper's)"),
+    ("pck_0_01", "PCK@0.01, labelled keypoints (v > 0: visible or occluded)"),
+    ("aae_deg", "AAE (deg, camera ground frame)"),
+    ("flip_rate", "yaw flips (error > 135 deg)"),
+    ("swap_rate", "left/right keypoint swaps"),
+    ("params_m", "parameters (M)"),
+    ("gflops", "GFLOPs"),
+    ("latency_ms", "onnxruntime median, 2 threads (ms)"),
+)
+UNSEEN_FAMILY_ROWS = (
+    ("map50", "AP50"),
+    ("map50_95", "AP50-95"),
+    ("pck_0_01_visible", "PCK@0.01, visible keypoints"),
+    ("aae_deg", "AAE (deg, camera ground frame)"),
+    ("flip_rate", "yaw flips (error > 135 deg)"),
+)
 
 
 def file_sha256(path: Path) -> str:
@@ -43,10 +73,47 @@ def card_sha256(card: Path) -> str:
     return m.group(1)
 
 
-def _meets(key: str, value: float) -> str:
-    op, bar = BARS[key]
+def _missing(value: float | None) -> bool:
+    return value is None or math.isnan(value)
+
+
+def _shown(key: str, value: float | None) -> str:
+    """A figure as the card prints it: rates in percent, ``n/a`` when there is none."""
+    if _missing(value):
+        return "n/a"
+    return f"{100 * value:.1f} %" if key in RATE_KEYS else f"{value:.{DIGITS.get(key, 3)}f}"
+
+
+def _meets(bars: dict[str, tuple[str, float]], key: str, value: float | None) -> str:
+    """The bar of ``key`` and whether ``value`` reaches it (``n/a`` without a value)."""
+    if key not in bars:
+        return "no bar"
+    op, bar = bars[key]
+    text = f"{op} {100 * bar:g} %" if key in RATE_KEYS else f"{op} {bar}"
+    if _missing(value):
+        return f"{text}: n/a"
     ok = value >= bar if op == ">=" else value <= bar
-    return f"{op} {bar}: {'met' if ok else 'NOT met'}"
+    return f"{text}: {'met' if ok else 'NOT met'}"
+
+
+def _minutes(seconds: float | None) -> str:
+    return "n/a" if _missing(seconds) else f"{seconds / 60:.0f} min"
+
+
+def metric_rows(figures: dict | None, rows: tuple[tuple[str, str], ...], bars: dict[str, tuple[str, float]]) -> list[str]:
+    """Markdown table rows ``| label | value | bar |``; every value ``n/a`` when ``figures`` is None."""
+    figures = figures or {}
+    return [f"| {label} | {_shown(key, figures.get(key))} | {_meets(bars, key, figures.get(key))} |" for key, label in rows]
+
+
+def unseen_family_lines(unseen: dict | None) -> list[str]:
+    """The card's section on the ``unseen_family`` split (``report["overall"]["unseen_family"]``)."""
+    intro = (
+        f"Split `unseen_family`, {unseen['images']} images whose trolleys are all of one build family never used in training."
+        if unseen is not None
+        else "n/a: the dataset has no `unseen_family` split (a build family held out of training)."
+    )
+    return ["## Unseen build family", "", intro, "", "| metric | value | bar |", "| --- | ---: | --- |", *metric_rows(unseen, UNSEEN_FAMILY_ROWS, UNSEEN_FAMILY_BARS)]
 
 
 def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None, data_dir: Path) -> str:
@@ -85,7 +152,7 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         f"`trolleybot train --data {cfg.get('data', data_dir)} --out {cfg.get('out', run_dir)}"
         + (" --ablation" if cfg.get("ablation") else "")
         + f"` (seed {cfg.get('seed', 0)}, batch {cfg.get('batch', '?')}, stage 1 up to {cfg.get('stage1_epochs', '?')} epochs, "
-        f"stage 2 up to {cfg.get('stage2_epochs', '?')} epochs; wall time {summary.get('wall_time_s', float('nan')) / 60:.0f} min for the last invocation), then "
+        f"stage 2 up to {cfg.get('stage2_epochs', '?')} epochs; wall time {_minutes(summary.get('wall_time_s'))} for the last invocation), then "
         f"`trolleybot export {cfg.get('out', run_dir)}/best.pt --out {model}`.",
         "",
         f"## Metrics ({report['split']} split)",
@@ -94,14 +161,11 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         "| metric | value | bar |",
         "| --- | ---: | --- |",
-        f"| mAP50-95 | {o['map50_95']:.3f} | {_meets('map50_95', o['map50_95'])} |",
-        f"| PCK@0.01 | {o['pck_0_01']:.3f} | {_meets('pck_0_01', o['pck_0_01'])} |",
-        f"| AAE (deg, camera ground frame) | {o['aae_deg']:.2f} | {_meets('aae_deg', o['aae_deg'])} |",
-        f"| parameters (M) | {o['params_m']:.2f} | {_meets('params_m', o['params_m'])} |",
-        f"| GFLOPs | {o['gflops']:.2f} | {_meets('gflops', o['gflops'])} |",
-        f"| onnxruntime median, 2 threads (ms) | {o['latency_ms']:.1f} | {_meets('latency_ms', o['latency_ms'])} |",
+        *metric_rows(o, TEST_ROWS, BARS),
         "",
-        "Per-group tables (visibility, count, state) and the ablation: `evaluate.md` of the same command.",
+        *unseen_family_lines(o.get("unseen_family")),
+        "",
+        "Per-group tables (visibility, count, state, ground distance, build family; the same for the unseen family) and the ablation: `evaluate.md` of the same command.",
         "",
         "## Ablation (AAE, degrees)",
         "",
@@ -109,7 +173,7 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "| --- | :---: | --- | --- | ---: |",
     ]
     for r in report["ablation"]:
-        lines.append(f"| {r['variant']} | {'yes' if r['ofem'] else 'no'} | {r['yaw_loss']} | {r['yaw_target']} | {r['aae_deg']:.2f} |")
+        lines.append(f"| {r['variant']} | {'yes' if r['ofem'] else 'no'} | {r['yaw_loss']} | {r['yaw_target']} | {_shown('aae_deg', r['aae_deg'])} |")
     lines += [
         "",
         "## Limits",

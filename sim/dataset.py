@@ -1,15 +1,24 @@
 """`trolleybot dataset render`: synthetic, labelled trolley images from the twin.
 
 Work is split into blocks of ``block_size`` images. A block builds one stage (the default hall
-with a pool of trolleys and people whose luggage, variants and looks are drawn for that block),
-then stages and renders each image: camera pose and jitter, 0-3 trolleys, people (some placed on
-the line of sight as occluders), lighting and hall colours. Image ``i`` draws its randomness from
-``(seed, i)`` only, so a dataset is the same whatever the number of workers and however often it
-was interrupted. A finished block writes ``blocks/block_NNNNN.json`` atomically; a second run skips
+with a pool of trolleys, people and distractor props, and a few procedural floor and wall
+textures, all drawn for that block), then stages and renders each image: camera pose with
+height, pitch and roll jitter, 0-3 trolleys, people (some placed on the line of sight as
+occluders), props (suitcases, benches, bins, signs, other carts, other robots), lighting and hall
+looks. Image ``i`` draws its staging from ``(seed, i)`` only and block ``b``'s pool from
+``(seed, b)``, so a dataset is the same whatever the number of workers and however often it was
+interrupted. A finished block writes ``blocks/block_NNNNN.json`` atomically; a second run skips
 finished blocks (resume) and then merges all blocks into COCO files per split.
 
-Sensor noise, blur and exposure are not baked into the images: they are training augmentation,
-so each epoch sees them afresh. Images are JPEG (quality 95).
+Trolleys are procedural builds of the families in ``config/trolley_families.yaml`` (and, for a
+quarter of the pool, the config trolley the missions use). A block is either a training block,
+whose images go to train / val / test and whose pool draws from every family but the held-out
+one, or (a ``unseen_fraction`` of blocks) an unseen-family block: its images form the
+``unseen_family`` split and its pool is the held-out family alone.
+
+Sensor noise, blur, exposure, white balance and JPEG loss are not baked into the images: they are
+training augmentation (``perception/umcp/data.py``), so each epoch sees them afresh. Images are
+JPEG (quality 95).
 """
 
 from __future__ import annotations
@@ -27,19 +36,24 @@ import cv2
 import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
-from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.frames import Pose2, rotation_z, transform_from, wrap_angle
 from trolleybot.settings import (
     KEYPOINT_NAMES,
     PersonConfig,
     Pose2Config,
     SceneConfig,
+    TrolleyConfig,
     TrolleyPlacement,
     load_scene,
 )
 from trolleybot.sim.camera import Lighting
+from trolleybot.sim.props import PROP_KINDS, prop_parts, prop_radius_m
+from trolleybot.sim.textures import floor_texture, wall_texture
+from trolleybot.sim.trolley_build import TrolleyBuild, load_trolley_families, sample_build
 from trolleybot.sim.twin import Twin
 
-SPLITS = ("train", "val", "test")
+SPLITS = ("train", "val", "test", "unseen_family")
+CONFIG_BUILD_FRACTION = 0.25  # of a training pool: the config trolley the missions meet
 SKELETON = [[1, 2], [1, 3], [2, 4], [3, 4], [3, 5], [4, 6], [5, 6]]  # COCO is 1-based
 
 
@@ -56,9 +70,18 @@ class DatasetSpec:
     pool_idle: int = 3
     pool_occupied: int = 3
     pool_people: int = 5
+    pool_props: int = 10
+    textures_per_block: int = 3  # floor and wall textures each, drawn per block
+    unseen_fraction: float = 0.08  # of blocks: held-out family only, the unseen_family split
+
+    def block_is_unseen(self, block: int) -> bool:
+        """Whether block ``block`` renders the held-out family (its images: ``unseen_family``)."""
+        return bool(np.random.default_rng([self.seed, block, 11]).random() < self.unseen_fraction)
 
     def split_of(self, index: int) -> str:
         """Deterministic split of image ``index`` (interleaved, so every range is mixed)."""
+        if self.block_is_unseen(index // self.block_size):
+            return "unseen_family"
         u = np.random.default_rng([self.seed, index, 7]).random()
         if u < self.test_fraction:
             return "test"
@@ -78,7 +101,7 @@ def _stage_scene(base: SceneConfig, spec: DatasetSpec, rng: np.random.Generator,
     people = []
     for i in range(spec.pool_people):
         shirt = tuple(float(v) for v in rng.uniform(0.05, 0.9, 3)) + (1.0,)
-        people.append(PersonConfig(((-8.0 + i, 6.0),), 0.0, float(rng.uniform(1.5, 1.95)), shirt))
+        people.append(PersonConfig(((-8.0 + i, 6.0),), 0.0, float(rng.uniform(1.1, 1.95)), shirt))
     return dataclasses.replace(base, name="dataset_stage", trolleys=tuple(trolleys), people=tuple(people), demo_route_m=())
 
 
@@ -104,6 +127,41 @@ def _room_ahead(xy: np.ndarray, yaw: float, scene: SceneConfig) -> float:
     return min(tx, ty)
 
 
+def pool_builds(spec: DatasetSpec, block: int, n: int, cfg: TrolleyConfig, rng: np.random.Generator) -> list[TrolleyBuild]:
+    """The block's ``n`` trolley builds: the held-out family alone in an unseen-family block;
+    otherwise the training families, with a share of config trolleys in its colour variants."""
+    families = load_trolley_families()
+    if spec.block_is_unseen(block):
+        return [sample_build(families.family(families.held_out), cfg, rng) for _ in range(n)]
+    training = families.training()
+    builds = []
+    for _ in range(n):
+        if rng.random() < CONFIG_BUILD_FRACTION:
+            builds.append(TrolleyBuild.from_config(cfg, cfg.variants[int(rng.integers(len(cfg.variants)))]))
+        else:
+            builds.append(sample_build(training[int(rng.integers(len(training)))], cfg, rng))
+    return builds
+
+
+@dataclass(frozen=True)
+class BlockLooks:
+    """What a block draws once and its images pick from: textures and distractor props."""
+
+    floor_textures: tuple[int, ...]
+    wall_textures: tuple[int, ...]
+    props: tuple[int, ...]  # body ids
+    prop_radii_m: tuple[float, ...]
+
+
+def block_looks(twin: Twin, spec: DatasetSpec, rng: np.random.Generator) -> BlockLooks:
+    """Procedural textures and a pool of props for one block (loaded into ``twin``)."""
+    floors = tuple(twin.load_texture(floor_texture(rng), f"floor{k}") for k in range(spec.textures_per_block))
+    walls = tuple(twin.load_texture(wall_texture(rng), f"wall{k}") for k in range(spec.textures_per_block))
+    parts = [prop_parts(PROP_KINDS[int(rng.integers(len(PROP_KINDS)))], rng) for _ in range(spec.pool_props)]
+    bodies = twin.add_props(parts)
+    return BlockLooks(floors, walls, bodies, tuple(prop_radius_m(p) for p in parts))
+
+
 @dataclass(frozen=True)
 class StagedImage:
     camera: PinholeCamera
@@ -112,19 +170,23 @@ class StagedImage:
     lighting: Lighting
 
 
-def stage_image(twin: Twin, spec: DatasetSpec, index: int, pool_states: list[str]) -> StagedImage:
-    """Place camera, trolleys and people for image ``index``; returns what was staged."""
+def stage_image(twin: Twin, spec: DatasetSpec, index: int, pool_states: list[str], looks: BlockLooks | None = None) -> StagedImage:
+    """Place camera, trolleys, people and props for image ``index``; returns what was staged."""
     rng = np.random.default_rng([spec.seed, index])
     scene = twin.scene
     robot_cfg = twin.robot_cfg
     mount = dataclasses.replace(
         robot_cfg.camera_mount,
-        z_m=robot_cfg.camera_mount.z_m + float(rng.uniform(-0.03, 0.03)),
-        pitch_rad=robot_cfg.camera_mount.pitch_rad + math.radians(float(rng.uniform(-3.0, 3.0))),
+        z_m=robot_cfg.camera_mount.z_m + float(rng.uniform(-0.05, 0.05)),
+        pitch_rad=robot_cfg.camera_mount.pitch_rad + math.radians(float(rng.uniform(-4.0, 4.0))),
     )
     camera = PinholeCamera.from_config(twin.camera_cfg, mount)
+    # roll about the optical axis: a robot on an uneven floor or a camera mounted slightly off
+    roll = transform_from(rotation_z(math.radians(float(rng.uniform(-2.0, 2.0)))), np.zeros(3))
+    camera = dataclasses.replace(camera, optical2base=camera.optical2base @ roll)
     half_fov = math.atan2(camera.width / 2, camera.K[0, 0])
-    twin.hide_bodies(list(twin.trolley_bodies()) + list(twin.people_bodies()))
+    props = looks.props if looks is not None else ()
+    twin.hide_bodies(list(twin.trolley_bodies()) + list(twin.people_bodies()) + list(props))
     for _ in range(200):
         robot_xy = np.array([rng.uniform(-1, 1) * (scene.hall.size_m[0] / 2 - 1.0), rng.uniform(-1, 1) * (scene.hall.size_m[1] / 2 - 1.0)])
         yaw = float(rng.uniform(-math.pi, math.pi))
@@ -174,21 +236,45 @@ def stage_image(twin: Twin, spec: DatasetSpec, index: int, pool_states: list[str
                 twin.place_person(k, Pose2(float(xy[0]), float(xy[1]), float(rng.uniform(-math.pi, math.pi))))
                 taken.append((xy, 0.3))
                 break
-    elevation = math.radians(float(rng.uniform(25, 85)))
+    if looks is not None:
+        order = rng.permutation(len(looks.props))
+        for k in order[: int(rng.integers(0, 6))]:
+            radius = looks.prop_radii_m[k]
+            for _ in range(20):
+                if placed and rng.random() < 0.35:  # beside a trolley, often overlapping it in view
+                    _, txy, _ = placed[int(rng.integers(len(placed)))]
+                    angle = float(rng.uniform(-math.pi, math.pi))
+                    xy = txy + (0.55 + radius + float(rng.uniform(0.0, 0.6))) * np.array([math.cos(angle), math.sin(angle)])
+                else:
+                    bearing = robot.yaw + float(rng.uniform(-1, 1)) * half_fov * 1.2
+                    xy = cam_xy + float(rng.uniform(1.5, 12.0)) * np.array([math.cos(bearing), math.sin(bearing)])
+                if _free(xy, radius, scene, taken[1:]) and np.hypot(*(xy - cam_xy)) > 1.0 + radius:
+                    twin.place_prop(looks.props[k], Pose2(float(xy[0]), float(xy[1]), float(rng.uniform(-math.pi, math.pi))))
+                    taken.append((xy, radius))
+                    break
+    elevation = math.radians(float(rng.uniform(20, 88)))
     azimuth = float(rng.uniform(-math.pi, math.pi))
-    warm = float(rng.uniform(-0.08, 0.08))
+    warm = float(rng.uniform(-0.15, 0.15))
     lighting = Lighting(
         direction=(math.cos(elevation) * math.cos(azimuth), math.cos(elevation) * math.sin(azimuth), math.sin(elevation)),
         colour=(1.0 + warm, 1.0, 1.0 - warm),
-        ambient=float(rng.uniform(0.35, 0.75)),
-        diffuse=float(rng.uniform(0.25, 0.6)),
-        specular=float(rng.uniform(0.0, 0.3)),
+        ambient=float(rng.uniform(0.3, 0.8)),
+        diffuse=float(rng.uniform(0.2, 0.65)),
+        specular=float(rng.uniform(0.0, 0.35)),
         shadows=bool(rng.random() < 0.8),
     )
     twin.lighting = lighting
     floor_tint = rng.uniform(0.55, 1.0, 3)
     wall = rng.uniform(0.55, 0.95) * (1 + rng.uniform(-0.08, 0.08, 3))
-    twin.set_hall_colours(tuple(float(v) for v in floor_tint) + (1.0,), tuple(float(np.clip(v, 0, 1)) for v in wall) + (1.0,))
+    floor_tex = wall_tex = None
+    if looks is not None and rng.random() < 0.8:  # else the scene's own tiles, tinted
+        floor_tex = looks.floor_textures[int(rng.integers(len(looks.floor_textures)))]
+        wall_tex = looks.wall_textures[int(rng.integers(len(looks.wall_textures)))]
+        floor_tint = rng.uniform(0.8, 1.0, 3)
+        wall = rng.uniform(0.85, 1.0, 3)
+    twin.set_hall_colours(
+        tuple(float(v) for v in floor_tint) + (1.0,), tuple(float(np.clip(v, 0, 1)) for v in wall) + (1.0,), floor_tex, wall_tex
+    )
     return StagedImage(camera, robot, tuple(i for i, _, _ in placed), lighting)
 
 
@@ -214,7 +300,7 @@ def annotate(twin: Twin, spec: DatasetSpec, staged: StagedImage, image_id: int, 
         visible_px = int(mask.sum())
         if visible_px < spec.min_visible_px:
             continue
-        others = [b for b in bodies if b != body] + list(twin.people_bodies()) + list(twin.static_bodies())
+        others = [b for b in bodies if b != body] + list(twin.people_bodies()) + list(twin.static_bodies()) + list(twin.prop_bodies())
         saved = twin.hide_bodies(others)
         alone = twin.render_truth(staged.camera)
         twin.restore_bodies(saved)
@@ -243,6 +329,7 @@ def annotate(twin: Twin, spec: DatasetSpec, staged: StagedImage, image_id: int, 
                 "visibility": visible_px / max(alone_px, 1),
                 "state": world_truth.trolleys[i].state,
                 "variant": world_truth.trolleys[i].variant,
+                "family": world_truth.trolleys[i].family,
                 "distance_m": math.hypot(rel.x, rel.y),
                 "position_in_ground_m": [rel.x, rel.y],
             }
@@ -250,19 +337,29 @@ def annotate(twin: Twin, spec: DatasetSpec, staged: StagedImage, image_id: int, 
     return anns
 
 
+def open_block_stage(twin: Twin, spec: DatasetSpec, block: int) -> tuple[list[str], BlockLooks]:
+    """Reset ``twin`` to block ``block``'s stage: its trolley builds, people, textures and props.
+
+    Returns the pool's trolley states and the looks its images pick from.
+    """
+    rng = np.random.default_rng([spec.seed, block, 1])
+    variants = [v.name for v in twin.trolley_cfg.variants]
+    scene = _stage_scene(load_scene("default"), spec, rng, variants)
+    builds = pool_builds(spec, block, len(scene.trolleys), twin.trolley_cfg, rng)
+    twin.reset(int(rng.integers(2**31)), scene, builds)
+    looks = block_looks(twin, spec, rng)
+    return [t.state for t in scene.trolleys], looks
+
+
 def render_block(out: Path, spec: DatasetSpec, block: int) -> dict:
     """Render one block of images into ``out/images`` and write its labels; returns them."""
-    rng = np.random.default_rng([spec.seed, block, 1])
     first, last = block * spec.block_size, min(spec.count, (block + 1) * spec.block_size)
     images, anns = [], []
     t0 = time.perf_counter()
     with Twin() as twin:
-        variants = [v.name for v in twin.trolley_cfg.variants]
-        scene = _stage_scene(load_scene("default"), spec, rng, variants)
-        twin.reset(int(rng.integers(2**31)), scene)
-        pool_states = [t.state for t in scene.trolleys]
+        pool_states, looks = open_block_stage(twin, spec, block)
         for index in range(first, last):
-            staged = stage_image(twin, spec, index, pool_states)
+            staged = stage_image(twin, spec, index, pool_states, looks)
             image = twin.render(staged.camera)
             name = f"images/{index:06d}.jpg"
             cv2.imwrite(str(out / name), cv2.cvtColor(image.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 95])
@@ -343,10 +440,15 @@ def render_dataset(out: Path, spec: DatasetSpec, workers: int = 2, progress: boo
     out.mkdir(parents=True, exist_ok=True)
     manifest = out / "dataset.json"
     spec_dict = dataclasses.asdict(spec)
+    families = load_trolley_families()
+    families_dict = {"held_out": families.held_out, "families": [dataclasses.asdict(f) for f in families.families]}
     if manifest.exists():
-        old = json.loads(manifest.read_text())["spec"]
+        old_manifest = json.loads(manifest.read_text())
+        old = old_manifest["spec"]
         if old != spec_dict:
             raise ValueError(f"{out} holds a dataset rendered with {old}; refusing to mix it with {spec_dict}")
+        if json.loads(json.dumps(old_manifest.get("families"))) != json.loads(json.dumps(families_dict)):
+            raise ValueError(f"{out} was rendered with other trolley families than config/trolley_families.yaml holds now; refusing to mix them")
     (out / "images").mkdir(exist_ok=True)
     (out / "blocks").mkdir(exist_ok=True)
     n_blocks = math.ceil(spec.count / spec.block_size)
@@ -373,6 +475,7 @@ def render_dataset(out: Path, spec: DatasetSpec, workers: int = 2, progress: boo
     paths = merge_blocks(out, spec)
     summary = {
         "spec": spec_dict,
+        "families": families_dict,
         "workers": workers,
         "rendered_now": rendered,
         "wall_time_s": wall,

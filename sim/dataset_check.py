@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections import Counter
 from pathlib import Path
 
 import matplotlib
@@ -14,7 +15,9 @@ import numpy as np  # noqa: E402
 from trolleybot.settings import KEYPOINT_NAMES  # noqa: E402
 
 SPLITS = ("train", "val", "test")
+UNSEEN_SPLIT = "unseen_family"  # optional: datasets rendered before build families lack it
 VISIBILITY_BINS = ((">80%", 0.8, 1.01), ("40-80%", 0.4, 0.8), ("<40%", 0.0, 0.4))
+DISTANCE_BINS = (("1-3 m", 1.0, 3.0), ("3-6 m", 3.0, 6.0), ("6-9 m", 6.0, 9.0), ("9-12 m", 9.0, 12.0 + 1e-9))
 
 
 class DatasetError(ValueError):
@@ -40,7 +43,9 @@ def check_integrity(data_dir: Path) -> dict[str, dict]:
 
     Checks: files exist; image and annotation ids unique across splits; splits disjoint;
     annotations point at images of their split; the category lists the 6 keypoints; each
-    labelled-visible keypoint lies inside its box; boxes inside the image; values in range.
+    labelled-visible keypoint lies inside its box; boxes inside the image; values in range; the
+    held-out build family (``dataset.json``) never in train / val / test, and the
+    ``unseen_family`` split holding that family alone.
 
     Raises
     ------
@@ -49,6 +54,9 @@ def check_integrity(data_dir: Path) -> dict[str, dict]:
     """
     problems: list[str] = []
     splits = {s: _load_split(data_dir, s) for s in SPLITS}
+    if (data_dir / "annotations" / f"{UNSEEN_SPLIT}.json").is_file():
+        splits[UNSEEN_SPLIT] = _load_split(data_dir, UNSEEN_SPLIT)
+    held_out = _held_out_family(data_dir)
     seen_images: dict[int, str] = {}
     seen_anns: set[int] = set()
     for split, coco in splits.items():
@@ -93,14 +101,30 @@ def check_integrity(data_dir: Path) -> dict[str, dict]:
                 problems.append(f"{path}: annotation {aid}: visibility {vf!r} not in (0, 1]")
             if ann.get("state") not in ("idle", "occupied"):
                 problems.append(f"{path}: annotation {aid}: state {ann.get('state')!r} not idle/occupied")
+            family = ann.get("family")
+            if held_out is not None and (family == held_out) != (split == UNSEEN_SPLIT):
+                problems.append(f"{path}: annotation {aid}: family {family!r} in split '{split}' (held-out family: {held_out!r})")
     if problems:
         shown = problems[:50] + ([f"... and {len(problems) - 50} more"] if len(problems) > 50 else [])
         raise DatasetError(f"{data_dir}: {len(problems)} problem(s):\n" + "\n".join(shown))
     return splits
 
 
+def _held_out_family(data_dir: Path) -> str | None:
+    """The held-out build family named in ``dataset.json`` (None for older datasets)."""
+    manifest = data_dir / "dataset.json"
+    if not manifest.is_file():
+        return None
+    try:
+        families = json.loads(manifest.read_text()).get("families")
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise DatasetError(f"{manifest}: not valid JSON: {e}") from None
+    return families.get("held_out") if isinstance(families, dict) else None
+
+
 def dataset_stats(splits: dict[str, dict]) -> dict:
-    """Counts per split and over all: images, instances, visibility bins, states, trolley counts."""
+    """Counts per split and over all: images, instances, visibility bins, states, trolley counts,
+    build families and distance bins."""
     out = {}
     for name, anns, images in [(s, c["annotations"], c["images"]) for s, c in splits.items()] + [
         ("all", [a for c in splits.values() for a in c["annotations"]], [i for c in splits.values() for i in c["images"]])
@@ -113,6 +137,8 @@ def dataset_stats(splits: dict[str, dict]) -> dict:
             "low_visibility_fraction": float((vis < 0.4).mean()) if len(vis) else 0.0,
             "states": {s: sum(a["state"] == s for a in anns) for s in ("idle", "occupied")},
             "trolley_count": {str(n): sum(i["trolley_count"] == n for i in images) for n in range(4)},
+            "families": dict(sorted(Counter(a.get("family", "unknown") for a in anns).items())),
+            "distance_bins": {label: sum(lo <= a["distance_m"] < hi for a in anns) for label, lo, hi in DISTANCE_BINS},
         }
     return out
 
@@ -150,6 +176,11 @@ def write_report(data_dir: Path, splits: dict[str, dict], out_dir: Path) -> dict
             f"| {name} | {s['images']} | {s['instances']} | {vb['>80%']} | {vb['40-80%']} | {vb['<40%']} | "
             f"{100 * s['low_visibility_fraction']:.1f}% | {st['idle']} | {st['occupied']} | {'/'.join(str(tc[k]) for k in '0123')} |"
         )
+    families = sorted({f for st in stats.values() for f in st["families"]})
+    lines += ["", "## Trolleys per build family", "", "| split | " + " | ".join(families) + " |", "|---|" + "---|" * len(families)]
+    lines += [f"| {name} | " + " | ".join(str(st["families"].get(f, 0)) for f in families) + " |" for name, st in stats.items()]
+    lines += ["", "## Trolleys per distance", "", "| split | " + " | ".join(label for label, _, _ in DISTANCE_BINS) + " |", "|---|" + "---|" * len(DISTANCE_BINS)]
+    lines += [f"| {name} | " + " | ".join(str(st["distance_bins"][label]) for label, _, _ in DISTANCE_BINS) + " |" for name, st in stats.items()]
     lines += ["", "![histograms](stats.png)", ""]
     (out_dir / "stats.md").write_text("\n".join(lines))
     (out_dir / "stats.json").write_text(json.dumps(stats, indent=2) + "\n")

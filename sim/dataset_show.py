@@ -41,10 +41,40 @@ def draw_annotation(img: np.ndarray, ann: dict, K: np.ndarray, optical2world: np
         cv2.arrowedLine(img, a, b, (255, 255, 255), 1, tipLength=0.3)
     label = f"{ann['yaw_deg']:.0f}deg {ann['distance_m']:.1f}m v{ann['visibility']:.2f}"
     cv2.putText(img, label, (int(x), max(10, int(y) - 3)), cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv2.LINE_AA)
+    cv2.putText(img, ann.get("family", ""), (int(x), max(22, int(y) + 12)), cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv2.LINE_AA)
 
 
-def contact_sheet(data_dir: Path, out_path: Path, n: int = 16, split: str = "train", seed: int = 0, columns: int = 4) -> Path:
-    """Write a PNG grid of ``n`` images of ``split`` with their labels drawn."""
+def choose_images(images: list[dict], by_image: dict[int, list[dict]], n: int, rng: np.random.Generator, family: str | None = None) -> list[int]:
+    """Indices of up to ``n`` images: with ``family``, only images showing that build family;
+    without, every family in turn (so each appears on the sheet), then any image."""
+    families_of = [{a.get("family", "unknown") for a in by_image.get(img["id"], [])} for img in images]
+    order = [int(k) for k in rng.permutation(len(images))]
+    if family is not None:
+        return [k for k in order if family in families_of[k]][:n]
+    pools: dict[str, list[int]] = {}
+    for k in order:
+        for f in sorted(families_of[k]):
+            pools.setdefault(f, []).append(k)
+    chosen: list[int] = []
+    while len(chosen) < n and any(pools.values()):
+        for f in sorted(pools):
+            while pools[f] and pools[f][0] in chosen:
+                pools[f].pop(0)
+            if pools[f] and len(chosen) < n:
+                chosen.append(pools[f].pop(0))
+    chosen += [k for k in order if k not in chosen][: n - len(chosen)]
+    return chosen
+
+
+def contact_sheet(data_dir: Path, out_path: Path, n: int = 16, split: str = "train", seed: int = 0, columns: int = 4, family: str | None = None) -> Path:
+    """Write a PNG grid of ``n`` images of ``split`` with their labels drawn, each trolley named
+    by its build family; ``family`` keeps only images that show that family.
+
+    Raises
+    ------
+    ValueError
+        When the split has no images, or none with ``family``.
+    """
     coco = json.loads((data_dir / "annotations" / f"{split}.json").read_text())
     by_image: dict[int, list[dict]] = {}
     for ann in coco["annotations"]:
@@ -53,7 +83,9 @@ def contact_sheet(data_dir: Path, out_path: Path, n: int = 16, split: str = "tra
     if not images:
         raise ValueError(f"{data_dir}: split {split!r} has no images")
     rng = np.random.default_rng(seed)
-    chosen = rng.choice(len(images), size=min(n, len(images)), replace=False)
+    chosen = choose_images(images, by_image, n, rng, family)
+    if not chosen:
+        raise ValueError(f"{data_dir}: split {split!r} has no image with a trolley of family {family!r}")
     tiles = []
     for k in chosen:
         info = images[int(k)]

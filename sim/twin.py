@@ -9,18 +9,20 @@ tests only.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Sequence
 from pathlib import Path
 from dataclasses import dataclass, field
 from typing import Literal
 
+import cv2
 import numpy as np
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.camera_model import PinholeCamera
-from trolleybot.frames import Pose2, quaternion_from_rotation
+from trolleybot.frames import Pose2, quaternion_from_rotation, transform_from
 from trolleybot.settings import (
     CameraConfig,
     MissionConfig,
@@ -33,7 +35,7 @@ from trolleybot.settings import (
     load_scene,
     load_trolley,
 )
-from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame
+from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
 from trolleybot.sim.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.hall import HallBodies, build_hall
 from trolleybot.sim.labels import KeypointLabels, keypoint_labels
@@ -144,6 +146,7 @@ class _Episode:
     last_render_trolleys: tuple[TrolleyTruth, ...] = ()
     last_camera: PinholeCamera | None = None
     body_kinds: dict[int, Literal["obstacle", "person", "trolley"]] = field(default_factory=dict)
+    props: list[int] = field(default_factory=list)  # dataset distractors (add_props)
 
 
 class Twin:
@@ -445,11 +448,54 @@ class Twin:
         _, truth = self.camera.render(camera, self._optical2world(camera), ep.t, ep.rng, self.lighting, depth_noise=False)
         return truth
 
-    def set_hall_colours(self, floor_rgba: tuple[float, float, float, float], wall_rgba: tuple[float, float, float, float]) -> None:
-        """Tint the floor texture and recolour the walls (dataset randomisation)."""
+    def set_hall_colours(
+        self,
+        floor_rgba: tuple[float, float, float, float],
+        wall_rgba: tuple[float, float, float, float],
+        floor_texture: int | None = None,
+        wall_texture: int | None = None,
+    ) -> None:
+        """Tint the floor texture and recolour the walls (dataset randomisation); a texture id
+        from :meth:`load_texture` replaces the floor's or the walls' texture."""
         ep = self._episode()
         self.client.changeVisualShape(ep.hall.floor, -1, rgbaColor=list(floor_rgba))
-        self.client.changeVisualShape(ep.hall.walls, -1, rgbaColor=list(wall_rgba))
+        if floor_texture is not None:
+            self.client.changeVisualShape(ep.hall.floor, -1, textureUniqueId=floor_texture)
+        # the walls body is several boxes; each is its own visual shape
+        for k in range(len(self.client.getVisualShapeData(ep.hall.walls))):
+            kw = {"textureUniqueId": wall_texture} if wall_texture is not None else {}
+            self.client.changeVisualShape(ep.hall.walls, -1, shapeIndex=k, rgbaColor=list(wall_rgba), **kw)
+
+    def load_texture(self, rgb: np.ndarray, name: str) -> int:
+        """Load an ``(H, W, 3)`` uint8 RGB image as a texture for this episode; returns its id."""
+        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+            raise ValueError(f"texture must be (H, W, 3) uint8, got {rgb.shape} {rgb.dtype}")
+        path = Path(self._workdir.name) / f"{name}-{hashlib.sha1(rgb.tobytes()).hexdigest()[:12]}.png"
+        cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+        return self.client.loadTexture(str(path))
+
+    def add_props(self, props: Sequence[list]) -> tuple[int, ...]:
+        """Add static props (each a list of ``(kind, size, link2body, rgba)`` primitives, see
+        :mod:`trolleybot.sim.props`) out of sight; returns their body ids.
+
+        They count as obstacles and stay until the next :meth:`reset`. Stand one on the floor
+        with :meth:`place_prop`.
+        """
+        ep = self._episode()
+        bodies = tuple(static_body(self.client, parts) for parts in props)
+        for b in bodies:
+            self.place_prop(b, None)
+        ep.props.extend(bodies)
+        ep.body_kinds.update({b: "obstacle" for b in bodies})
+        return bodies
+
+    def place_prop(self, body: int, pose: Pose2 | None) -> None:
+        """Stand prop ``body`` at ``pose`` on the floor (``None``: far below it, out of sight)."""
+        frame = pose.to_transform() if pose is not None else transform_from(np.eye(3), np.array([0.0, 0.0, -100.0]))
+        set_base_frame(self.client, body, frame)
+
+    def prop_bodies(self) -> tuple[int, ...]:
+        return tuple(self._episode().props)
 
     def static_bodies(self) -> tuple[int, ...]:
         """Obstacle bodies of the hall (walls, pillars, benches, corral)."""

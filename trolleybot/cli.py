@@ -135,7 +135,8 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
     a = stats["all"]
     print(
         f"dataset {data}: OK, {a['images']} images, {a['instances']} trolleys, visibility bins {a['visibility_bins']} "
-        f"({100 * a['low_visibility_fraction']:.1f}% below 40%); report in {args.out or data / 'report'}"
+        f"({100 * a['low_visibility_fraction']:.1f}% below 40%), families {a['families']}, distances {a['distance_bins']}; "
+        f"report in {args.out or data / 'report'}"
     )
     return 0
 
@@ -145,7 +146,7 @@ def _cmd_dataset_show(args: argparse.Namespace) -> int:
 
     data = Path(args.dir)
     out = Path(args.out) if args.out else data / f"contact_sheet_{args.split}.png"
-    contact_sheet(data, out, n=args.n, split=args.split, seed=args.seed)
+    contact_sheet(data, out, n=args.n, split=args.split, seed=args.seed, family=args.family)
     print(f"wrote {out}")
     return 0
 
@@ -350,8 +351,9 @@ def build_parser() -> argparse.ArgumentParser:
     show = dataset_sub.add_parser("show", help="contact sheet PNG with boxes, keypoints and yaw arrows")
     show.add_argument("dir", help="dataset folder")
     show.add_argument("--n", type=int, default=16, help="images on the sheet (default: 16)")
-    show.add_argument("--split", default="train", choices=["train", "val", "test"])
+    show.add_argument("--split", default="train", choices=["train", "val", "test", "unseen_family"])
     show.add_argument("--seed", type=int, default=0, help="which images (default: 0)")
+    show.add_argument("--family", default=None, help="only images with a trolley of this build family (default: every family in turn)")
     show.add_argument("--out", default=None, help="PNG path (default: DIR/contact_sheet_SPLIT.png)")
     show.set_defaults(func=_cmd_dataset_show)
 

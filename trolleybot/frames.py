@@ -60,6 +60,12 @@ def rotation_z(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def rotation_x(roll: float) -> np.ndarray:
+    """``(3, 3)`` rotation about x by ``roll`` rad (positive tips y toward +z)."""
+    c, s = math.cos(roll), math.sin(roll)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
 def rotation_y(pitch: float) -> np.ndarray:
     """``(3, 3)`` rotation about y by ``pitch`` rad (positive tips x toward -z)."""
     c, s = math.cos(pitch), math.sin(pitch)

@@ -129,7 +129,8 @@ def flip_sample(image: np.ndarray, boxes: np.ndarray, kpts: np.ndarray, yaw_deg:
 
 
 def photometric(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Exposure, contrast, colour gains, sensor noise and occasional blur on a uint8 RGB image."""
+    """Exposure, contrast, colour gains (white balance), sensor noise, occasional blur (focus or
+    motion) and JPEG loss on a uint8 RGB image."""
     x = image.astype(np.float32)
     gain = rng.uniform(0.7, 1.3) * rng.uniform(0.92, 1.08, 3)
     contrast = rng.uniform(0.8, 1.2)
@@ -149,6 +150,10 @@ def photometric(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         if rng.random() < 0.5:
             kernel = kernel.T
         x = cv2.filter2D(x, -1, kernel)
+    if rng.random() < 0.3:  # compression of a camera stream sent over the network
+        ok, buf = cv2.imencode(".jpg", x, [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(35, 90))])
+        if ok:
+            x = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)
     return x
 
 

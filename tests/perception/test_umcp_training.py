@@ -99,7 +99,7 @@ def test_evaluate_reports_the_tables_for_the_onnx_model(overfit, tiny_dataset, t
     export_onnx(model, tmp_path / "m.onnx", HW)
     report = run_evaluate(tmp_path / "m.onnx", tiny_dataset, tmp_path / "eval", ablation=[tmp_path / "m.onnx"], split="train")
     o = report["overall"]
-    assert set(o) == {"map50_95", "pck_0_01", "aae_deg", "params_m", "gflops", "latency_ms"}
+    assert set(o) == {"map50", "map50_95", "pck_0_01", "pck_0_01_visible", "aae_deg", "flip_rate", "swap_rate", "recall", "params_m", "gflops", "latency_ms", "unseen_family"}
     # the whole train split: the 8 overfit images and a few the model has not fitted
     assert o["map50_95"] > 0.3 and o["pck_0_01"] > 0.3
     assert 2.0 < o["params_m"] <= 3.62 and 0 < o["gflops"] < 5.38 and o["latency_ms"] > 0

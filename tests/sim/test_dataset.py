@@ -15,12 +15,15 @@ from trolleybot.cli import main
 from trolleybot.frames import Pose2
 from trolleybot.settings import KEYPOINT_NAMES, load_scene
 from trolleybot.sim.camera import Lighting
-from trolleybot.sim.dataset import DatasetSpec, StagedImage, _stage_scene, annotate, render_dataset, stage_image
+from trolleybot.sim.dataset import SPLITS, DatasetSpec, StagedImage, _stage_scene, annotate, open_block_stage, render_dataset, stage_image
+from trolleybot.sim.trolley_build import load_trolley_families
 from trolleybot.sim.twin import Twin
 
 pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
-SPEC = DatasetSpec(count=12, seed=5, block_size=6)
+# seed 4: block 0 draws the held-out family (the unseen_family split), block 1 the others
+SPEC = DatasetSpec(count=12, seed=4, block_size=6, unseen_fraction=0.5)
+HELD_OUT = load_trolley_families().held_out
 
 
 def _load(out, split):
@@ -29,7 +32,7 @@ def _load(out, split):
 
 def _all(out):
     images, anns = [], []
-    for split in ("train", "val", "test"):
+    for split in SPLITS:
         d = _load(out, split)
         images += d["images"]
         anns += d["annotations"]
@@ -45,7 +48,7 @@ def rendered(tmp_path_factory):
 
 def test_coco_keypoint_schema(rendered):
     image_ids = set()
-    for split in ("train", "val", "test"):
+    for split in SPLITS:
         coco = _load(rendered, split)
         assert {"info", "licenses", "categories", "images", "annotations"} <= coco.keys()
         (cat,) = coco["categories"]
@@ -63,6 +66,7 @@ def test_coco_keypoint_schema(rendered):
             assert set(ann["keypoints"][2::3]) <= {0, 1, 2}
             assert 0 < ann["visibility"] <= 1.0 + 1e-9
             assert ann["state"] in ("idle", "occupied")
+            assert isinstance(ann["family"], str) and ann["family"]
             assert 1.0 - 0.6 < ann["distance_m"] < 12.0 + 0.6
             assert -180 <= ann["yaw_deg"] <= 180 and -180 <= ann["observation_angle_deg"] <= 180
     assert image_ids == set(range(SPEC.count))
@@ -77,6 +81,15 @@ def test_visible_keypoints_inside_their_box(rendered):
         for u, v, vis in kps:
             if vis == 2:
                 assert x - 2.5 <= u <= x + w + 1.5 and y - 2.5 <= v <= y + h + 1.5
+
+
+def test_the_held_out_family_is_its_own_split_and_never_in_train_val_test(rendered):
+    assert SPEC.block_is_unseen(0) and not SPEC.block_is_unseen(1)
+    unseen = _load(rendered, "unseen_family")
+    assert {i["id"] for i in unseen["images"]} == set(range(6))
+    assert unseen["annotations"] and {a["family"] for a in unseen["annotations"]} == {HELD_OUT}
+    seen = [a for split in ("train", "val", "test") for a in _load(rendered, split)["annotations"]]
+    assert seen and HELD_OUT not in {a["family"] for a in seen}
 
 
 def test_same_seed_same_dataset_with_other_workers_and_after_resume(rendered, tmp_path):
@@ -102,14 +115,12 @@ def test_refuses_to_mix_specs(rendered):
 def test_labels_agree_with_the_render():
     """Stage the images again in a fresh twin: boxes cover trolley pixels, keypoints lie on them."""
     spec = SPEC
-    rng = np.random.default_rng([spec.seed, 0, 1])
     with Twin() as twin:
-        scene = _stage_scene(load_scene("default"), spec, rng, [v.name for v in twin.trolley_cfg.variants])
-        twin.reset(0, scene)
-        states = [t.state for t in scene.trolleys]
         checked = 0
         for index in range(12):
-            staged = stage_image(twin, spec, index, states)
+            if index % spec.block_size == 0:
+                states, looks = open_block_stage(twin, spec, index // spec.block_size)
+            staged = stage_image(twin, spec, index, states, looks)
             twin.render(staged.camera)
             truth = twin.frame_truth()
             in_view = [twin.trolley_bodies()[i] for i in staged.trolleys]
@@ -152,12 +163,28 @@ def test_show_writes_a_contact_sheet(rendered, tmp_path):
     assert main(["dataset", "show", str(rendered), "--n", "4", "--split", "train", "--out", str(out)]) == 0
     sheet = cv2.imread(str(out))
     assert sheet is not None and sheet.shape[1] == 4 * 640
+    assert main(["dataset", "show", str(rendered), "--n", "2", "--split", "unseen_family", "--family", HELD_OUT, "--out", str(out)]) == 0
+    assert main(["dataset", "show", str(rendered), "--split", "train", "--family", HELD_OUT, "--out", str(out)]) == 2
+
+
+def test_show_puts_every_family_on_the_sheet():
+    from trolleybot.sim.dataset_show import choose_images
+
+    images = [{"id": i} for i in range(10)]
+    by_image = {i: [{"family": "a"}] for i in range(8)} | {8: [{"family": "b"}], 9: [{"family": "c"}, {"family": "a"}]}
+    chosen = choose_images(images, by_image, 3, np.random.default_rng(0))
+    assert len(chosen) == 3 and {8, 9} <= set(chosen)
+    assert choose_images(images, by_image, 5, np.random.default_rng(0), family="b") == [8]
 
 
 def test_check_passes_and_reports(rendered, tmp_path):
     assert main(["dataset", "check", str(rendered), "--out", str(tmp_path)]) == 0
     stats = json.loads((tmp_path / "stats.json").read_text())
     assert stats["all"]["images"] == SPEC.count
+    assert HELD_OUT in stats["unseen_family"]["families"] and HELD_OUT not in stats["train"]["families"]
+    assert sum(stats["all"]["families"].values()) == stats["all"]["instances"]
+    assert sum(stats["all"]["distance_bins"].values()) <= stats["all"]["instances"]
+    assert "## Trolleys per build family" in (tmp_path / "stats.md").read_text()
     assert sum(stats["all"]["visibility_bins"].values()) == stats["all"]["instances"]
     assert (tmp_path / "stats.md").read_text().startswith("# Dataset")
     assert cv2.imread(str(tmp_path / "stats.png")) is not None
@@ -181,6 +208,11 @@ def test_check_rejects_a_corrupted_label_file(rendered, tmp_path, capsys):
     msg = str(info.value)
     assert f"annotation {ann['id']}: visible keypoint handle_left" in msg
     assert "repeated" in msg and str(path) in msg
+    leaked = json.loads((rendered / "annotations" / "train.json").read_text())
+    leaked["annotations"][0]["family"] = HELD_OUT
+    path.write_text(json.dumps(leaked))
+    with pytest.raises(DatasetError, match=f"family '{HELD_OUT}' in split 'train'"):
+        check_integrity(copy)
     path.write_text("{not json")
     assert main(["dataset", "check", str(copy)]) == 2
     assert "not valid JSON" in capsys.readouterr().err
