@@ -116,15 +116,47 @@ def unseen_family_lines(unseen: dict | None) -> list[str]:
     return ["## Unseen build family", "", intro, "", "| metric | value | bar |", "| --- | ---: | --- |", *metric_rows(unseen, UNSEEN_FAMILY_ROWS, UNSEEN_FAMILY_BARS)]
 
 
+def card_sections(text: str) -> dict[str, str]:
+    """``{"## Title": body}`` of a Markdown card's level-2 sections, bodies without their title."""
+    sections: dict[str, str] = {}
+    title = None
+    for line in text.splitlines():
+        if line.startswith("## "):
+            title = line.strip()
+            sections[title] = ""
+        elif title is not None:
+            sections[title] += line + "\n"
+    return {k: v.strip("\n") for k, v in sections.items()}
+
+
 def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None, data_dir: Path) -> str:
-    """Write the Markdown card for ``model`` from an evaluation report and the training run."""
+    """Write the Markdown card for ``model`` from an evaluation report and the training run.
+
+    Without a training run (``run_dir`` None, e.g. an existing model scored on a new dataset),
+    the card keeps what its previous version says of the model's training data and training,
+    and of the ablation when no ablation model was evaluated now: those describe how the model
+    was made, which a new evaluation does not change.
+    """
     sha = file_sha256(model)
     manifest = json.loads((data_dir / "dataset.json").read_text()) if (data_dir / "dataset.json").exists() else {}
     summary = json.loads((run_dir / "summary.json").read_text()) if run_dir and (run_dir / "summary.json").exists() else {}
+    previous = card_sections(Path(card).read_text()) if Path(card).is_file() and not summary else {}
     m = report["main"]
     o = report["overall"]
     spec = manifest.get("spec", {})
     cfg = summary.get("config", {})
+    render = f"`trolleybot dataset render --out {data_dir} --count {spec.get('count', '?')} --seed {spec.get('seed', '?')}`"
+    data_text = previous.get("## Data") or (
+        f"Synthetic images of the PyBullet twin: {render} (splits by image: {1 - spec.get('val_fraction', 0.1) - spec.get('test_fraction', 0.1):.0%} "
+        f"train, {spec.get('val_fraction', 0.1):.0%} val, {spec.get('test_fraction', 0.1):.0%} test)."
+    )
+    training_text = previous.get("## Training") or (
+        f"`trolleybot train --data {cfg.get('data', data_dir)} --out {cfg.get('out', run_dir)}"
+        + (" --ablation" if cfg.get("ablation") else "")
+        + f"` (seed {cfg.get('seed', 0)}, batch {cfg.get('batch', '?')}, stage 1 up to {cfg.get('stage1_epochs', '?')} epochs, "
+        f"stage 2 up to {cfg.get('stage2_epochs', '?')} epochs; wall time {_minutes(summary.get('wall_time_s'))} for the last invocation), then "
+        f"`trolleybot export {cfg.get('out', run_dir)}/best.pt --out {model}`."
+    )
     lines = [
         "# UMCP trolley model",
         "",
@@ -140,22 +172,15 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         "## Data",
         "",
-        (
-            f"Synthetic images of the PyBullet twin: `trolleybot dataset render --out {data_dir} --count {spec.get('count', '?')} "
-            f"--seed {spec.get('seed', '?')}` (splits by image: {1 - spec.get('val_fraction', 0.1) - spec.get('test_fraction', 0.1):.0%} "
-            f"train, {spec.get('val_fraction', 0.1):.0%} val, {spec.get('test_fraction', 0.1):.0%} test). Metrics below are on the "
-            f"held-out test split, {m['images']} images."
-        ),
+        data_text,
         "",
         "## Training",
         "",
-        f"`trolleybot train --data {cfg.get('data', data_dir)} --out {cfg.get('out', run_dir)}"
-        + (" --ablation" if cfg.get("ablation") else "")
-        + f"` (seed {cfg.get('seed', 0)}, batch {cfg.get('batch', '?')}, stage 1 up to {cfg.get('stage1_epochs', '?')} epochs, "
-        f"stage 2 up to {cfg.get('stage2_epochs', '?')} epochs; wall time {_minutes(summary.get('wall_time_s'))} for the last invocation), then "
-        f"`trolleybot export {cfg.get('out', run_dir)}/best.pt --out {model}`.",
+        training_text,
         "",
         f"## Metrics ({report['split']} split)",
+        "",
+        f"Evaluated on {render}: split `{report['split']}`, {m['images']} images.",
         "",
         f"Command: `{report['command']}` on {report['machine']['cpu']} ({report['machine']['cpu_count']} CPUs).",
         "",
@@ -169,11 +194,13 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         "## Ablation (AAE, degrees)",
         "",
-        "| variant | OFEM | yaw loss | yaw target | AAE |",
-        "| --- | :---: | --- | --- | ---: |",
     ]
-    for r in report["ablation"]:
-        lines.append(f"| {r['variant']} | {'yes' if r['ofem'] else 'no'} | {r['yaw_loss']} | {r['yaw_target']} | {_shown('aae_deg', r['aae_deg'])} |")
+    if len(report["ablation"]) < 2 and "## Ablation (AAE, degrees)" in previous:
+        lines.append(previous["## Ablation (AAE, degrees)"])
+    else:
+        lines += ["| variant | OFEM | yaw loss | yaw target | AAE |", "| --- | :---: | --- | --- | ---: |"]
+        for r in report["ablation"]:
+            lines.append(f"| {r['variant']} | {'yes' if r['ofem'] else 'no'} | {r['yaw_loss']} | {r['yaw_target']} | {_shown('aae_deg', r['aae_deg'])} |")
     lines += [
         "",
         "## Limits",

@@ -174,14 +174,50 @@ def _cmd_train(args: argparse.Namespace) -> int:
         warm_start=args.warm_start,
         lr=args.lr,
         bf16={"auto": None, "bf16": True, "fp32": False}[args.precision],
+        time_budget_min=args.time_budget_min,
     )
+    if args.time_budget_min is not None and not args.time_budget_min > 0:
+        raise ValueError(f"--time-budget-min must be > 0, got {args.time_budget_min}")
     summary = train(cfg, resume=args.resume, progress=not args.quiet)
     best = summary["best"]
     print(
         f"train: {summary['epochs']} epochs in {summary['wall_time_s'] / 60:.1f} min; best val mAP50-95 {best['map50_95']:.3f}, "
-        f"PCK@0.01 {best['pck_0_01']:.3f}, AAE {best['aae_deg']:.2f} deg; wrote {args.out}/best.pt"
+        f"PCK@0.01 {best['pck_0_01']:.3f} (visible {best.get('pck_0_01_visible', float('nan')):.3f}), AAE {best['aae_deg']:.2f} deg; "
+        f"wrote {args.out}/best.pt and the compact {args.out}/weights.pt"
     )
+    if args.export:
+        from trolleybot.perception.umcp.export import export_onnx, load_checkpoint
+
+        facts = export_onnx(load_checkpoint(Path(args.out) / "best.pt"), Path(args.export), cfg.input_hw)
+        print(f"exported {facts['path']} (sha256 {facts['sha256'][:12]}...)")
     return 0
+
+
+def _cmd_weights(args: argparse.Namespace) -> int:
+    try:
+        from trolleybot.perception.umcp.weights import load_weights, save_weights, weights_from_onnx
+    except ImportError as e:
+        print(f"trolleybot weights: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+        return 2
+    if args.weights_cmd == "from-onnx":
+        legs = []
+        if args.legs:
+            legs = json.loads(Path(args.legs).read_text())
+            if not isinstance(legs, list) or not all(isinstance(leg, dict) for leg in legs):
+                raise ValueError(f"{args.legs}: expected a JSON list of training legs (objects)")
+        model = weights_from_onnx(Path(args.model))
+        out = save_weights(Path(args.out), model, tuple(json.loads(_onnx_meta(Path(args.model))["trolleybot.input_hw"])), legs)
+        print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, {len(legs)} training legs)")
+        return 0
+    _, ck = load_weights(Path(args.file))
+    print(json.dumps({"variant": ck["variant"], "input_hw": ck["input_hw"], "legs": ck["legs"]}, indent=2))
+    return 0
+
+
+def _onnx_meta(path: Path) -> dict[str, str]:
+    import onnx
+
+    return {p.key: p.value for p in onnx.load(str(path), load_external_data=False).metadata_props}
 
 
 def _parse_hw(text: str) -> tuple[int, int]:
@@ -367,7 +403,13 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--stage2-epochs", type=int, default=3, help="most epochs of stage 2, yaw (default: 3)")
     tr.add_argument("--stages", default="1,2", help="stages to run (default: 1,2)")
     tr.add_argument("--init", default=None, help="stage-1 checkpoint to start stage 2 from (ablations)")
-    tr.add_argument("--warm-start", default=None, help="start stage 1 from this checkpoint's weights with a fresh schedule (train longer)")
+    tr.add_argument(
+        "--warm-start",
+        default=None,
+        help="start from these weights with a fresh schedule: a weights file (models/umcp_weights.pt), an exported .onnx or a checkpoint",
+    )
+    tr.add_argument("--time-budget-min", type=float, default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
+    tr.add_argument("--export", default=None, help="export the trained model to this ONNX file at the end")
     tr.add_argument("--lr", type=float, default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")
     tr.add_argument(
         "--precision",
@@ -381,6 +423,17 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--resume", action="store_true", help="continue from OUT/last.pt")
     tr.add_argument("--quiet", action="store_true", help="no progress bar")
     tr.set_defaults(func=_cmd_train)
+
+    wt = sub.add_parser("weights", help="compact weights files that carry training across machines (models/umcp_weights.pt)")
+    wt_sub = wt.add_subparsers(dest="weights_cmd", required=True)
+    wfo = wt_sub.add_parser("from-onnx", help="recover torch weights from an exported model (folded batch norms come back exact)")
+    wfo.add_argument("model", help="exported .onnx model")
+    wfo.add_argument("--out", required=True, help="weights file to write")
+    wfo.add_argument("--legs", default=None, help="JSON list of the training legs that made the model")
+    wfo.set_defaults(func=_cmd_weights)
+    wsh = wt_sub.add_parser("show", help="print a weights file's variant, input and training legs")
+    wsh.add_argument("file", help="weights file")
+    wsh.set_defaults(func=_cmd_weights)
 
     ex = sub.add_parser("export", help="export a checkpoint to static-shape ONNX (opset 17) with metadata")
     ex.add_argument("checkpoint", help="training checkpoint, e.g. runs/umcp/best.pt")
@@ -479,7 +532,7 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as e:
         print(f"trolleybot: config error: {e}", file=sys.stderr)
         return 2
-    except ValueError as e:
+    except (ValueError, FileNotFoundError) as e:
         print(f"trolleybot: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -56,17 +56,18 @@ class Stage2Config:
     bf16: bool | None = None  # bf16 autocast; None: where the CPU has bf16 natively (precision.py)
     limit_train: int | None = None
     limit_val: int | None = 400
+    keep_branch: tuple[str, ...] = ()  # variants whose orientation branch starts from ``init`` (a warm start), not afresh
 
 
 def _branch_modules(model: UMCP) -> list[torch.nn.Module]:
     return [model.head.yaw_feat, model.head.yaw_enhance, model.head.yaw_out]
 
 
-def _variant_model(name: str, shared: dict[str, torch.Tensor], input_hw: tuple[int, int], seed: int) -> UMCP:
+def _variant_model(name: str, shared: dict[str, torch.Tensor], input_hw: tuple[int, int], seed: int, keep_branch: bool = False) -> UMCP:
     torch.manual_seed(seed)
     model = build_model(name, input_hw)
     own = model.state_dict()
-    yaw_keys = {k for k in own if k.startswith(("head.yaw_feat", "head.yaw_enhance", "head.yaw_out"))}
+    yaw_keys = set() if keep_branch else {k for k in own if k.startswith(("head.yaw_feat", "head.yaw_enhance", "head.yaw_out"))}
     model.load_state_dict({k: v for k, v in shared.items() if k in own and k not in yaw_keys}, strict=False)
     model.eval()
     for p in model.parameters():
@@ -84,8 +85,13 @@ def _targets(batch: dict[str, torch.Tensor], yaw_obs: torch.Tensor, yaw_cam: tor
     return torch.from_numpy(t.reshape(*batch["mask"].shape, -1))
 
 
-def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = True) -> dict[str, dict]:
-    """Train the orientation branch of each variant in ``cfg.variants``; returns their best val metrics."""
+def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = True, deadline: float | None = None) -> dict[str, dict]:
+    """Train the orientation branch of each variant in ``cfg.variants``; returns their best val metrics.
+
+    ``deadline`` (``time.perf_counter()`` seconds) ends training early: the epoch under way stops,
+    is validated and saved, and no further epoch starts. At least 20 iterations run, so that every
+    variant has a branch to save.
+    """
     from tqdm import tqdm
     from trolleybot.perception.umcp.train import (
         EMA,
@@ -102,12 +108,12 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
     init = torch.load(cfg.init, map_location="cpu", weights_only=False)
     shared = init["ema"]
     names = list(cfg.variants)
-    models = {n: _variant_model(n, shared, cfg.input_hw, cfg.seed) for n in names}
+    models = {n: _variant_model(n, shared, cfg.input_hw, cfg.seed, n in cfg.keep_branch) for n in names}
     base = models[names[0]]
     emas = {n: EMA(m, cfg.ema_decay) for n, m in models.items()}
     params = {n: [p for p in m.parameters() if p.requires_grad] for n, m in models.items()}
     opts = {n: torch.optim.AdamW(params[n], lr=cfg.lr, weight_decay=cfg.weight_decay) for n in names}
-    state = {"epoch": 0, "iter": 0, "history": [], "best": {n: math.inf for n in names}, "bad": {n: 0 for n in names}, "done": {n: False for n in names}}
+    state = {"epoch": 0, "iter": 0, "images": 0, "history": [], "best": {n: math.inf for n in names}, "bad": {n: 0 for n in names}, "done": {n: False for n in names}}
     if resume and (out / "last.pt").exists():
         ck = torch.load(out / "last.pt", map_location="cpu", weights_only=False)
         for n in names:
@@ -124,7 +130,8 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
     iters = len(train_split) // cfg.batch
     total = iters * cfg.epochs
     results: dict[str, dict] = {}
-    while state["epoch"] < cfg.epochs and not all(state["done"].values()):
+    out_of_time = False
+    while state["epoch"] < cfg.epochs and not all(state["done"].values()) and not out_of_time:
         rng = np.random.default_rng([cfg.seed, 2, state["epoch"]])
         order = rng.permutation(len(train_split))
         for n in names:
@@ -136,7 +143,11 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
         pending = pool.submit(_batch_pair, train_split, order[: cfg.batch], spec, rng)
         t0 = time.perf_counter()
         bar = tqdm(range(iters), disable=not progress, desc=f"stage 2 epoch {state['epoch'] + 1}/{cfg.epochs}", unit="it")
+        done = 0
         for k in bar:
+            if deadline is not None and time.perf_counter() > deadline and done >= 20:
+                out_of_time = True
+                break
             batch, yaw_obs, yaw_cam = pending.result()
             if k + 1 < iters:
                 pending = pool.submit(_batch_pair, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
@@ -161,16 +172,18 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
                 emas[n].update(models[n])
                 sums[n] += float(loss.detach()) / LossWeights().yaw
             state["iter"] += 1
+            state["images"] = state.get("images", 0) + len(batch["images"])
+            done += 1
             if k % 10 == 0:
                 bar.set_postfix({n[:10]: f"{sums[n] / (k + 1):.3f}" for n in active})
         bar.close()
-        pool.shutdown()
+        pool.shutdown(cancel_futures=True)
         train_time = time.perf_counter() - t0
         state["epoch"] += 1
         for n in active:
             v = get_variant(n)
             metrics = evaluate(image_results(val_split, predict_split(emas[n].module, val_split), v.yaw_target), GROUPS, 0.25)["overall"]
-            row = {"variant": n, "epoch": state["epoch"], "lr": lr, "train_yaw": sums[n] / iters, "train_s": round(train_time, 1), "val_aae_deg": metrics["aae_deg"], "val_yaw_p90_deg": metrics["yaw_p90_deg"]}
+            row = {"variant": n, "epoch": state["epoch"], "epoch_fraction": round(done / iters, 3), "lr": lr, "train_yaw": sums[n] / max(done, 1), "train_s": round(train_time, 1), "val_aae_deg": metrics["aae_deg"], "val_yaw_p90_deg": metrics["yaw_p90_deg"]}
             state["history"].append(row)
             aae = float(np.nan_to_num(metrics["aae_deg"], nan=1e9))  # nothing detected: worst, but kept
             if aae < state["best"][n]:

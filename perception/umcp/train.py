@@ -28,6 +28,7 @@ from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_
 from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
 from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
 from trolleybot.perception.umcp.precision import resolve_bf16
+from trolleybot.perception.umcp.weights import calibrate_batch_norms, save_weights, warm_start_weights
 
 
 @dataclass(frozen=True)
@@ -55,8 +56,12 @@ class TrainConfig:
     init: str | None = None  # stage-1 checkpoint to start stage 2 from (skips stage 1)
     stages: tuple[int, ...] = (1, 2)
     ablation: bool = False  # stage 2 also trains every other registered variant's orientation branch
-    warm_start: str | None = None  # start stage 1 from this checkpoint's weights (a fresh schedule: longer training)
+    warm_start: str | None = None  # weights file, ONNX model or checkpoint to start from (a fresh schedule)
+    time_budget_min: float | None = None  # wall time for both stages (stage 1 gets STAGE1_SHARE); None: epochs decide
     loss: LossWeights = field(default_factory=LossWeights)
+
+
+STAGE1_SHARE = 0.8  # of a time budget: detection and keypoints cost more to learn than the yaw branch
 
 
 class EMA:
@@ -151,10 +156,12 @@ def fitness(stage: int, m: dict) -> float:
     return -m["aae_deg"]
 
 
-def _lr_at(it: int, total: int, peak: float, warmup: int) -> float:
+def _lr_at(it: int, total: int, peak: float, warmup: int, time_fraction: float = 0.0) -> float:
+    """Warm-up, then cosine decay to 2 % of ``peak`` over the iterations or, under a time budget,
+    over the time (``time_fraction`` of the budget spent), whichever runs out first."""
     if it < warmup:
         return peak * (it + 1) / warmup
-    frac = (it - warmup) / max(1, total - warmup)
+    frac = max((it - warmup) / max(1, total - warmup), time_fraction)
     return peak * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * min(1.0, frac))))
 
 
@@ -165,10 +172,13 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
     if not (resume and (out / "config.json").exists()):
         (out / "config.json").write_text(json.dumps(asdict(cfg), indent=2))
     t_start = time.perf_counter()
+    cpu_start = time.process_time()
+    budget_s = None if cfg.time_budget_min is None else 60.0 * cfg.time_budget_min
+    share = STAGE1_SHARE if 2 in cfg.stages else 1.0
     init = cfg.init
     history: list[dict] = []
     if 1 in cfg.stages and not cfg.init:
-        history = train_stage1(cfg, resume, progress)
+        history = train_stage1(cfg, resume, progress, deadline=None if budget_s is None else t_start + share * budget_s)
         init = str(out / "best_stage1.pt")
     final = out / "best_stage1.pt"
     stage2: dict[str, dict] = {}
@@ -193,27 +203,76 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             bf16=cfg.bf16,
             limit_train=cfg.limit_train,
             limit_val=cfg.limit_val,
+            # a warm start carries the main variant's yaw branch too; the ablation's start afresh
+            keep_branch=(cfg.variant,) if cfg.warm_start else (),
         )
-        stage2 = train_orientation(s2, resume, progress)
+        stage2 = train_orientation(s2, resume, progress, deadline=None if budget_s is None else t_start + budget_s)
         final = out / "stage2" / cfg.variant / "best.pt"
     best = torch.load(final, map_location="cpu", weights_only=False)
     s1 = torch.load(init, map_location="cpu", weights_only=False)["metrics"] if init else {}
     # detection and keypoints come from stage 1 (frozen since), yaw from stage 2
     best["metrics"] = {**s1, **{k: best["metrics"][k] for k in ("aae_deg", "yaw_p90_deg")}} if stage2 else best["metrics"]
+    leg = training_leg(cfg, history, stage2_images=_stage2_images(out), metrics=best["metrics"], wall_s=time.perf_counter() - t_start, cpu_s=time.process_time() - cpu_start)
+    best["legs"] = _warm_legs(out) + [leg]
     torch.save(best, out / "best.pt")
+    model = build_model(best["variant"], tuple(best["input_hw"]))
+    model.load_state_dict(best["ema"])
+    save_weights(out / "weights.pt", model, tuple(best["input_hw"]), best["legs"])
     summary = {
         "config": asdict(cfg),
         "best": best["metrics"],
         "stage2": {k: {"aae_deg": v["aae_deg"]} for k, v in stage2.items()},
         "wall_time_s": time.perf_counter() - t_start,
         "epochs": len(history),
+        "legs": best["legs"],
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     return summary
 
 
-def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> list[dict]:
-    """Stage 1 (detection + keypoints), resumable per epoch; returns the epoch history."""
+def training_leg(cfg: TrainConfig, history: list[dict], stage2_images: int, metrics: dict, wall_s: float, cpu_s: float) -> dict:
+    """One row of the model's training log: when, where, how much, and what it reached."""
+    from datetime import date
+
+    from trolleybot.report import machine_info
+
+    manifest = Path(cfg.data) / "dataset.json"
+    spec = json.loads(manifest.read_text()).get("spec", {}) if manifest.is_file() else {}
+    machine = machine_info()
+    return {
+        "date": date.today().isoformat(),
+        "machine": f"{machine['cpu']} ({machine['cpu_count']} CPUs)",
+        "device": "cpu",
+        "precision": "bf16" if any(r.get("bf16") for r in history) else "fp32",
+        "data": {"seed": spec.get("seed"), "count": spec.get("count")},
+        "input_hw": list(cfg.input_hw),
+        "warm_start": Path(cfg.warm_start).name if cfg.warm_start else None,
+        "stage1_epochs": round(sum(r.get("epoch_fraction", 1.0) for r in history), 2),
+        "images_seen": int(sum(r.get("images", 0) for r in history)) + stage2_images,
+        "wall_hours": round(wall_s / 3600, 3),
+        "cpu_hours": round(cpu_s / 3600, 3),
+        "val": {k: metrics.get(k) for k in ("map50_95", "pck_0_01_visible", "pck_0_01", "aae_deg")},
+    }
+
+
+def _stage2_images(out: Path) -> int:
+    path = out / "stage2" / "last.pt"
+    if not path.exists():
+        return 0
+    return int(torch.load(path, map_location="cpu", weights_only=False)["state"].get("images", 0))
+
+
+def _warm_legs(out: Path) -> list[dict]:
+    path = out / "warm_start_legs.json"
+    return json.loads(path.read_text()) if path.exists() else []
+
+
+def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, deadline: float | None = None) -> list[dict]:
+    """Stage 1 (detection + keypoints), resumable per epoch; returns the epoch history.
+
+    ``deadline`` (``time.perf_counter()`` seconds) ends the stage early: the epoch under way
+    stops at the next iteration, is validated and saved, and counts as a partial epoch.
+    """
     from tqdm import tqdm
 
     stage = 1
@@ -240,8 +299,12 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
         state = ck["state"]
         optimizer_state = ck["optimizer"]
     elif cfg.warm_start:
-        ck = torch.load(cfg.warm_start, map_location="cpu", weights_only=False)
-        model.load_state_dict(ck["ema"])
+        weights, legs, needs_calibration = warm_start_weights(Path(cfg.warm_start))
+        model.load_state_dict(weights)
+        if needs_calibration:
+            idx = np.random.default_rng([cfg.seed, 99]).choice(len(train_split), size=min(32, len(train_split)), replace=False)
+            calibrate_batch_norms(model, make_batch(train_split, np.sort(idx), spec, None)["images"])
+        (out / "warm_start_legs.json").write_text(json.dumps(legs, indent=2))
         ema = EMA(model, cfg.ema_decay, updates=10_000)  # the weights are trained: no EMA warm-up
     if state["stage_index"] > 0:
         return state["history"]  # stage 1 finished before
@@ -251,6 +314,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
         optimizer.load_state_dict(optimizer_state)
     iters_per_epoch = len(train_split) // cfg.batch
     total_iters = iters_per_epoch * cfg.stage1_epochs
+    t_stage = time.perf_counter()
     while state["epoch"] < cfg.stage1_epochs:
         model.train()
         # one generator per epoch: a resumed run draws the same batches as an uninterrupted one
@@ -262,23 +326,33 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
         # the next batch is augmented in a thread while this one trains (numpy and OpenCV release the GIL)
         pool = ThreadPoolExecutor(1)
         pending = pool.submit(make_batch, train_split, order[: cfg.batch], spec, rng)
+        done = 0
         for k in bar:
+            if deadline is not None and time.perf_counter() > deadline:
+                break
             for gparam in optimizer.param_groups:
-                gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters)
+                spent = 0.0 if deadline is None else (time.perf_counter() - t_stage) / max(1e-9, deadline - t_stage)
+                gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters, spent)
             batch = pending.result()
             if k + 1 < iters_per_epoch:
                 pending = pool.submit(make_batch, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
             loss, parts = stage1_step(model, loss_fn, optimizer, params, batch, bf16, f"stage 1 epoch {state['epoch'] + 1} iteration {k}")
             ema.update(model)
             state["iter"] += 1
+            done += 1
             for name, v in parts.items():
                 sums[name] = sums.get(name, 0.0) + v
             sums["loss"] = sums.get("loss", 0.0) + float(loss.detach())
             if k % 10 == 0:
                 bar.set_postfix(loss=f"{sums['loss'] / (k + 1):.3f}")
         bar.close()
-        pool.shutdown()
+        pool.shutdown(cancel_futures=True)
         train_time = time.perf_counter() - t0
+        out_of_time = done < iters_per_epoch
+        if done == 0:
+            state = {**state, "stage_index": 1}  # no time left for another epoch: stage 1 ends here
+            _save_last(out, model, ema, None, state)
+            break
         metrics = evaluate(image_results(val_split, predict_split(ema.module, val_split), variant.yaw_target), GROUPS, 0.25)["overall"]
         state["epoch"] += 1
         row = {
@@ -286,10 +360,12 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
             "epoch": state["epoch"],
             "lr": optimizer.param_groups[0]["lr"],
             "train_s": round(train_time, 1),
-            "images_per_s": round(iters_per_epoch * cfg.batch / train_time, 2),
+            "images_per_s": round(done * cfg.batch / train_time, 2),
+            "images": done * cfg.batch,
+            "epoch_fraction": round(done / iters_per_epoch, 3),
             "bf16": bf16,
-            **{f"train_{k}": v / iters_per_epoch for k, v in sums.items()},
-            **{f"val_{k}": metrics[k] for k in ("precision", "recall", "map50", "map50_95", "pck_0_01", "aae_deg")},
+            **{f"train_{k}": v / done for k, v in sums.items()},
+            **{f"val_{k}": metrics[k] for k in ("precision", "recall", "map50", "map50_95", "pck_0_01", "pck_0_01_visible", "aae_deg")},
         }
         state["history"].append(row)
         fit = float(np.nan_to_num(fitness(stage, metrics), nan=-1e9))
@@ -299,7 +375,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True) 
             torch.save({"ema": ema.module.state_dict(), "variant": cfg.variant, "input_hw": cfg.input_hw, "stage": stage, "metrics": metrics}, out / "best_stage1.pt")
         else:
             state["bad_epochs"] += 1
-        stop = state["bad_epochs"] >= cfg.patience or state["epoch"] >= cfg.stage1_epochs
+        stop = state["bad_epochs"] >= cfg.patience or state["epoch"] >= cfg.stage1_epochs or out_of_time
         if stop:
             state = {**state, "stage_index": 1}
         _save_last(out, model, ema, None if stop else optimizer, state)

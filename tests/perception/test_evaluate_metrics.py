@@ -127,3 +127,18 @@ def test_the_card_shows_both_pcks_flips_swaps_and_the_unseen_bars(tmp_path):
     assert "| AP50-95 | 1.000 | >= 0.85: met |" in text
     assert "| yaw flips (error > 135 deg) | 50.0 % | <= 2 %: NOT met |" in text
     assert "| AAE (deg, camera ground frame) | 85.00 | <= 10.0: NOT met |" in text
+
+
+def test_a_card_rewritten_without_a_training_run_keeps_how_the_model_was_made(tmp_path):
+    model = tmp_path / "m.onnx"
+    model.write_bytes(b"onnx")
+    card = tmp_path / "m.md"
+    card.write_text(
+        "# UMCP trolley model\n\n## Data\n\nRendered with seed 2026.\n\n## Training\n\nSix epochs on a Xeon.\n\n"
+        "## Metrics (test split)\n\nold figures\n\n## Ablation (AAE, degrees)\n\n| umcp | 16.33 |\n\n## Limits\n\nnone\n"
+    )
+    write_model_card(card, model, _report(None), None, tmp_path)
+    text = card.read_text()
+    assert "## Data\n\nRendered with seed 2026.\n\n## Training\n\nSix epochs on a Xeon.\n" in text
+    assert "| umcp | 16.33 |" in text and "old figures" not in text
+    assert "| PCK@0.01, visible keypoints (v = 2, the paper's) | 1.000 |" in text

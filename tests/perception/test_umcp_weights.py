@@ -1,0 +1,131 @@
+"""Compact weights files and warm starts: the shipped weights reproduce the shipped model, an
+ONNX export gives its weights back, batch-norm calibration keeps the function, and a time budget
+stops training in time with a training leg recorded."""
+
+import json
+import time
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch")
+onnx = pytest.importorskip("onnx")
+
+from trolleybot.perception.onnx_model import UmcpOnnx  # noqa: E402
+from trolleybot.perception.umcp.export import export_onnx, torch_outputs  # noqa: E402
+from trolleybot.perception.umcp.model import build_model  # noqa: E402
+from trolleybot.perception.umcp.weights import (  # noqa: E402
+    calibrate_batch_norms,
+    load_weights,
+    save_weights,
+    warm_start_weights,
+    weights_from_onnx,
+)
+from trolleybot.settings import config_path  # noqa: E402
+
+HW = (96, 128)
+MODELS = config_path("").parent / "models"
+
+
+def _images(n: int = 2, hw: tuple[int, int] = HW) -> np.ndarray:
+    return np.random.default_rng(3).random((n, 3, *hw), dtype=np.float32)
+
+
+def _randomised(hw=HW):
+    """A model whose batch norms are not at their defaults (as after training)."""
+    torch.manual_seed(1)
+    model = build_model("umcp", hw)
+    with torch.no_grad():
+        for m in model.modules():
+            if isinstance(m, torch.nn.BatchNorm2d):
+                m.running_mean.uniform_(-0.3, 0.3)
+                m.running_var.uniform_(0.5, 1.5)
+                m.weight.uniform_(0.7, 1.3)
+                m.bias.uniform_(-0.2, 0.2)
+    return model.eval()
+
+
+def test_the_shipped_weights_reproduce_the_shipped_model():
+    model, ck = load_weights(MODELS / "umcp_weights.pt")
+    assert (MODELS / "umcp_weights.pt").stat().st_size < 10e6
+    assert ck["legs"] and {"date", "machine", "images_seen", "cpu_hours"} <= set(ck["legs"][0])
+    runtime = UmcpOnnx(MODELS / "umcp.onnx")
+    x = _images(1, tuple(ck["input_hw"]))
+    ref, got = torch_outputs(model, x), runtime.run(x)
+    np.testing.assert_allclose(got["scores"], ref["scores"][0], atol=3e-3)
+    np.testing.assert_allclose(got["keypoints"][..., :2], ref["keypoints"][0][..., :2], atol=0.5)  # px; fp16 weights
+    np.testing.assert_allclose(got["boxes"], ref["boxes"][0], atol=0.5)
+
+
+def test_weights_come_back_from_an_onnx_export(tmp_path):
+    model = _randomised()
+    export_onnx(model, tmp_path / "m.onnx", HW)
+    back = weights_from_onnx(tmp_path / "m.onnx")
+    x = _images(1)
+    ref, got = torch_outputs(model, x), torch_outputs(back, x)
+    for k in ref:
+        np.testing.assert_allclose(got[k], ref[k], atol=1e-3, rtol=1e-4)
+
+
+def test_a_weights_file_round_trips_in_half_precision_with_its_legs(tmp_path):
+    model = _randomised()
+    legs = [{"date": "2026-12-16", "images_seen": 10}]
+    save_weights(tmp_path / "w.pt", model, HW, legs)
+    raw = torch.load(tmp_path / "w.pt", weights_only=True)
+    assert all(v.dtype == torch.float16 for v in raw["state"].values() if v.dtype.is_floating_point)
+    back, ck = load_weights(tmp_path / "w.pt")
+    assert ck["legs"] == legs and ck["input_hw"] == list(HW)
+    x = _images(1)
+    np.testing.assert_allclose(torch_outputs(back, x)["scores"], torch_outputs(model, x)["scores"], atol=2e-3)
+    state, legs_back, calibrate = warm_start_weights(tmp_path / "w.pt")
+    assert legs_back == legs and not calibrate and set(state) == set(model.state_dict())
+
+
+def test_bad_weights_files_are_named(tmp_path):
+    with pytest.raises(FileNotFoundError, match="absent.pt"):
+        load_weights(tmp_path / "absent.pt")
+    (tmp_path / "junk.pt").write_bytes(b"not a torch file")
+    with pytest.raises(ValueError, match="junk.pt"):
+        load_weights(tmp_path / "junk.pt")
+    torch.save({"format": "trolleybot-umcp-weights/1", "variant": "umcp", "input_hw": list(HW), "state": {"x": torch.zeros(1)}, "legs": []}, tmp_path / "wrong.pt")
+    with pytest.raises(ValueError, match="do not fit variant 'umcp'"):
+        load_weights(tmp_path / "wrong.pt")
+    with pytest.raises(ValueError, match="neither"):
+        torch.save([1, 2], tmp_path / "list.pt")
+        warm_start_weights(tmp_path / "list.pt")
+
+
+def test_calibrated_batch_norms_keep_the_function_and_match_batch_statistics():
+    model = _randomised()
+    x = torch.from_numpy(_images(4))
+    with torch.no_grad():
+        before = model.eval()(x)
+    calibrate_batch_norms(model, x)
+    with torch.no_grad():
+        after = model.eval()(x)
+        train_mode = model.train()(x)
+    for k in ("box_dist", "score_logit"):
+        np.testing.assert_allclose(after[k].numpy(), before[k].numpy(), atol=1e-3, rtol=1e-3)
+        # batch statistics of these images are what the batch norms now hold: training mode agrees
+        np.testing.assert_allclose(train_mode[k].numpy(), before[k].numpy(), atol=2e-2, rtol=2e-2)
+
+
+@pytest.mark.slow
+def test_a_time_budget_stops_training_in_time_and_records_the_leg(tiny_dataset, tmp_path):
+    from trolleybot.cli import main
+
+    run = tmp_path / "run"
+    start = time.perf_counter()
+    args = ["train", "--data", str(tiny_dataset), "--out", str(run), "--input", "128x96", "--batch", "2", "--stage1-epochs", "50", "--stage2-epochs", "50"]
+    args += ["--time-budget-min", "0.5", "--warm-start", str(MODELS / "umcp_weights.pt"), "--export", str(tmp_path / "m.onnx"), "--quiet"]
+    # the shipped weights are for 384x288; a warm start at another input size must still load
+    assert main(args) == 0
+    elapsed = time.perf_counter() - start
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["epochs"] < 50
+    assert elapsed < 30 + 60, f"a 30 s budget took {elapsed:.0f} s (validation, saving and export included)"
+    _, ck = load_weights(run / "weights.pt")
+    assert len(ck["legs"]) == 2, "the shipped model's leg and this one"
+    leg = ck["legs"][-1]
+    assert leg["warm_start"] == "umcp_weights.pt" and leg["images_seen"] > 0 and 0 < leg["wall_hours"] < 0.05
+    assert (tmp_path / "m.onnx").is_file()
