@@ -129,6 +129,49 @@ def card_sections(text: str) -> dict[str, str]:
     return {k: v.strip("\n") for k, v in sections.items()}
 
 
+def weights_legs(model: Path) -> list[dict] | None:
+    """The training legs in the weights file beside ``model`` (``umcp.onnx`` -> ``umcp_weights.pt``),
+    None without one. Read without torch: the legs are plain data inside the zip archive."""
+    path = model.with_name(f"{model.stem}_weights.pt")
+    if not path.is_file():
+        return None
+    try:
+        import torch
+    except ImportError:
+        return None
+    ck = torch.load(path, map_location="cpu", weights_only=True)
+    return list(ck.get("legs", [])) if isinstance(ck, dict) else None
+
+
+def _cell(value) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "n/a"
+    return f"{value:.3f}" if isinstance(value, float) else str(value)
+
+
+def legs_lines(legs: list[dict] | None) -> list[str]:
+    """The card's training log: one row per leg, the learning curve across machines."""
+    if not legs:
+        return []
+    lines = [
+        "## Training legs",
+        "",
+        "Every invocation of `trolleybot train` that advanced the shipped weights (`umcp_weights.pt`), oldest first. "
+        "Validation figures are on the leg's own dataset's validation split.",
+        "",
+        "| # | date | machine | precision | data seed | warm start | stage-1 epochs | images seen | wall h | CPU h | val mAP50-95 | val PCK visible | val AAE (deg) |",
+        "| ---: | --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for k, leg in enumerate(legs, 1):
+        val, data = leg.get("val", {}), leg.get("data", {})
+        lines.append(
+            f"| {k} | {leg.get('date')} | {leg.get('machine')} | {leg.get('precision')} | {_cell(data.get('seed'))} | {leg.get('warm_start') or 'none'} | "
+            f"{_cell(leg.get('stage1_epochs'))} | {_cell(leg.get('images_seen'))} | {_cell(leg.get('wall_hours'))} | {_cell(leg.get('cpu_hours'))} | "
+            f"{_cell(val.get('map50_95'))} | {_cell(val.get('pck_0_01_visible'))} | {_cell(val.get('aae_deg'))} |"
+        )
+    return lines + [""]
+
+
 def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None, data_dir: Path) -> str:
     """Write the Markdown card for ``model`` from an evaluation report and the training run.
 
@@ -178,6 +221,7 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         training_text,
         "",
+        *legs_lines(weights_legs(model)),
         f"## Metrics ({report['split']} split)",
         "",
         f"Evaluated on {render}: split `{report['split']}`, {m['images']} images.",

@@ -175,10 +175,14 @@ def _cmd_train(args: argparse.Namespace) -> int:
         lr=args.lr,
         bf16={"auto": None, "bf16": True, "fp32": False}[args.precision],
         time_budget_min=args.time_budget_min,
+        device=args.device,
+        workers=args.workers,
     )
     if args.time_budget_min is not None and not args.time_budget_min > 0:
         raise ValueError(f"--time-budget-min must be > 0, got {args.time_budget_min}")
     summary = train(cfg, resume=args.resume, progress=not args.quiet)
+    if "rank" in summary:
+        return 0  # a torchrun process other than the first: it reports nothing of its own
     best = summary["best"]
     print(
         f"train: {summary['epochs']} epochs in {summary['wall_time_s'] / 60:.1f} min; best val mAP50-95 {best['map50_95']:.3f}, "
@@ -408,6 +412,8 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="start from these weights with a fresh schedule: a weights file (models/umcp_weights.pt), an exported .onnx or a checkpoint",
     )
+    tr.add_argument("--device", default="auto", choices=["auto", "cpu", "cuda"], help="training device; auto: CUDA where there is one (default: auto)")
+    tr.add_argument("--workers", type=int, default=0, help="processes building augmented batches; 0: one thread beside the step (default: 0)")
     tr.add_argument("--time-budget-min", type=float, default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
     tr.add_argument("--export", default=None, help="export the trained model to this ONNX file at the end")
     tr.add_argument("--lr", type=float, default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")

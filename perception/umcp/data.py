@@ -91,7 +91,8 @@ def load_split(data_dir: Path, split: str, input_hw: tuple[int, int], limit: int
             if bgr.shape[:2] != (h0, w0):
                 raise ValueError(f"{r['file_name']}: {bgr.shape[1]}x{bgr.shape[0]}, expected {w0}x{h0} like the rest of the split")
             images[i] = letterbox_image(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), input_hw)[0]
-        tmp = cache.with_suffix(".tmp.npy")
+        # a name of this process's own: several training processes may build the same cache at once
+        tmp = cache.with_suffix(f".{os.getpid()}.tmp.npy")
         np.save(tmp, images)
         os.replace(tmp, cache)
     boxes, kpts, yaw_obs, yaw_cam = [], [], [], []
@@ -166,15 +167,26 @@ class TargetSpec:
     sigma_deg: float
 
 
-def make_batch(split: Split, indices: np.ndarray, spec: TargetSpec, rng: np.random.Generator | None) -> dict[str, torch.Tensor]:
-    """Tensors for ``indices``; augmented when ``rng`` is given.
+def make_batch(
+    split: Split,
+    indices: np.ndarray,
+    spec: TargetSpec,
+    rng: np.random.Generator | list[np.random.Generator] | None,
+    uint8_images: bool = False,
+) -> dict[str, torch.Tensor]:
+    """Tensors for ``indices``; augmented when ``rng`` is given (one generator for the batch, or
+    one per image, which makes an image's augmentation independent of its batch-mates).
 
-    Returns ``images (B, 3, H, W)`` float in [0, 1], ``boxes (B, M, 4)``, ``mask (B, M)``,
+    Returns ``images (B, 3, H, W)`` float in [0, 1] (uint8 in [0, 255] with ``uint8_images``,
+    for a cheaper hand-over between processes), ``boxes (B, M, 4)``, ``mask (B, M)``,
     ``keypoints (B, M, 6, 3)``, ``yaw_target (B, M, 360)``, ``yaw_deg (B, M)`` (the spec's
     convention) and both conventions as ``yaw_observation_deg`` / ``yaw_camera_deg``.
     """
     imgs, bxs, kps, yaws_obs, yaws_cam = [], [], [], [], []
-    for i in indices:
+    rngs = rng if isinstance(rng, list) else [rng] * len(indices)
+    if len(rngs) != len(indices):
+        raise ValueError(f"{len(rngs)} generators for {len(indices)} images")
+    for i, rng in zip(indices, rngs):
         img = np.asarray(split.images[i])
         b, k = split.boxes[i], split.keypoints[i]
         y_obs, y_cam = split.yaw_observation_deg[i], split.yaw_camera_deg[i]
@@ -204,7 +216,8 @@ def make_batch(split: Split, indices: np.ndarray, spec: TargetSpec, rng: np.rand
     yaw = yaw_obs if spec.yaw_target == "observation" else yaw_cam
     flat = yaw.reshape(-1)
     targets = gaussian_targets(flat, spec.sigma_deg) if spec.yaw_loss == "kl" else onehot_targets(flat)
-    images = torch.from_numpy(np.stack(imgs)).permute(0, 3, 1, 2).float().div_(255.0)
+    images = torch.from_numpy(np.stack(imgs)).permute(0, 3, 1, 2)
+    images = images if uint8_images else images.float().div_(255.0)
     return {
         "images": images.contiguous(),
         "boxes": torch.from_numpy(boxes),

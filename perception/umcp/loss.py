@@ -8,6 +8,8 @@ Inside the groups the usual YOLO gains balance the parts: ``L_det = 7.5 CIoU + 0
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import math
 from dataclasses import dataclass
 
@@ -113,12 +115,19 @@ def assign(
 
 
 class UMCPLoss:
-    """Callable loss for a batch. ``stage`` picks the terms: 1 = det + kpt, 2 = yaw, 0 = all."""
+    """Callable loss for a batch. ``stage`` picks the terms: 1 = det + kpt, 2 = yaw, 0 = all.
 
-    def __init__(self, model: UMCP, weights: LossWeights = LossWeights()) -> None:
+    Every stage-1 term is a sum over the batch divided by a count (target score, visible
+    keypoints, keypoint flags). ``mean_over_processes`` (set when several processes each train on
+    a share of the batch) averages those counts over the processes, so that with DDP's averaged
+    gradients the update equals one process's on the whole batch.
+    """
+
+    def __init__(self, model: UMCP, weights: LossWeights = LossWeights(), mean_over_processes: Callable[[torch.Tensor], torch.Tensor] | None = None) -> None:
         self.model = model
         self.w = weights
         self.reg_max = model.widths.reg_max
+        self.mean_over_processes = mean_over_processes
 
     def assign(self, out: dict[str, torch.Tensor], batch: dict[str, torch.Tensor], pred_boxes: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """Task-aligned assignment of the batch's anchors to its trolleys (see ``assign``)."""
@@ -149,12 +158,19 @@ class UMCPLoss:
         score_logit = out["score_logit"].float()
         fg, gi, target_score = self.assign(out, batch, pred_boxes)
         n_pos = fg.sum()
-        score_sum = target_score.sum().clamp(min=1.0)
+        vis_all = batch["keypoints"][..., 2][torch.arange(fg.shape[0], device=fg.device)[:, None].expand_as(fg)[fg], gi[fg]] > 0
+        # the counts every term divides by; shared by all processes before any branch (a collective)
+        counts = torch.stack([target_score.sum().detach(), vis_all.sum().float(), torch.tensor(float(vis_all.numel()), device=fg.device)])
+        if self.mean_over_processes is not None:
+            counts = self.mean_over_processes(counts)
+        score_sum, n_vis, n_flags = counts.clamp(min=1.0).unbind()
         parts: dict[str, torch.Tensor] = {}
         bi = torch.arange(fg.shape[0], device=fg.device)[:, None].expand_as(fg)[fg]
         ai = torch.arange(fg.shape[1], device=fg.device)[None, :].expand_as(fg)[fg]
         gj = gi[fg]
-        zero = score_logit.sum() * 0.0
+        # a zero that reaches every stage-1 output: a batch (or a process's share of one) without
+        # trolleys still gives every parameter a gradient, as DDP needs on every process
+        zero = (score_logit.sum() + box_dist.sum() + out["kpt_raw"].float().sum()) * 0.0
         if stage in (0, 1):
             parts["cls"] = F.binary_cross_entropy_with_logits(score_logit, target_score, reduction="sum") / score_sum
             if n_pos > 0:
@@ -171,9 +187,8 @@ class UMCPLoss:
                 d = ((kp[..., :2] - tk[..., :2]) ** 2).sum(-1)
                 area = ((tb[:, 2] - tb[:, 0]) * (tb[:, 3] - tb[:, 1])).clamp(min=1.0)
                 e = d / ((2 * self.w.kpt_sigma) ** 2 * area[:, None] * 2)
-                n_vis = vis.sum().clamp(min=1)
                 parts["oks"] = ((1 - torch.exp(-e)) * vis).sum() / n_vis
-                parts["kpt_vis"] = F.binary_cross_entropy_with_logits(kp[..., 2], vis.float())
+                parts["kpt_vis"] = F.binary_cross_entropy_with_logits(kp[..., 2], vis.float(), reduction="sum") / n_flags
             else:
                 parts["box"] = parts["dfl"] = parts["oks"] = parts["kpt_vis"] = zero
         if stage in (0, 2):

@@ -36,3 +36,35 @@ def native_bf16(flags: set[str] | None = None) -> bool:
 def resolve_bf16(setting: bool | None) -> bool:
     """``True`` / ``False`` as asked; ``None`` (automatic) means bf16 where the CPU has it natively."""
     return native_bf16() if setting is None else bool(setting)
+
+
+def resolve_device(setting: str):
+    """The training device for ``"auto"`` (CUDA where there is one), ``"cpu"`` or ``"cuda"``
+    (the local rank's GPU under ``torchrun``).
+
+    Raises
+    ------
+    ValueError
+        For another setting, or ``"cuda"`` where torch sees no CUDA device.
+    """
+    import os
+
+    import torch
+
+    if setting not in ("auto", "cpu", "cuda"):
+        raise ValueError(f"device must be auto, cpu or cuda, got {setting!r}")
+    if setting == "cuda" and not torch.cuda.is_available():
+        raise ValueError("device 'cuda': torch sees no CUDA device (torch.cuda.is_available() is False)")
+    if setting == "cpu" or not torch.cuda.is_available():
+        return torch.device("cpu")
+    return torch.device("cuda", int(os.environ.get("LOCAL_RANK", "0")))
+
+
+def autocast_bf16(setting: bool | None, device) -> bool:
+    """bf16 autocast on ``device``: as asked; automatic means on CUDA GPUs that have bf16 and on
+    CPUs that compute it natively (:func:`resolve_bf16`)."""
+    if device.type == "cuda":
+        import torch
+
+        return torch.cuda.is_bf16_supported() if setting is None else bool(setting)
+    return resolve_bf16(setting)

@@ -31,7 +31,8 @@ from trolleybot.perception.umcp.model import (
     get_variant,
     make_anchors,
 )
-from trolleybot.perception.umcp.precision import resolve_bf16
+from trolleybot.perception.umcp.feed import to_device
+from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
 
 
@@ -57,6 +58,7 @@ class Stage2Config:
     limit_train: int | None = None
     limit_val: int | None = 400
     keep_branch: tuple[str, ...] = ()  # variants whose orientation branch starts from ``init`` (a warm start), not afresh
+    device: str = "auto"  # "cpu", "cuda" or "auto"
 
 
 def _branch_modules(model: UMCP) -> list[torch.nn.Module]:
@@ -102,13 +104,14 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
     )
 
     torch.set_num_threads(cfg.threads)
-    bf16 = resolve_bf16(cfg.bf16)
+    dev = resolve_device(cfg.device)
+    bf16 = autocast_bf16(cfg.bf16, dev)
     out = Path(cfg.out) / "stage2"
     out.mkdir(parents=True, exist_ok=True)
     init = torch.load(cfg.init, map_location="cpu", weights_only=False)
     shared = init["ema"]
     names = list(cfg.variants)
-    models = {n: _variant_model(n, shared, cfg.input_hw, cfg.seed, n in cfg.keep_branch) for n in names}
+    models = {n: _variant_model(n, shared, cfg.input_hw, cfg.seed, n in cfg.keep_branch).to(dev) for n in names}
     base = models[names[0]]
     emas = {n: EMA(m, cfg.ema_decay) for n, m in models.items()}
     params = {n: [p for p in m.parameters() if p.requires_grad] for n, m in models.items()}
@@ -149,19 +152,20 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
                 out_of_time = True
                 break
             batch, yaw_obs, yaw_cam = pending.result()
+            batch = to_device(batch, dev)
             if k + 1 < iters:
                 pending = pool.submit(_batch_pair, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
             lr = cfg.lr * min(1.0, (state["iter"] + 1) / cfg.warmup_iters) * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * min(1.0, state["iter"] / total))))
-            with torch.no_grad(), torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            with torch.no_grad(), torch.autocast(dev.type, dtype=torch.bfloat16, enabled=bf16):
                 feats = base.backbone(batch["images"])
                 sh = base.head.shared_features(feats)
             points, stride = make_anchors([f.shape[2:] for f in feats], STRIDES)
             sh_out = {"box_dist": sh["box_dist"], "score_logit": sh["score_logit"], "points": points, "stride": stride}
             fg, gi, _ = loss_helper.assign(sh_out, batch)
             for n in active:
-                with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+                with torch.autocast(dev.type, dtype=torch.bfloat16, enabled=bf16):
                     logits = models[n].head.yaw_logits(feats, sh["kfeats"])
-                loss = LossWeights().yaw * yaw_loss(logits, fg, gi, _targets(batch, yaw_obs, yaw_cam, n))
+                loss = LossWeights().yaw * yaw_loss(logits, fg, gi, _targets(batch, yaw_obs, yaw_cam, n).to(dev))
                 if not torch.isfinite(loss):
                     raise FloatingPointError(f"stage 2 {n}: yaw loss is {float(loss)}")
                 for g in opts[n].param_groups:
@@ -189,7 +193,7 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
             if aae < state["best"][n]:
                 state["best"][n], state["bad"][n] = aae, 0
                 (out / n).mkdir(exist_ok=True)
-                torch.save({"ema": emas[n].module.state_dict(), "variant": n, "input_hw": cfg.input_hw, "stage": 2, "metrics": metrics, "init": str(cfg.init)}, out / n / "best.pt")
+                torch.save({"ema": {k: v.cpu() for k, v in emas[n].module.state_dict().items()}, "variant": n, "input_hw": cfg.input_hw, "stage": 2, "metrics": metrics, "init": str(cfg.init)}, out / n / "best.pt")
             else:
                 state["bad"][n] += 1
                 state["done"][n] = state["bad"][n] >= cfg.patience
@@ -198,8 +202,8 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
         tmp = out / "last.pt.tmp"
         torch.save(
             {
-                "models": {n: models[n].state_dict() for n in names},
-                "emas": {n: emas[n].module.state_dict() for n in names},
+                "models": {n: {k: v.cpu() for k, v in models[n].state_dict().items()} for n in names},
+                "emas": {n: {k: v.cpu() for k, v in emas[n].module.state_dict().items()} for n in names},
                 "ema_updates": {n: emas[n].updates for n in names},
                 "opts": {n: opts[n].state_dict() for n in names},
                 "state": state,

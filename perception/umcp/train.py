@@ -16,7 +16,6 @@ import csv
 import json
 import math
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -27,7 +26,9 @@ from trolleybot.perception.postprocess import NmsConfig, postprocess
 from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_batch
 from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
 from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
-from trolleybot.perception.umcp.precision import resolve_bf16
+from trolleybot.perception.umcp.distributed import process_group
+from trolleybot.perception.umcp.feed import BatchFeed
+from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.umcp.weights import calibrate_batch_norms, save_weights, warm_start_weights
 
 
@@ -50,7 +51,9 @@ class TrainConfig:
     ema_decay: float = 0.999
     seed: int = 0
     threads: int = 2
-    bf16: bool | None = None  # bf16 autocast, fp32 master weights; None: where the CPU has bf16 natively (precision.py)
+    bf16: bool | None = None  # bf16 autocast, fp32 master weights; None: on CUDA, and where the CPU has bf16 natively (precision.py)
+    device: str = "auto"  # "cpu", "cuda" or "auto" (CUDA where there is one)
+    workers: int = 0  # processes building augmented batches; 0: one thread beside the step
     limit_train: int | None = None  # images, for quick runs and tests
     limit_val: int | None = 400
     init: str | None = None  # stage-1 checkpoint to start stage 2 from (skips stage 1)
@@ -99,7 +102,7 @@ def stage1_step(model: UMCP, loss_fn: UMCPLoss, optimizer: torch.optim.Optimizer
 
     Returns the loss and its parts; a non-finite loss raises ``FloatingPointError`` naming ``where``.
     """
-    with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+    with torch.autocast(batch["images"].device.type, dtype=torch.bfloat16, enabled=bf16):
         raw = model(batch["images"], with_yaw=False)
     loss, parts = loss_fn(raw, batch, 1)
     if not torch.isfinite(loss):
@@ -118,12 +121,13 @@ EVAL_NMS = NmsConfig(score_threshold=0.001)  # keep low-score boxes: AP integrat
 def predict_split(model: UMCP, split: Split, batch: int = 16, nms: NmsConfig = EVAL_NMS) -> list:
     """Per-image detections (network-input pixels) of a torch model on a split."""
     model.eval()
+    device = next(model.parameters()).device
     out = []
     for s in range(0, len(split), batch):
         idx = np.arange(s, min(len(split), s + batch))
-        x = torch.from_numpy(np.stack([np.asarray(split.images[i]) for i in idx])).permute(0, 3, 1, 2).float() / 255.0
+        x = torch.from_numpy(np.stack([np.asarray(split.images[i]) for i in idx])).permute(0, 3, 1, 2).to(device).float() / 255.0
         p = model.predict(x)
-        arrays = {k: v.float().numpy() for k, v in p.items()}
+        arrays = {k: v.float().cpu().numpy() for k, v in p.items()}
         for j in range(len(idx)):
             out.append(postprocess(arrays["boxes"][j], arrays["scores"][j], arrays["keypoints"][j], arrays["yaw_logits"][j], nms))
     return out
@@ -180,6 +184,10 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
     if 1 in cfg.stages and not cfg.init:
         history = train_stage1(cfg, resume, progress, deadline=None if budget_s is None else t_start + share * budget_s)
         init = str(out / "best_stage1.pt")
+        ranks = process_group()
+        ranks.barrier()
+        if not ranks.main:
+            return {"rank": ranks.rank}  # stage 2 is small: the first process trains it alone
     final = out / "best_stage1.pt"
     stage2: dict[str, dict] = {}
     if 2 in cfg.stages:
@@ -205,6 +213,7 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             limit_val=cfg.limit_val,
             # a warm start carries the main variant's yaw branch too; the ablation's start afresh
             keep_branch=(cfg.variant,) if cfg.warm_start else (),
+            device=cfg.device,
         )
         stage2 = train_orientation(s2, resume, progress, deadline=None if budget_s is None else t_start + budget_s)
         final = out / "stage2" / cfg.variant / "best.pt"
@@ -281,21 +290,21 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
     out = Path(cfg.out)
     variant = get_variant(cfg.variant)
     spec = TargetSpec(variant.yaw_target, variant.yaw_loss, variant.yaw_sigma_deg)
-    bf16 = resolve_bf16(cfg.bf16)
-    if progress:
-        print(f"stage 1: {'bf16 autocast' if bf16 else 'fp32'} on the CPU", flush=True)
+    dev = resolve_device(cfg.device)
+    bf16 = autocast_bf16(cfg.bf16, dev)
+    ranks = process_group()
+    channels_last = dev.type == "cuda"  # convolutions on tensor cores want NHWC; on the CPU it did not help
+    if progress and ranks.main:
+        print(f"stage 1: {'bf16 autocast' if bf16 else 'fp32'} on {dev}" + (f", {ranks.world} processes" if ranks.world > 1 else ""), flush=True)
     train_split = load_split(Path(cfg.data), "train", cfg.input_hw, cfg.limit_train)
     val_split = load_split(Path(cfg.data), "val", cfg.input_hw, cfg.limit_val)
     model = build_model(cfg.variant, cfg.input_hw)
-    loss_fn = UMCPLoss(model, cfg.loss)
     state = {"stage_index": 0, "epoch": 0, "best": -math.inf, "bad_epochs": 0, "history": [], "iter": 0}
-    ema = EMA(model, cfg.ema_decay)
-    optimizer_state = None
+    ema_updates, ema_state, optimizer_state = 0, None, None
     if resume and (out / "last.pt").exists():
         ck = torch.load(out / "last.pt", map_location="cpu", weights_only=False)
         model.load_state_dict(ck["model"])
-        ema = EMA(model, cfg.ema_decay, ck["ema_updates"])
-        ema.module.load_state_dict(ck["ema"])
+        ema_updates, ema_state = ck["ema_updates"], ck["ema"]
         state = ck["state"]
         optimizer_state = ck["optimizer"]
     elif cfg.warm_start:
@@ -304,11 +313,23 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
         if needs_calibration:
             idx = np.random.default_rng([cfg.seed, 99]).choice(len(train_split), size=min(32, len(train_split)), replace=False)
             calibrate_batch_norms(model, make_batch(train_split, np.sort(idx), spec, None)["images"])
-        (out / "warm_start_legs.json").write_text(json.dumps(legs, indent=2))
-        ema = EMA(model, cfg.ema_decay, updates=10_000)  # the weights are trained: no EMA warm-up
+        if ranks.main:
+            (out / "warm_start_legs.json").write_text(json.dumps(legs, indent=2))
+        ema_updates = 10_000  # the weights are trained: no EMA warm-up
+    model.to(dev)
+    if channels_last:
+        model.to(memory_format=torch.channels_last)
+    ema = EMA(model, cfg.ema_decay, ema_updates)
+    if ema_state is not None:
+        ema.module.load_state_dict(ema_state)
+    loss_fn = UMCPLoss(model, cfg.loss, ranks.mean_tensor if ranks.world > 1 else None)
     if state["stage_index"] > 0:
         return state["history"]  # stage 1 finished before
     params = stage1_parameters(model)
+    # DDP averages the gradients of the processes; the plain model stays what EMA and saving see
+    step_model = model
+    if ranks.world > 1:
+        step_model = torch.nn.parallel.DistributedDataParallel(model, device_ids=[dev.index] if dev.type == "cuda" else None)
     optimizer = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay, betas=(0.9, 0.999))
     if optimizer_state is not None:
         optimizer.load_state_dict(optimizer_state)
@@ -317,26 +338,32 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
     t_stage = time.perf_counter()
     while state["epoch"] < cfg.stage1_epochs:
         model.train()
-        # one generator per epoch: a resumed run draws the same batches as an uninterrupted one
-        rng = np.random.default_rng([cfg.seed, stage, state["epoch"]])
-        order = rng.permutation(len(train_split))
+        # one permutation per epoch and a seed per batch: a resumed run draws the same batches as
+        # an uninterrupted one, with any number of workers or processes
+        order = np.random.default_rng([cfg.seed, stage, state["epoch"]]).permutation(len(train_split))
+        batches = [order[k * cfg.batch : (k + 1) * cfg.batch] for k in range(iters_per_epoch)]
+        positions = [np.arange(cfg.batch)[ranks.rank :: ranks.world] for _ in batches]
+        feed = BatchFeed(
+            train_split,
+            spec,
+            [b[p] for b, p in zip(batches, positions)],
+            [(cfg.seed, stage, state["epoch"], k) for k in range(iters_per_epoch)],
+            positions,
+            cfg.workers,
+            dev,
+            channels_last,
+        )
         sums: dict[str, float] = {}
-        bar = tqdm(range(iters_per_epoch), disable=not progress, desc=f"stage 1 epoch {state['epoch'] + 1}/{cfg.stage1_epochs}", unit="it")
+        bar = tqdm(feed, total=iters_per_epoch, disable=not progress or not ranks.main, desc=f"stage 1 epoch {state['epoch'] + 1}/{cfg.stage1_epochs}", unit="it")
         t0 = time.perf_counter()
-        # the next batch is augmented in a thread while this one trains (numpy and OpenCV release the GIL)
-        pool = ThreadPoolExecutor(1)
-        pending = pool.submit(make_batch, train_split, order[: cfg.batch], spec, rng)
         done = 0
-        for k in bar:
-            if deadline is not None and time.perf_counter() > deadline:
+        for k, batch in enumerate(bar):
+            if ranks.agree(deadline is not None and time.perf_counter() > deadline):
                 break
             for gparam in optimizer.param_groups:
                 spent = 0.0 if deadline is None else (time.perf_counter() - t_stage) / max(1e-9, deadline - t_stage)
                 gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters, spent)
-            batch = pending.result()
-            if k + 1 < iters_per_epoch:
-                pending = pool.submit(make_batch, train_split, order[(k + 1) * cfg.batch : (k + 2) * cfg.batch], spec, rng)
-            loss, parts = stage1_step(model, loss_fn, optimizer, params, batch, bf16, f"stage 1 epoch {state['epoch'] + 1} iteration {k}")
+            loss, parts = stage1_step(step_model, loss_fn, optimizer, params, batch, bf16, f"stage 1 epoch {state['epoch'] + 1} iteration {k}")
             ema.update(model)
             state["iter"] += 1
             done += 1
@@ -346,14 +373,19 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
             if k % 10 == 0:
                 bar.set_postfix(loss=f"{sums['loss'] / (k + 1):.3f}")
         bar.close()
-        pool.shutdown(cancel_futures=True)
+        feed.close()
         train_time = time.perf_counter() - t0
         out_of_time = done < iters_per_epoch
         if done == 0:
             state = {**state, "stage_index": 1}  # no time left for another epoch: stage 1 ends here
-            _save_last(out, model, ema, None, state)
+            if ranks.main:
+                _save_last(out, model, ema, None, state)
             break
-        metrics = evaluate(image_results(val_split, predict_split(ema.module, val_split), variant.yaw_target), GROUPS, 0.25)["overall"]
+        sums = ranks.mean(sums)
+        # every process keeps the same EMA (DDP keeps the weights equal); the first validates and
+        # saves, the others take its verdict
+        metrics = evaluate(image_results(val_split, predict_split(ema.module, val_split), variant.yaw_target), GROUPS, 0.25)["overall"] if ranks.main else {}
+        metrics = ranks.share(metrics)
         state["epoch"] += 1
         row = {
             "stage": stage,
@@ -361,6 +393,8 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
             "lr": optimizer.param_groups[0]["lr"],
             "train_s": round(train_time, 1),
             "images_per_s": round(done * cfg.batch / train_time, 2),
+            "device": dev.type,
+            "processes": ranks.world,
             "images": done * cfg.batch,
             "epoch_fraction": round(done / iters_per_epoch, 3),
             "bf16": bf16,
@@ -372,15 +406,18 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
         improved = fit > state["best"]
         if improved:
             state["best"], state["bad_epochs"] = fit, 0
-            torch.save({"ema": ema.module.state_dict(), "variant": cfg.variant, "input_hw": cfg.input_hw, "stage": stage, "metrics": metrics}, out / "best_stage1.pt")
+            if ranks.main:
+                torch.save({"ema": _cpu(ema.module.state_dict()), "variant": cfg.variant, "input_hw": cfg.input_hw, "stage": stage, "metrics": metrics}, out / "best_stage1.pt")
         else:
             state["bad_epochs"] += 1
         stop = state["bad_epochs"] >= cfg.patience or state["epoch"] >= cfg.stage1_epochs or out_of_time
         if stop:
             state = {**state, "stage_index": 1}
-        _save_last(out, model, ema, None if stop else optimizer, state)
-        _write_log(out, state["history"])
-        if progress:
+        if ranks.main:
+            _save_last(out, model, ema, None if stop else optimizer, state)
+            _write_log(out, state["history"])
+        ranks.barrier()
+        if progress and ranks.main:
             print(
                 f"stage 1 epoch {row['epoch']}: loss {row['train_loss']:.3f}, val mAP50-95 {metrics['map50_95']:.3f}, "
                 f"PCK {metrics['pck_0_01']:.3f}, {row['images_per_s']} img/s" + (" (best)" if improved else ""),
@@ -391,10 +428,15 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
     return state["history"]
 
 
+def _cpu(state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """A state dict with every tensor on the CPU: checkpoints load on any machine."""
+    return {k: v.detach().cpu() for k, v in state.items()}
+
+
 def _save_last(out: Path, model: UMCP, ema: EMA, optimizer: torch.optim.Optimizer | None, state: dict) -> None:
     tmp = out / "last.pt.tmp"
     opt = optimizer.state_dict() if optimizer is not None else None
-    torch.save({"model": model.state_dict(), "ema": ema.module.state_dict(), "ema_updates": ema.updates, "optimizer": opt, "state": state}, tmp)
+    torch.save({"model": _cpu(model.state_dict()), "ema": _cpu(ema.module.state_dict()), "ema_updates": ema.updates, "optimizer": opt, "state": state}, tmp)
     tmp.replace(out / "last.pt")
 
 

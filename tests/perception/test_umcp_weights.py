@@ -129,3 +129,28 @@ def test_a_time_budget_stops_training_in_time_and_records_the_leg(tiny_dataset, 
     leg = ck["legs"][-1]
     assert leg["warm_start"] == "umcp_weights.pt" and leg["images_seen"] > 0 and 0 < leg["wall_hours"] < 0.05
     assert (tmp_path / "m.onnx").is_file()
+
+
+def test_the_card_logs_every_training_leg_of_the_weights_beside_the_model(tmp_path):
+    from trolleybot.perception.model_card import write_model_card
+
+    model = tmp_path / "m.onnx"
+    model.write_bytes(b"onnx")
+    legs = [
+        {"date": "2026-12-14", "machine": "Xeon (2 CPUs)", "precision": "bf16", "data": {"seed": 2026}, "stage1_epochs": 6, "images_seen": 71200, "wall_hours": 1.8, "cpu_hours": 3.6, "val": {"map50_95": 0.781}},
+        {"date": "2026-12-16", "machine": "EPYC (2 CPUs)", "precision": "fp32", "data": {"seed": 2026}, "warm_start": "umcp_weights.pt", "stage1_epochs": 2.5, "images_seen": 24000, "wall_hours": 1.2, "cpu_hours": 2.3, "val": {"map50_95": 0.80, "pck_0_01_visible": 0.7, "aae_deg": 12.5}},
+    ]
+    save_weights(tmp_path / "m_weights.pt", _randomised(), HW, legs)
+    report = {
+        "main": {"variant": "umcp", "yaw_target": "observation", "input_hw": list(HW), "images": 3},
+        "overall": {"map50_95": 0.5},
+        "split": "test",
+        "command": "trolleybot evaluate",
+        "machine": {"cpu": "cpu", "cpu_count": 2},
+        "ablation": [],
+    }
+    write_model_card(tmp_path / "m.md", model, report, None, tmp_path)
+    text = (tmp_path / "m.md").read_text()
+    assert "## Training legs" in text
+    assert "| 1 | 2026-12-14 | Xeon (2 CPUs) | bf16 | 2026 | none | 6 | 71200 | 1.800 | 3.600 | 0.781 | n/a | n/a |" in text
+    assert "| 2 | 2026-12-16 | EPYC (2 CPUs) | fp32 | 2026 | umcp_weights.pt | 2.500 | 24000 |" in text
