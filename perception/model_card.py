@@ -234,7 +234,7 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         *unseen_family_lines(o.get("unseen_family")),
         "",
-        "Per-group tables (visibility, count, state, ground distance, build family; the same for the unseen family) and the ablation: `evaluate.md` of the same command.",
+        f"Per-group tables (visibility, count, state, ground distance, build family; the same for the unseen family): `{model.stem}_evaluate.md` beside this card, the `evaluate.md` of the same command.",
         "",
         "## Ablation (AAE, degrees)",
         "",

@@ -261,11 +261,17 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         from trolleybot.perception.model_card import write_model_card
 
         sha = write_model_card(Path(args.card), Path(args.model), report, Path(args.run) if args.run else None, Path(args.data))
-        print(f"wrote {args.card} (sha256 {sha[:12]}...)")
+        # the per-group tables the card points to travel with it
+        tables = Path(args.card).with_name(f"{Path(args.model).stem}_evaluate.md")
+        tables.write_text((Path(args.out) / "evaluate.md").read_text())
+        print(f"wrote {args.card} (sha256 {sha[:12]}...) and {tables}")
     o = report["overall"]
+    u = o.get("unseen_family")
     print(
-        f"evaluate: mAP50-95 {o['map50_95']:.3f}, PCK@0.01 {o['pck_0_01']:.3f}, AAE {o['aae_deg']:.2f} deg, "
-        f"{o['params_m']:.2f} M params, {o['gflops']:.2f} GFLOPs, {o['latency_ms']:.1f} ms median; wrote {args.out}/evaluate.md"
+        f"evaluate: mAP50-95 {o['map50_95']:.3f}, PCK@0.01 visible {o['pck_0_01_visible']:.3f} (labelled {o['pck_0_01']:.3f}), "
+        f"AAE {o['aae_deg']:.2f} deg, flips {100 * o['flip_rate']:.1f} %"
+        + (f"; unseen family AP50 {u['map50']:.3f}, AP50-95 {u['map50_95']:.3f}, AAE {u['aae_deg']:.2f} deg" if u else "")
+        + f"; {o['params_m']:.2f} M params, {o['gflops']:.2f} GFLOPs, {o['latency_ms']:.1f} ms median; wrote {args.out}/evaluate.md"
     )
     return 0
 
