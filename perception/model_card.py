@@ -129,9 +129,22 @@ def card_sections(text: str) -> dict[str, str]:
     return {k: v.strip("\n") for k, v in sections.items()}
 
 
-def weights_legs(model: Path) -> list[dict] | None:
-    """The training legs in the weights file beside ``model`` (``umcp.onnx`` -> ``umcp_weights.pt``),
-    None without one. Read without torch: the legs are plain data inside the zip archive."""
+def model_legs(model: Path) -> list[dict] | None:
+    """The training legs behind ``model``: from its metadata (``trolleybot.training_legs``, written
+    by export), else from the weights file beside it (``umcp.onnx`` -> ``umcp_weights.pt``) for a
+    model exported before legs were kept; None without either.
+
+    The weights file is the training carried across machines and may be ahead of the model, which
+    is why the model's own metadata comes first.
+    """
+    import onnxruntime
+
+    try:
+        meta = onnxruntime.InferenceSession(str(model), providers=["CPUExecutionProvider"]).get_modelmeta().custom_metadata_map
+    except Exception:  # noqa: BLE001 - not an ONNX file: no metadata to read
+        meta = {}
+    if "trolleybot.training_legs" in meta:
+        return json.loads(meta["trolleybot.training_legs"])
     path = model.with_name(f"{model.stem}_weights.pt")
     if not path.is_file():
         return None
@@ -156,7 +169,7 @@ def legs_lines(legs: list[dict] | None) -> list[str]:
     lines = [
         "## Training legs",
         "",
-        "Every invocation of `trolleybot train` that advanced the shipped weights (`umcp_weights.pt`), oldest first. "
+        "Every invocation of `trolleybot train` behind this model's weights, oldest first. "
         "Validation figures are on the leg's own dataset's validation split.",
         "",
         "| # | date | machine | precision | data seed | warm start | stage-1 epochs | images seen | wall h | CPU h | val mAP50-95 | val PCK visible | val AAE (deg) |",
@@ -221,7 +234,7 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         training_text,
         "",
-        *legs_lines(weights_legs(model)),
+        *legs_lines(model_legs(model)),
         f"## Metrics ({report['split']} split)",
         "",
         f"Evaluated on {render}: split `{report['split']}`, {m['images']} images.",

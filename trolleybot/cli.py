@@ -190,9 +190,10 @@ def _cmd_train(args: argparse.Namespace) -> int:
         f"wrote {args.out}/best.pt and the compact {args.out}/weights.pt"
     )
     if args.export:
-        from trolleybot.perception.umcp.export import export_onnx, load_checkpoint
+        from trolleybot.perception.umcp.export import checkpoint_legs, export_onnx, load_checkpoint
 
-        facts = export_onnx(load_checkpoint(Path(args.out) / "best.pt"), Path(args.export), cfg.input_hw)
+        best = Path(args.out) / "best.pt"
+        facts = export_onnx(load_checkpoint(best), Path(args.export), cfg.input_hw, checkpoint_legs(best))
         print(f"exported {facts['path']} (sha256 {facts['sha256'][:12]}...)")
     return 0
 
@@ -236,13 +237,13 @@ def _parse_hw(text: str) -> tuple[int, int]:
 
 def _cmd_export(args: argparse.Namespace) -> int:
     try:
-        from trolleybot.perception.umcp.export import export_onnx, load_checkpoint
+        from trolleybot.perception.umcp.export import checkpoint_legs, export_onnx, load_checkpoint
     except ImportError as e:
         print(f"trolleybot export: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
         return 2
     model = load_checkpoint(Path(args.checkpoint))
     hw = _parse_hw(args.input) if args.input else tuple(int(v) for v in model_input_hw(Path(args.checkpoint)))
-    facts = export_onnx(model, Path(args.out), hw)
+    facts = export_onnx(model, Path(args.out), hw, checkpoint_legs(Path(args.checkpoint)))
     print(json.dumps(facts, indent=2))
     return 0
 

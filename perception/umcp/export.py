@@ -76,8 +76,18 @@ def metadata(model: UMCP, input_hw: tuple[int, int]) -> dict[str, str]:
     }
 
 
-def export_onnx(model: UMCP, path: Path, input_hw: tuple[int, int]) -> dict:
-    """Export ``model`` at ``input_hw`` to ``path``; checks the file and returns its facts."""
+def checkpoint_legs(path: Path) -> list[dict]:
+    """The training legs a checkpoint records (``[]`` for one written before legs were kept)."""
+    ck = torch.load(Path(path), map_location="cpu", weights_only=False)
+    return list(ck.get("legs", [])) if isinstance(ck, dict) else []
+
+
+def export_onnx(model: UMCP, path: Path, input_hw: tuple[int, int], legs: list[dict] | None = None) -> dict:
+    """Export ``model`` at ``input_hw`` to ``path``; checks the file and returns its facts.
+
+    ``legs`` (the training legs behind the weights) go into the metadata as
+    ``trolleybot.training_legs``, so the model card can list how the file was made.
+    """
     import onnx
 
     path = Path(path)
@@ -96,7 +106,10 @@ def export_onnx(model: UMCP, path: Path, input_hw: tuple[int, int]) -> dict:
         do_constant_folding=True,
     )
     proto = onnx.load(str(tmp))
-    for k, v in metadata(model, input_hw).items():
+    meta = metadata(model, input_hw)
+    if legs:
+        meta["trolleybot.training_legs"] = json.dumps(legs)
+    for k, v in meta.items():
         entry = proto.metadata_props.add()
         entry.key, entry.value = k, v
     onnx.checker.check_model(proto, full_check=True)

@@ -154,3 +154,15 @@ def test_the_card_logs_every_training_leg_of_the_weights_beside_the_model(tmp_pa
     assert "## Training legs" in text
     assert "| 1 | 2026-12-14 | Xeon (2 CPUs) | bf16 | 2026 | none | 6 | 71200 | 1.800 | 3.600 | 0.781 | n/a | n/a |" in text
     assert "| 2 | 2026-12-16 | EPYC (2 CPUs) | fp32 | 2026 | umcp_weights.pt | 2.500 | 24000 |" in text
+
+
+def test_an_exported_model_carries_its_legs_ahead_of_the_weights_beside_it(tmp_path):
+    from trolleybot.perception.model_card import model_legs
+
+    model = _randomised()
+    export_onnx(model, tmp_path / "m.onnx", HW, legs=[{"date": "2026-12-16", "images_seen": 5}])
+    save_weights(tmp_path / "m_weights.pt", model, HW, [{"date": "2026-12-17"}, {"date": "2026-12-18"}])
+    assert model_legs(tmp_path / "m.onnx") == [{"date": "2026-12-16", "images_seen": 5}]
+    export_onnx(model, tmp_path / "old.onnx", HW)  # exported before legs were kept
+    save_weights(tmp_path / "old_weights.pt", model, HW, [{"date": "2026-12-14"}])
+    assert model_legs(tmp_path / "old.onnx") == [{"date": "2026-12-14"}]
