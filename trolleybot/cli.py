@@ -321,6 +321,24 @@ def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_recipes(args: argparse.Namespace) -> int:
+    try:
+        from trolleybot.perception.umcp.recipes import recipes_named, run_recipes
+    except ImportError as e:
+        print(f"trolleybot bench recipes: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+        return 2
+    try:
+        recipes = recipes_named(args.recipes)
+    except KeyError as e:
+        raise ValueError(e.args[0]) from None
+    report = run_recipes(Path(args.data), Path(args.out), args.minutes, recipes, args.seed, args.threads, args.fresh)
+    for row in report["recipes"]:
+        v = row["val"]
+        print(f"{row['recipe']['name']}: val mAP50-95 {v['map50_95']:.3f}, PCK visible {v['pck_0_01_visible']:.3f}, AAE {v['aae_deg']:.1f} deg, {row['inference_ms']:.1f} ms")
+    print(f"wrote {Path(args.out) / 'recipes.md'}")
+    return 0
+
+
 def _cmd_bench_train(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.bench_train import run_bench_train
@@ -525,6 +543,15 @@ def build_parser() -> argparse.ArgumentParser:
     btr.add_argument("--batch", type=int, default=16)
     btr.add_argument("--steps", type=int, default=4, help="steps per precision, the first a warm-up (default: 4)")
     btr.set_defaults(func=_cmd_bench_train)
+    brc = bench_sub.add_parser("recipes", help="accuracy per CPU-hour: registered training recipes for equal time each, scored side by side")
+    brc.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
+    brc.add_argument("--out", default="out/recipes", help="output folder: one run per recipe, recipes.{json,md} (default: out/recipes)")
+    brc.add_argument("--minutes", type=float, default=15.0, help="wall minutes of training per recipe (default: 15)")
+    brc.add_argument("--recipes", nargs="+", default=None, help="recipe names (default: all registered)")
+    brc.add_argument("--threads", type=int, default=2)
+    brc.add_argument("--seed", type=int, default=0)
+    brc.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
+    brc.set_defaults(func=_cmd_bench_recipes)
     sim = bench_sub.add_parser("sim", help="twin: render ms per frame, physics us per step, real-time factor")
     sim.add_argument("--out", default="out/bench", help="output folder for sim.json (default: out/bench)")
     sim.add_argument("--frames", type=int, default=30, help="frames to time per renderer (default: 30)")

@@ -14,6 +14,7 @@ Variants (the ablations of the paper plus the yaw-target choice) are registered 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -44,6 +45,12 @@ class Variant:
         camera ground frame by geometry); ``"camera"``: yaw in the camera ground frame directly.
     yaw_sigma_deg : float
         Standard deviation of the circular Gaussian target, degrees.
+    attention : tuple of bool
+        Area attention in the backbone's P4 and P5 stages (False: the same R-ELAN stage with
+        convolution blocks, as in the neck). Attention over P4's 432 tokens (at 384x288) costs a
+        CPU more than its FLOPs say.
+    kpt_width : int
+        Hidden width of the keypoint head (``Widths.kpt`` for the paper's network).
     """
 
     name: str
@@ -51,7 +58,14 @@ class Variant:
     yaw_loss: str = "kl"
     yaw_target: str = "observation"
     yaw_sigma_deg: float = 3.0
+    attention: tuple[bool, bool] = (True, True)
+    kpt_width: int = 48
     description: str = ""
+
+    def trunk(self) -> tuple:
+        """What stage 1 trains differently: variants with equal trunks share a stage-1 network
+        (the orientation-branch ablation trains side by side on it)."""
+        return (self.attention, self.kpt_width)
 
     def __post_init__(self) -> None:
         if self.yaw_loss not in ("kl", "onehot"):
@@ -69,6 +83,8 @@ VARIANTS: dict[str, Variant] = {
         Variant("baseline", ofem=False, yaw_loss="onehot", description="YOLOv12-based baseline: one-hot yaw, no OFEM"),
         Variant("ofem", ofem=True, yaw_loss="onehot", description="baseline + OFEM (one-hot yaw)"),
         Variant("umcp-camera-yaw", yaw_target="camera", description="full model predicting camera-frame yaw directly"),
+        Variant("umcp-cpu", attention=(False, True), kpt_width=32, description="CPU-first: area attention at P5 only, a lighter keypoint head; OFEM and KL yaw kept"),
+        Variant("umcp-noattn", attention=(False, False), kpt_width=32, description="no area attention at all, lighter keypoint head; OFEM and KL yaw kept"),
     )
 }
 
@@ -96,9 +112,10 @@ class Widths:
 
 
 class Backbone(nn.Module):
-    """Backbone and PAN neck; returns the P3, P4, P5 feature maps."""
+    """Backbone and PAN neck; returns the P3, P4, P5 feature maps. ``attention`` switches the P4
+    and P5 stages' area attention."""
 
-    def __init__(self, w: Widths) -> None:
+    def __init__(self, w: Widths, attention: tuple[bool, bool] = (True, True)) -> None:
         super().__init__()
         self.stem = nn.Sequential(
             Conv(3, w.stem, 3, 2),
@@ -106,8 +123,8 @@ class Backbone(nn.Module):
             C3k2(w.p2, w.p3, 1, c3k=False, e=0.25, shortcut=False),
         )
         self.down3 = nn.Sequential(Conv(w.p3, w.p3, 3, 2), C3k2(w.p3, w.p4, 1, c3k=False, e=0.25, shortcut=False))
-        self.down4 = nn.Sequential(Conv(w.p4, w.p4, 3, 2), A2C2f(w.p4, w.p4, 2, attention=True, area=4))
-        self.down5 = nn.Sequential(Conv(w.p4, w.p5, 3, 2), A2C2f(w.p5, w.p5, 2, attention=True, area=1))
+        self.down4 = nn.Sequential(Conv(w.p4, w.p4, 3, 2), A2C2f(w.p4, w.p4, 2, attention=attention[0], area=4))
+        self.down5 = nn.Sequential(Conv(w.p4, w.p5, 3, 2), A2C2f(w.p5, w.p5, 2, attention=attention[1], area=1))
         self.up = nn.Upsample(scale_factor=2, mode="nearest")
         self.top4 = A2C2f(w.p5 + w.p4, w.p4, 1, attention=False)
         self.top3 = A2C2f(w.p4 + w.p4, w.p3, 1, attention=False)
@@ -225,8 +242,9 @@ class UMCP(nn.Module):
     def __init__(self, variant: Variant, widths: Widths = Widths(), image_hw: tuple[int, int] = (288, 384)) -> None:
         super().__init__()
         self.variant = variant
+        widths = dataclasses.replace(widths, kpt=variant.kpt_width)
         self.widths = widths
-        self.backbone = Backbone(widths)
+        self.backbone = Backbone(widths, variant.attention)
         self.head = Head(self.backbone.channels, widths, variant)
         self.head.init_biases(image_hw)
 

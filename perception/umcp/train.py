@@ -195,7 +195,8 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             raise FileNotFoundError(f"stage 2 needs a stage-1 checkpoint; {init} does not exist")
         from trolleybot.perception.umcp.stage2 import Stage2Config, train_orientation
 
-        others = [v for v in VARIANTS if v != cfg.variant] if cfg.ablation else []
+        trunk = get_variant(cfg.variant).trunk()
+        others = [v for v in VARIANTS if v != cfg.variant and VARIANTS[v].trunk() == trunk] if cfg.ablation else []
         s2 = Stage2Config(
             data=cfg.data,
             out=cfg.out,

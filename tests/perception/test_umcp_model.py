@@ -77,3 +77,19 @@ def test_horizontal_flip_swaps_left_right_and_mirrors_yaw():
     # flipping twice is the identity
     b_img, b_boxes, b_kpts, b_yaw = flip_sample(f_img, f_boxes, f_kpts, f_yaw)
     assert np.array_equal(b_img, img) and np.allclose(b_boxes, boxes) and np.allclose(b_kpts, kpts) and b_yaw[0] == 30.0
+
+
+def test_cpu_first_variants_drop_area_attention_where_the_registry_says():
+    from trolleybot.perception.umcp.blocks import AreaAttention
+
+    def attention_in(module) -> bool:
+        return any(isinstance(m, AreaAttention) for m in module.modules())
+
+    for name, p4, p5 in (("umcp", True, True), ("umcp-cpu", False, True), ("umcp-noattn", False, False)):
+        model = build_model(name)
+        assert (attention_in(model.backbone.down4), attention_in(model.backbone.down5)) == (p4, p5), name
+    cpu, full = build_model("umcp-cpu"), build_model("umcp")
+    assert sum(p.numel() for p in cpu.parameters()) < sum(p.numel() for p in full.parameters())
+    assert cpu.head.kpt_out[0].in_channels == 32 and full.head.kpt_out[0].in_channels == 48
+    # another trunk: it cannot share the paper network's stage 1 in the yaw ablation
+    assert get_variant("umcp-cpu").trunk() != get_variant("umcp").trunk() == get_variant("baseline").trunk()

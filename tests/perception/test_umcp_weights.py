@@ -166,3 +166,20 @@ def test_an_exported_model_carries_its_legs_ahead_of_the_weights_beside_it(tmp_p
     export_onnx(model, tmp_path / "old.onnx", HW)  # exported before legs were kept
     save_weights(tmp_path / "old_weights.pt", model, HW, [{"date": "2026-12-14"}])
     assert model_legs(tmp_path / "old.onnx") == [{"date": "2026-12-14"}]
+
+
+@pytest.mark.slow
+def test_recipes_train_for_equal_time_and_resume(tiny_dataset, tmp_path):
+    from trolleybot.perception.umcp.recipes import RECIPES, run_recipes
+    import dataclasses
+
+    tiny = [dataclasses.replace(RECIPES[n], input_hw=HW, batch=2, warmup_iters=5) for n in ("paper", "cpu-first")]
+    report = run_recipes(tiny_dataset, tmp_path / "r", 0.15, tiny, threads=1)
+    assert [row["recipe"]["name"] for row in report["recipes"]] == ["paper", "cpu-first"]
+    for row in report["recipes"]:
+        assert row["stage1_images"] > 0 and row["inference_ms"] > 0 and 0 < row["wall_hours"] < 0.02
+        assert row["val"]["map50_95"] is not None
+    assert "| cpu-first | umcp-cpu | 128x96 |" in (tmp_path / "r" / "recipes.md").read_text()
+    stamp = (tmp_path / "r" / "paper" / "result.json").stat().st_mtime
+    run_recipes(tiny_dataset, tmp_path / "r", 0.15, tiny, threads=1)  # resumes: nothing retrained
+    assert (tmp_path / "r" / "paper" / "result.json").stat().st_mtime == stamp
