@@ -141,6 +141,15 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_dataset_pack(args: argparse.Namespace) -> int:
+    from trolleybot.sim.dataset_pack import pack_dataset, parse_limits
+
+    h, w = _parse_hw(args.input)
+    r = pack_dataset(Path(args.dir), Path(args.out), (w, h), parse_limits(args.limit), args.quality)
+    print(f"packed {r['images']} into {r['out']}: {r['bytes'] / 1e6:.1f} MB")
+    return 0
+
+
 def _cmd_dataset_show(args: argparse.Namespace) -> int:
     from trolleybot.sim.dataset_show import contact_sheet
 
@@ -175,6 +184,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         lr=args.lr,
         bf16={"auto": None, "bf16": True, "fp32": False}[args.precision],
         time_budget_min=args.time_budget_min,
+        patience=args.patience,
         device=args.device,
         workers=args.workers,
     )
@@ -413,6 +423,13 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("dir", help="dataset folder")
     check.add_argument("--out", default=None, help="report folder (default: DIR/report)")
     check.set_defaults(func=_cmd_dataset_check)
+    pack = dataset_sub.add_parser("pack", help="a copy that travels: frames scaled to the network input, the first N images per split")
+    pack.add_argument("dir", help="dataset folder")
+    pack.add_argument("--out", required=True, help="new folder for the pack")
+    pack.add_argument("--input", default="384x288", help="WIDTHxHEIGHT the frames are scaled to (default: 384x288)")
+    pack.add_argument("--limit", nargs="*", default=None, help="SPLIT=N: keep the first N images of a split (default: all)")
+    pack.add_argument("--quality", type=int, default=85, help="JPEG quality (default: 85)")
+    pack.set_defaults(func=_cmd_dataset_pack)
     show = dataset_sub.add_parser("show", help="contact sheet PNG with boxes, keypoints and yaw arrows")
     show.add_argument("dir", help="dataset folder")
     show.add_argument("--n", type=int, default=16, help="images on the sheet (default: 16)")
@@ -439,6 +456,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     tr.add_argument("--device", default="auto", choices=["auto", "cpu", "cuda"], help="training device; auto: CUDA where there is one (default: auto)")
     tr.add_argument("--workers", type=int, default=0, help="processes building augmented batches; 0: one thread beside the step (default: 0)")
+    tr.add_argument("--patience", type=int, default=3, help="epochs without a better validation fitness before a stage stops (default: 3)")
     tr.add_argument("--time-budget-min", type=float, default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
     tr.add_argument("--export", default=None, help="export the trained model to this ONNX file at the end")
     tr.add_argument("--lr", type=float, default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")

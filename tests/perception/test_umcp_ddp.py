@@ -95,3 +95,24 @@ def test_torchrun_trains_with_two_gloo_processes_like_one(tiny_dataset, tmp_path
     assert one["images"] == two["images"] == "12"
     # same images, augmentation and normalisers; only the batch norms' batch statistics differ
     assert abs(float(two["train_loss"]) - float(one["train_loss"])) <= 0.25 * float(one["train_loss"])
+
+
+def test_the_device_leg_script_trains_exports_and_evaluates(tiny_dataset, tmp_path):
+    """The one-command leg for a lent accelerator, run here on the CPU (DEVICE=cpu)."""
+    from trolleybot.sim.dataset_pack import pack_dataset
+
+    pack = tmp_path / "pack"
+    pack_dataset(tiny_dataset, pack, (128, 96))
+    out = tmp_path / "out"
+    # the script calls python3, which on the device machine is its PyTorch Python; here, this one
+    env = {**os.environ, "DEVICE": "cpu", "BATCH": "2", "INPUT": "128x96", "OUT": str(out), "OMP_NUM_THREADS": "1", "PATH": f"{Path(sys.executable).parent}:{os.environ['PATH']}"}
+    repo = MODELS.parent
+    script = repo / "perception" / "umcp" / "device_leg.sh"
+    done = subprocess.run(["bash", str(script), "0.3", str(pack)], cwd=repo, env=env, timeout=600, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    for name in ("weights.pt", "umcp.onnx", "log.csv", "evaluate.json", "evaluate.md", "leg.log"):
+        assert (out / name).is_file(), name
+    import json
+
+    report = json.loads((out / "evaluate.json").read_text())
+    assert report["split"] == "val" and report["main"]["input_hw"] == [96, 128]

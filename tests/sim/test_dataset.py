@@ -216,3 +216,23 @@ def test_check_rejects_a_corrupted_label_file(rendered, tmp_path, capsys):
     path.write_text("{not json")
     assert main(["dataset", "check", str(copy)]) == 2
     assert "not valid JSON" in capsys.readouterr().err
+
+
+def test_pack_scales_frames_and_labels_to_the_network_input(rendered, tmp_path):
+    from trolleybot.sim.dataset_pack import pack_dataset, parse_limits
+
+    r = pack_dataset(rendered, tmp_path / "pack", (384, 288), parse_limits(["train=3", "val=1"]), quality=90)
+    assert r["images"]["train"] == 3 and r["images"]["val"] == min(1, len(_load(rendered, "val")["images"])) and r["images"]["unseen_family"] == 6
+    src, dst = _load(rendered, "train"), _load(tmp_path / "pack", "train")
+    img = cv2.imread(str(tmp_path / "pack" / dst["images"][0]["file_name"]))
+    assert img.shape == (288, 384, 3) and dst["images"][0]["width"] == 384
+    assert np.allclose(np.array(dst["images"][0]["camera"]["K"])[:2], 0.6 * np.array(src["images"][0]["camera"]["K"])[:2])
+    first = {a["id"]: a for a in src["annotations"]}
+    for a in dst["annotations"]:
+        assert np.allclose(a["bbox"], 0.6 * np.array(first[a["id"]]["bbox"]))
+        assert a["keypoints"][2::3] == first[a["id"]]["keypoints"][2::3]
+    assert main(["dataset", "check", str(tmp_path / "pack"), "--out", str(tmp_path / "report")]) == 0
+    with pytest.raises(ValueError, match="not empty"):
+        pack_dataset(rendered, tmp_path / "pack")
+    with pytest.raises(ValueError, match="SPLIT=N"):
+        parse_limits(["train:3"])
