@@ -76,7 +76,7 @@ class Detector:
     nms : detection filtering
     """
 
-    def __init__(self, model: str | Path | None = None, card: str | Path | None = None, threads: int = 2, nms: NmsConfig = NmsConfig(), verify: bool = True) -> None:  # noqa: B008
+    def __init__(self, model: str | Path | None = None, card: str | Path | None = None, threads: int = 2, nms: NmsConfig = NmsConfig(), verify: bool = True, spinning: bool = True) -> None:  # noqa: B008
         path = Path(model) if model is not None else default_model()
         if not path.is_file():
             raise ModelError(f"{path}: model file not found")
@@ -91,7 +91,7 @@ class Detector:
             got = file_sha256(path)
             if got != want:
                 raise ModelError(f"{path}: sha256 {got[:16]}... does not match {want[:16]}... in {card_path}: the file is truncated, altered or not the model the card describes")
-        self.model = UmcpOnnx(path, threads=threads)
+        self.model = UmcpOnnx(path, threads=threads, spinning=spinning)
         self.nms = nms
 
     def detect(self, image: np.ndarray, timings: dict[str, float] | None = None) -> list[Detection]:

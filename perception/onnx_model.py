@@ -28,18 +28,26 @@ class UmcpOnnx:
     path : ONNX file
     threads : intra-op threads (the benchmark figures use 2)
     providers : onnxruntime providers; default CUDA when present, else CPU
+    spinning : whether idle intra-op threads spin waiting for work (onnxruntime's default). Where
+        perception shares its cores with physics and the executive, spinning threads take CPU the
+        others need; ``False`` sets ``session.intra_op.allow_spinning = 0``.
     """
 
-    def __init__(self, path: str | Path, threads: int = 2, providers: list[str] | None = None) -> None:
+    def __init__(self, path: str | Path, threads: int = 2, providers: list[str] | None = None, spinning: bool = True) -> None:
         import onnxruntime as ort
 
         self.path = Path(path)
         if not self.path.is_file():
             raise ModelError(f"{self.path}: model file not found")
+        if threads < 1:
+            raise ValueError(f"threads must be >= 1, got {threads}")
         opts = ort.SessionOptions()
         opts.intra_op_num_threads = threads
         opts.inter_op_num_threads = 1
         opts.log_severity_level = 3
+        if not spinning:
+            opts.add_session_config_entry("session.intra_op.allow_spinning", "0")
+        self.session_options = {"intra_op_num_threads": threads, "inter_op_num_threads": 1, "session.intra_op.allow_spinning": "1" if spinning else "0"}
         available = ort.get_available_providers()
         if providers is None:
             providers = [p for p in ("CUDAExecutionProvider", "CPUExecutionProvider") if p in available]

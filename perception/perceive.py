@@ -117,20 +117,23 @@ def annotate(image: np.ndarray, records: list[dict]) -> np.ndarray:
     return img
 
 
-def run_bench_perceive(out: Path, model: Path | None = None, frames: int = 60, seed: int = 0) -> dict:
-    """Latency of detect + localise per rendered frame of the default scene (render excluded)."""
+def _frames(frames: int, seed: int) -> tuple[list[np.ndarray], object]:
+    """``frames`` rendered RGB frames of the default scene while the robot drives, and the camera."""
     from trolleybot.sim.twin import Command, Twin
 
-    detector = Detector(model)
-    times = {"preprocess": [], "inference": [], "decode": [], "geometry": [], "total": []}
     with Twin() as twin:
-        obs = twin.reset(seed, "default")
+        twin.reset(seed, "default")
         images = []
         while len(images) < frames:
             obs = twin.step(Command(0.3, 0.15))
             if obs.image is not None:
                 images.append(obs.image.rgb)
-        cam = twin.camera_model
+        return images, twin.camera_model
+
+
+def _time_frames(detector: Detector, images: list[np.ndarray], cam) -> dict[str, dict[str, float]]:
+    """Per-stage median / p90 ms of detect + localise over ``images`` (after one warm-up pass)."""
+    times: dict[str, list[float]] = {"preprocess": [], "inference": [], "decode": [], "geometry": [], "total": []}
     for i, rgb in enumerate(images * 2):
         parts: dict[str, float] = {}
         t0 = time.perf_counter()
@@ -144,17 +147,45 @@ def run_bench_perceive(out: Path, model: Path | None = None, frames: int = 60, s
             times[k].append(v)
         times["geometry"].append(t2 - t1)
         times["total"].append(t2 - t0)
-    stats = {k: {"median_ms": 1000 * float(np.median(v)), "p90_ms": 1000 * float(np.percentile(v, 90))} for k, v in times.items()}
+    return {k: {"median_ms": 1000 * float(np.median(v)), "p90_ms": 1000 * float(np.percentile(v, 90))} for k, v in times.items()}
+
+
+def run_bench_perceive(
+    out: Path,
+    model: Path | None = None,
+    frames: int = 60,
+    seed: int = 0,
+    threads: int = 2,
+    spinning: bool = True,
+    sweep: bool = False,
+) -> dict:
+    """Latency of detect + localise per rendered frame of the default scene (render excluded).
+
+    With ``sweep``, every combination of 1 / 2 threads and spinning on / off is timed too, in
+    turn over the same frames, so the settings can be chosen by measurement on this machine.
+    """
+    images, cam = _frames(frames, seed)
+    detector = Detector(model, threads=threads, spinning=spinning)
+    stats = _time_frames(detector, images, cam)
+    settings = []
+    if sweep:
+        for t in (1, 2):
+            for spin in (True, False):
+                d = Detector(model, threads=t, spinning=spin)
+                s = _time_frames(d, images, cam)
+                settings.append({"session_options": d.model.session_options, "median_ms": s["total"]["median_ms"], "p90_ms": s["total"]["p90_ms"], "inference_median_ms": s["inference"]["median_ms"]})
     report = {
         "command": command_line(),
         "machine": machine_info(),
         "versions": versions("onnxruntime", "numpy", "opencv-python-headless"),
         "model": str(detector.model.path),
         "providers": detector.model.providers,
-        "frames": len(times["total"]),
+        "session_options": detector.model.session_options,
+        "frames": frames,
         "per_frame": stats,
         "median_ms": stats["total"]["median_ms"],
         "p90_ms": stats["total"]["p90_ms"],
+        "sweep": settings,
     }
     write_json(out / "perceive.json", report)
     return report

@@ -325,8 +325,8 @@ def _cmd_bench_localise(args: argparse.Namespace) -> int:
 def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     from trolleybot.perception.perceive import run_bench_perceive
 
-    report = run_bench_perceive(Path(args.out), Path(args.model) if args.model else None, args.frames, args.seed)
-    print(json.dumps(report["per_frame"], indent=2))
+    report = run_bench_perceive(Path(args.out), Path(args.model) if args.model else None, args.frames, args.seed, args.threads, not args.no_spinning, args.sweep)
+    print(json.dumps({"session_options": report["session_options"], "per_frame": report["per_frame"], "sweep": report["sweep"]}, indent=2))
     print(f"wrote {Path(args.out) / 'perceive.json'}")
     return 0
 
@@ -554,6 +554,9 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
     bp.add_argument("--frames", type=int, default=60)
     bp.add_argument("--seed", type=int, default=0)
+    bp.add_argument("--threads", type=int, default=2, help="onnxruntime intra-op threads (default: 2)")
+    bp.add_argument("--no-spinning", action="store_true", help="session.intra_op.allow_spinning = 0: idle threads sleep instead of spinning")
+    bp.add_argument("--sweep", action="store_true", help="also time 1 and 2 threads with spinning on and off, in turn")
     bp.set_defaults(func=_cmd_bench_perceive)
     btr = bench_sub.add_parser("train", help="UMCP stage-1 training steps: fp32 against bf16 autocast on this CPU")
     btr.add_argument("--out", default="out/bench", help="output folder for train.json (default: out/bench)")

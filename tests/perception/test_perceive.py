@@ -131,3 +131,15 @@ def test_cli_reports_bad_files_without_a_traceback(tmp_path, capsys):
     bad.write_bytes(b"\x89PNG not really")
     assert main(["perceive", str(bad)]) == 2
     assert "not a readable image" in capsys.readouterr().err
+
+
+@pytest.mark.sim
+def test_bench_perceive_records_its_session_options_and_sweeps_them(tmp_path):
+    from trolleybot.perception.perceive import run_bench_perceive
+
+    report = run_bench_perceive(tmp_path, frames=3, threads=1, spinning=False, sweep=True)
+    assert report["session_options"] == {"intra_op_num_threads": 1, "inter_op_num_threads": 1, "session.intra_op.allow_spinning": "0"}
+    assert report["median_ms"] > 0 and report["per_frame"]["inference"]["median_ms"] > 0
+    combos = {(s["session_options"]["intra_op_num_threads"], s["session_options"]["session.intra_op.allow_spinning"]) for s in report["sweep"]}
+    assert combos == {(1, "1"), (1, "0"), (2, "1"), (2, "0")}
+    assert (tmp_path / "perceive.json").is_file()
