@@ -49,7 +49,8 @@ from trolleybot.settings import (
 from trolleybot.sim.camera import Lighting
 from trolleybot.sim.props import PROP_KINDS, prop_parts, prop_radius_m
 from trolleybot.sim.textures import floor_texture, wall_texture
-from trolleybot.sim.trolley_build import TrolleyBuild, load_trolley_families, sample_build
+from trolleybot.sim.trolley_build import TrolleyBuild
+from trolleybot.sim.trolley_families import load_trolley_families, sample_build
 from trolleybot.sim.twin import Twin
 
 SPLITS = ("train", "val", "test", "unseen_family")

@@ -16,7 +16,7 @@ from trolleybot.frames import Pose2
 from trolleybot.settings import KEYPOINT_NAMES, load_scene
 from trolleybot.sim.camera import Lighting
 from trolleybot.sim.dataset import SPLITS, DatasetSpec, StagedImage, _stage_scene, annotate, open_block_stage, render_dataset, stage_image
-from trolleybot.sim.trolley_build import load_trolley_families
+from trolleybot.sim.trolley_families import load_trolley_families
 from trolleybot.sim.twin import Twin
 
 pytestmark = [pytest.mark.sim, pytest.mark.slow]
