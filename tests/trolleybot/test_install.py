@@ -12,9 +12,11 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import sysconfig
+import time
 from pathlib import Path
 
 import pytest
@@ -169,3 +171,52 @@ def test_console_script_help():
     version = subprocess.run([str(script), "--version"], capture_output=True, text=True, timeout=60)
     assert version.returncode == 0, version.stderr
     assert version.stdout.strip() == f"trolleybot {trolleybot.__version__}"
+
+
+def fresh_venv_with_plain_install(tmp_path: Path) -> tuple[Path, Path]:
+    """A new venv holding a plain (non-editable) install of a copy of the source; the test venv's
+    packages (numpy, rclpy, ...) reach it through a .pth that adds their folder but none of its
+    .pth files, so the editable finder stays out. Returns the venv's python and the source copy."""
+    source = copy_source(tmp_path / "src")
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=120)
+    python = venv / "bin" / "python"
+    site = Path(subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], capture_output=True, text=True, check=True).stdout.strip())
+    deps = sysconfig.get_paths()["purelib"]
+    # ros_wheels_bootstrapper is what the ROS wheels' own .pth runs
+    (site / "test_deps.pth").write_text(f"{deps}\nimport ros_wheels_bootstrapper\n")
+    pip = subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--no-deps", "--no-build-isolation", "--no-index", "--target", str(site), str(source)],
+        capture_output=True, text=True, timeout=300, env=clean_env(PIP_NO_INPUT="1"),
+    )
+    assert pip.returncode == 0, pip.stdout + pip.stderr
+    return python, source
+
+
+@pytest.mark.slow
+@pytest.mark.ros
+def test_a_plain_install_imports_and_launches_the_same_from_the_repository_root(tmp_path):
+    python, source = fresh_venv_with_plain_install(tmp_path)
+    site = next((tmp_path / "venv" / "lib").glob("python*/site-packages"))
+    # from the repository root, whose trolleybot/ folder comes first on the path
+    run = subprocess.run([str(python), "-c", IMPORT_INSTALLED], cwd=source, capture_output=True, text=True, timeout=120, env=clean_env())
+    assert run.returncode == 0, run.stderr
+    info = json.loads(run.stdout.strip().splitlines()[-1])
+    assert is_inside(info["control"], site) and is_inside(info["scene_file"], site)
+    area_modules = [f for f in info["modules"] if "/trolleybot/" in f and not f.endswith("trolleybot/__init__.py")]
+    assert area_modules and all(is_inside(f, site) for f in area_modules), [f for f in area_modules if not is_inside(f, site)]
+
+    env = clean_env(ROS_DOMAIN_ID=str(81 + os.getpid() % 10), PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen(
+        [str(python), "-m", "trolleybot.cli", "ros", "launch", "--twin", "--scene", "one_trolley"],
+        cwd=source, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+    )
+    lines: list[str] = []
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 90 and not any("twin ready" in x for x in lines) and proc.poll() is None:
+        lines.append(proc.stdout.readline())
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=60)
+    text = "".join(lines) + out
+    assert any("twin ready" in x for x in lines), text[-3000:]
+    assert "restart" not in text.lower(), text[-3000:]
