@@ -185,6 +185,9 @@ def _cmd_train(args: argparse.Namespace) -> int:
         bf16={"auto": None, "bf16": True, "fp32": False}[args.precision],
         time_budget_min=args.time_budget_min,
         patience=args.patience,
+        optimizer=args.optimizer,
+        schedule=args.schedule,
+        augment=args.augment,
         device=args.device,
         workers=args.workers,
     )
@@ -456,6 +459,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     tr.add_argument("--device", default="auto", choices=["auto", "cpu", "cuda"], help="training device; auto: CUDA where there is one (default: auto)")
     tr.add_argument("--workers", type=int, default=0, help="processes building augmented batches; 0: one thread beside the step (default: 0)")
+    tr.add_argument("--optimizer", default="adamw", choices=["adamw", "sgd"], help="stage-1 optimiser (default: adamw)")
+    tr.add_argument("--schedule", default="cosine", choices=["cosine", "onecycle"], help="stage-1 learning-rate schedule (default: cosine)")
+    tr.add_argument("--augment", type=float, default=1.0, help="photometric augmentation strength, 0 for none (default: 1)")
     tr.add_argument("--patience", type=int, default=3, help="epochs without a better validation fitness before a stage stops (default: 3)")
     tr.add_argument("--time-budget-min", type=float, default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
     tr.add_argument("--export", default=None, help="export the trained model to this ONNX file at the end")

@@ -129,29 +129,34 @@ def flip_sample(image: np.ndarray, boxes: np.ndarray, kpts: np.ndarray, yaw_deg:
     return image, boxes, kpts, -yaw_deg
 
 
-def photometric(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+def photometric(image: np.ndarray, rng: np.random.Generator, strength: float = 1.0) -> np.ndarray:
     """Exposure, contrast, colour gains (white balance), sensor noise, occasional blur (focus or
-    motion) and JPEG loss on a uint8 RGB image."""
+    motion) and JPEG loss on a uint8 RGB image.
+
+    ``strength`` scales every effect's size and chance (0: none; 1: the default ranges). The
+    draws are the same whatever the strength, so strengths compare on the same randomness.
+    """
+    s = strength
     x = image.astype(np.float32)
-    gain = rng.uniform(0.7, 1.3) * rng.uniform(0.92, 1.08, 3)
-    contrast = rng.uniform(0.8, 1.2)
+    gain = (1 + s * (rng.uniform(0.7, 1.3) - 1)) * (1 + s * (rng.uniform(0.92, 1.08, 3) - 1))
+    contrast = 1 + s * (rng.uniform(0.8, 1.2) - 1)
     mean = x.mean()
     x = (x - mean) * contrast + mean
     x = x * gain[None, None, :]
-    if rng.random() < 0.5:
-        x += rng.normal(0.0, rng.uniform(1.0, 6.0), x.shape).astype(np.float32)
+    if rng.random() < min(1.0, 0.5 * s):
+        x += rng.normal(0.0, s * rng.uniform(1.0, 6.0), x.shape).astype(np.float32)
     x = np.clip(x, 0, 255).astype(np.uint8)
     u = rng.random()
-    if u < 0.15:
+    if u < 0.15 * s:
         x = cv2.GaussianBlur(x, (0, 0), rng.uniform(0.5, 1.2))
-    elif u < 0.25:
+    elif u < 0.25 * s:
         k = int(rng.integers(3, 7))
         kernel = np.zeros((k, k), np.float32)
         kernel[k // 2, :] = 1.0 / k
         if rng.random() < 0.5:
             kernel = kernel.T
         x = cv2.filter2D(x, -1, kernel)
-    if rng.random() < 0.3:  # compression of a camera stream sent over the network
+    if rng.random() < min(1.0, 0.3 * s):  # compression of a camera stream sent over the network
         ok, buf = cv2.imencode(".jpg", x, [cv2.IMWRITE_JPEG_QUALITY, int(rng.integers(35, 90))])
         if ok:
             x = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED)
@@ -173,9 +178,11 @@ def make_batch(
     spec: TargetSpec,
     rng: np.random.Generator | list[np.random.Generator] | None,
     uint8_images: bool = False,
+    augment: float = 1.0,
 ) -> dict[str, torch.Tensor]:
     """Tensors for ``indices``; augmented when ``rng`` is given (one generator for the batch, or
-    one per image, which makes an image's augmentation independent of its batch-mates).
+    one per image, which makes an image's augmentation independent of its batch-mates), with the
+    photometric effects at ``augment`` strength.
 
     Returns ``images (B, 3, H, W)`` float in [0, 1] (uint8 in [0, 255] with ``uint8_images``,
     for a cheaper hand-over between processes), ``boxes (B, M, 4)``, ``mask (B, M)``,
@@ -194,7 +201,7 @@ def make_batch(
             if rng.random() < 0.5:
                 img, b, k, y_obs = flip_sample(img, b, k, y_obs)
                 y_cam = -y_cam  # both conventions mirror the same way
-            img = photometric(img, rng)
+            img = photometric(img, rng, augment)
         imgs.append(np.ascontiguousarray(img))
         bxs.append(b)
         kps.append(k)

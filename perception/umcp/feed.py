@@ -23,11 +23,12 @@ from trolleybot.perception.umcp.data import Split, TargetSpec, make_batch
 
 _worker_split: Split | None = None
 _worker_spec: TargetSpec | None = None
+_worker_augment = 1.0
 
 
-def _init_worker(split: Split, spec: TargetSpec) -> None:
-    global _worker_split, _worker_spec
-    _worker_split, _worker_spec = split, spec
+def _init_worker(split: Split, spec: TargetSpec, augment: float) -> None:
+    global _worker_split, _worker_spec, _worker_augment
+    _worker_split, _worker_spec, _worker_augment = split, spec, augment
     torch.set_num_threads(1)
 
 
@@ -37,7 +38,7 @@ def image_generators(seed: tuple[int, ...], positions: np.ndarray) -> list[np.ra
 
 
 def _worker_batch(indices: np.ndarray, seed: tuple[int, ...], positions: np.ndarray) -> dict[str, torch.Tensor]:
-    return make_batch(_worker_split, indices, _worker_spec, image_generators(seed, positions), uint8_images=True)
+    return make_batch(_worker_split, indices, _worker_spec, image_generators(seed, positions), uint8_images=True, augment=_worker_augment)
 
 
 def to_device(batch: dict[str, torch.Tensor], device: torch.device, channels_last: bool = False) -> dict[str, torch.Tensor]:
@@ -68,6 +69,8 @@ class BatchFeed:
         Worker processes (fork); 0 builds batches in one thread of this process.
     device, channels_last
         Where the batches go, and in which memory format.
+    augment
+        Strength of the photometric augmentation (see ``photometric``).
     """
 
     def __init__(
@@ -80,6 +83,7 @@ class BatchFeed:
         workers: int = 0,
         device: torch.device = torch.device("cpu"),
         channels_last: bool = False,
+        augment: float = 1.0,
     ) -> None:
         if len(batches) != len(seeds):
             raise ValueError(f"{len(batches)} batches but {len(seeds)} seeds")
@@ -90,12 +94,12 @@ class BatchFeed:
         self.device, self.channels_last = device, channels_last
         self.depth = 2 * max(workers, 1)
         if workers:
-            self._pool = mp.get_context("fork").Pool(workers, initializer=_init_worker, initargs=(split, spec))
+            self._pool = mp.get_context("fork").Pool(workers, initializer=_init_worker, initargs=(split, spec, augment))
             self._submit = lambda k: self._pool.apply_async(_worker_batch, (batches[k], seeds[k], positions[k]))
             self._result = lambda job: job.get()
         else:
             self._pool = ThreadPoolExecutor(1)
-            self._submit = lambda k: self._pool.submit(make_batch, split, batches[k], spec, image_generators(seeds[k], positions[k]), True)
+            self._submit = lambda k: self._pool.submit(make_batch, split, batches[k], spec, image_generators(seeds[k], positions[k]), True, augment)
             self._result = lambda job: job.result()
 
     def __len__(self) -> int:

@@ -30,9 +30,12 @@ class Recipe:
     variant: str = "umcp"
     input_hw: tuple[int, int] = (288, 384)  # pixels (H, W)
     batch: int = 16
-    lr: float = 2e-3  # AdamW peak
+    lr: float = 2e-3  # peak
     warmup_iters: int = 300
     ema_decay: float = 0.999
+    optimizer: str = "adamw"
+    schedule: str = "cosine"
+    augment: float = 1.0  # photometric augmentation strength
     description: str = ""
 
 
@@ -46,6 +49,11 @@ RECIPES: dict[str, Recipe] = {
         Recipe("paper-320", input_hw=(256, 320), description="the paper's network at 320x256"),
         Recipe("cpu-first-batch8", variant="umcp-cpu", batch=8, lr=1.4e-3, description="cpu-first, batch 8, lr scaled by sqrt(1/2)"),
         Recipe("cpu-first-lr4e-3", variant="umcp-cpu", lr=4e-3, warmup_iters=150, description="cpu-first, higher peak lr, shorter warm-up"),
+        Recipe("cpu-first-sgd", variant="umcp-cpu", optimizer="sgd", lr=1e-2, description="cpu-first, SGD with Nesterov momentum"),
+        Recipe("cpu-first-onecycle", variant="umcp-cpu", schedule="onecycle", lr=3e-3, description="cpu-first, one-cycle schedule"),
+        Recipe("cpu-first-ema9995", variant="umcp-cpu", ema_decay=0.9995, description="cpu-first, slower EMA"),
+        Recipe("cpu-first-light-aug", variant="umcp-cpu", augment=0.5, description="cpu-first, photometric augmentation at half strength"),
+        Recipe("cpu-first-strong-aug", variant="umcp-cpu", augment=1.5, description="cpu-first, photometric augmentation at 1.5x"),
     )
 }
 
@@ -116,6 +124,9 @@ def run_recipes(data: Path, out: Path, minutes: float, recipes: list[Recipe], se
                 lr=r.lr,
                 warmup_iters=r.warmup_iters,
                 ema_decay=r.ema_decay,
+                optimizer=r.optimizer,
+                schedule=r.schedule,
+                augment=r.augment,
                 seed=seed,
                 threads=threads,
                 stage1_epochs=10_000,
@@ -187,13 +198,14 @@ def markdown(report: dict) -> str:
         f"Data `{report['data']}`, seed {report['seed']}, {report['threads']} threads; each recipe from scratch, both stages "
         "(80 % of the time to detection and keypoints), scored on the validation split. Inference: onnxruntime median, the models timed in turn.",
         "",
-        "| recipe | variant | input | batch | lr | val mAP50-95 | val PCK visible | val AAE (deg) | train img/s | images seen | CPU h | inference (ms) |",
-        "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| recipe | variant | input | batch | optimiser, schedule | lr | augment | val mAP50-95 | val PCK visible | val AAE (deg) | train img/s | images seen | CPU h | inference (ms) |",
+        "| --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for row in report["recipes"]:
         r, v = row["recipe"], row["val"]
         lines.append(
-            f"| {r['name']} | {r['variant']} | {r['input_hw'][1]}x{r['input_hw'][0]} | {r['batch']} | {r['lr']:g} | {_f(v['map50_95'])} | "
+            f"| {r['name']} | {r['variant']} | {r['input_hw'][1]}x{r['input_hw'][0]} | {r['batch']} | {r['optimizer']}, {r['schedule']} | {r['lr']:g} | "
+            f"{r['augment']:g} | {_f(v['map50_95'])} | "
             f"{_f(v['pck_0_01_visible'])} | {_f(v['aae_deg'], 1)} | {_f(row['train_images_per_s'], 1)} | {row['stage1_images']} | "
             f"{_f(row['cpu_hours'], 2)} | {_f(row['inference_ms'], 1)} |"
         )

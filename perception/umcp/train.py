@@ -43,7 +43,10 @@ class TrainConfig:
     batch: int = 16
     stage1_epochs: int = 6
     stage2_epochs: int = 3
-    lr: float = 2e-3  # AdamW peak learning rate, stage 1
+    lr: float = 2e-3  # peak learning rate, stage 1
+    optimizer: str = "adamw"  # "adamw" or "sgd" (Nesterov momentum 0.937, as YOLO trains)
+    schedule: str = "cosine"  # "cosine": warm-up then cosine decay; "onecycle": 30 % up, then down
+    augment: float = 1.0  # photometric augmentation strength (data.photometric)
     lr_stage2: float = 2e-3
     weight_decay: float = 5e-4
     warmup_iters: int = 300
@@ -160,9 +163,19 @@ def fitness(stage: int, m: dict) -> float:
     return -m["aae_deg"]
 
 
-def _lr_at(it: int, total: int, peak: float, warmup: int, time_fraction: float = 0.0) -> float:
-    """Warm-up, then cosine decay to 2 % of ``peak`` over the iterations or, under a time budget,
-    over the time (``time_fraction`` of the budget spent), whichever runs out first."""
+def _lr_at(it: int, total: int, peak: float, warmup: int, time_fraction: float = 0.0, schedule: str = "cosine") -> float:
+    """The learning rate at iteration ``it`` of ``total`` (or with ``time_fraction`` of a time
+    budget spent, whichever is further on).
+
+    ``cosine``: linear warm-up over ``warmup`` iterations, then cosine decay to 2 % of ``peak``.
+    ``onecycle``: linear rise from 4 % to ``peak`` over the first 30 % of the run, then cosine
+    decay to 0.1 %.
+    """
+    if schedule == "onecycle":
+        p = max(it / max(1, total), time_fraction)
+        if p < 0.3:
+            return peak * (0.04 + 0.96 * p / 0.3)
+        return peak * (0.001 + 0.999 * 0.5 * (1 + math.cos(math.pi * min(1.0, (p - 0.3) / 0.7))))
     if it < warmup:
         return peak * (it + 1) / warmup
     frac = max((it - warmup) / max(1, total - warmup), time_fraction)
@@ -331,7 +344,14 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
     step_model = model
     if ranks.world > 1:
         step_model = torch.nn.parallel.DistributedDataParallel(model, device_ids=[dev.index] if dev.type == "cuda" else None)
-    optimizer = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay, betas=(0.9, 0.999))
+    if cfg.optimizer == "sgd":
+        optimizer = torch.optim.SGD(params, lr=cfg.lr, momentum=0.937, nesterov=True, weight_decay=cfg.weight_decay)
+    elif cfg.optimizer == "adamw":
+        optimizer = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay, betas=(0.9, 0.999))
+    else:
+        raise ValueError(f"optimizer must be 'adamw' or 'sgd', got {cfg.optimizer!r}")
+    if cfg.schedule not in ("cosine", "onecycle"):
+        raise ValueError(f"schedule must be 'cosine' or 'onecycle', got {cfg.schedule!r}")
     if optimizer_state is not None:
         optimizer.load_state_dict(optimizer_state)
     iters_per_epoch = len(train_split) // cfg.batch
@@ -353,6 +373,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
             cfg.workers,
             dev,
             channels_last,
+            cfg.augment,
         )
         sums: dict[str, float] = {}
         bar = tqdm(feed, total=iters_per_epoch, disable=not progress or not ranks.main, desc=f"stage 1 epoch {state['epoch'] + 1}/{cfg.stage1_epochs}", unit="it")
@@ -363,7 +384,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
                 break
             for gparam in optimizer.param_groups:
                 spent = 0.0 if deadline is None else (time.perf_counter() - t_stage) / max(1e-9, deadline - t_stage)
-                gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters, spent)
+                gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters, spent, cfg.schedule)
             loss, parts = stage1_step(step_model, loss_fn, optimizer, params, batch, bf16, f"stage 1 epoch {state['epoch'] + 1} iteration {k}")
             ema.update(model)
             state["iter"] += 1

@@ -93,3 +93,24 @@ def test_cpu_first_variants_drop_area_attention_where_the_registry_says():
     assert cpu.head.kpt_out[0].in_channels == 32 and full.head.kpt_out[0].in_channels == 48
     # another trunk: it cannot share the paper network's stage 1 in the yaw ablation
     assert get_variant("umcp-cpu").trunk() != get_variant("umcp").trunk() == get_variant("baseline").trunk()
+
+
+def test_augmentation_strength_scales_the_photometric_effects():
+    from trolleybot.perception.umcp.data import photometric
+
+    img = np.random.default_rng(0).integers(40, 200, (48, 64, 3), dtype=np.uint8)
+    none = photometric(img, np.random.default_rng(1), 0.0)
+    assert np.abs(none.astype(int) - img).max() <= 1  # float rounding only
+    change = {s: np.mean([np.abs(photometric(img, np.random.default_rng(k), s).astype(int) - img).mean() for k in range(20)]) for s in (0.5, 1.0, 1.5)}
+    assert change[0.5] < change[1.0] < change[1.5]
+
+
+def test_learning_rate_schedules():
+    from trolleybot.perception.umcp.train import _lr_at
+
+    cosine = [_lr_at(i, 1000, 1.0, 100) for i in (0, 99, 100, 550, 999)]
+    assert cosine[0] == 0.01 and cosine[1] == 1.0 and cosine[2] == 1.0 and 0.4 < cosine[3] < 0.6 and cosine[4] < 0.03
+    one = [_lr_at(i, 1000, 1.0, 100, schedule="onecycle") for i in (0, 150, 300, 650, 1000)]
+    assert one[0] == 0.04 and 0.4 < one[1] < 0.6 and one[2] == 1.0 and 0.4 < one[3] < 0.6 and one[4] < 0.002
+    # a time budget half spent puts the cosine half way whatever the iteration
+    assert abs(_lr_at(200, 10_000, 1.0, 100, time_fraction=0.5) - 0.51) < 1e-9
