@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from trolleybot.config import quantity
 from trolleybot.frames import Pose2
 

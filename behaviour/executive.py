@@ -39,9 +39,9 @@ from pathlib import Path
 
 import numpy as np
 
-from trolleybot.config import ConfigError, config_path, load, quantity
 from trolleybot.behaviour.dock_fits import DockDriftConfig, DockFits
 from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
+from trolleybot.config import ConfigError, config_path, load, quantity
 from trolleybot.control.controller import MotionController
 from trolleybot.control.manipulator import JointMove, plan_move
 from trolleybot.frames import Pose2, wrap_angle
@@ -49,10 +49,10 @@ from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.perception.tracker import Tracker, TrackerConfig
 from trolleybot.planning.footprint import robot_footprint, transport_footprint, trolley_offset_when_held
+from trolleybot.planning.obstacle_memory import ObstacleMemory, ObstacleMemoryConfig
 from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError, StartOccupied
 from trolleybot.planning.poses import corral_entry, corral_slots, dock_pose, release_pose, staging_pose
 from trolleybot.planning.profile import ProfileLimits, Trajectory, time_parameterise
-from trolleybot.planning.obstacle_memory import ObstacleMemory, ObstacleMemoryConfig
 from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
 from trolleybot.planning.viewpoints import ViewpointConfig, occluders, viewpoints
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
@@ -670,7 +670,7 @@ class MissionExecutive:
         if self.machine.carrying:
             return None
         pts = robot_footprint(self.robot_cfg).in_map(pose)
-        for ob, p in zip(*self._trolley_obstacles(with_target=True)):
+        for ob, p in zip(*self._trolley_obstacles(with_target=True), strict=True):
             if isinstance(ob, Rect) and ob.label.startswith("tracked trolley") and float(ob.distance(pts).min()) <= self.plan_cfg.clearance_margin_m:
                 return p
         return None
@@ -696,7 +696,8 @@ class MissionExecutive:
             goal = release_pose(slot, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
             finish = slot.inverse().compose(corral_entry(self.scene)).x * -1 + 0.5
             planner = Planner(self._world(with_target=False), self.plan_cfg)
-            path = planner.plan(pose, goal, transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m), straight_finish_m=finish, turning_radius_m=self.cfg.transport_turning_radius_m)
+            footprint = transport_footprint(self.robot_cfg, self.trolley_cfg, self.plan_cfg.dock_gap_m)
+            path = planner.plan(pose, goal, footprint, straight_finish_m=finish, turning_radius_m=self.cfg.transport_turning_radius_m)
             return time_parameterise(path.poses, self.cfg.transport_limits, dt), goal
         planner = Planner(self._world(with_target=True), self.plan_cfg)
         try:

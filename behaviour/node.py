@@ -34,9 +34,9 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
-from trolleybot.node import spin
 from trolleybot.behaviour.executive import MissionExecutive, RobotState, load_executive
 from trolleybot.frames import Pose2, yaw_from_quaternion
+from trolleybot.node import spin
 from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, percept_from_records
 from trolleybot.perception.pipeline import Percept, percept_moved
 from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
@@ -128,7 +128,7 @@ class MissionNode(Node):
     # -- inputs -----------------------------------------------------------------------------
 
     def _on_joints(self, msg: JointState) -> None:
-        got = dict(zip(msg.name, msg.position))
+        got = dict(zip(msg.name, msg.position, strict=False))
         if all(j in got for j in JOINTS):
             self.joints = tuple(float(got[j]) for j in JOINTS)
 
@@ -244,7 +244,12 @@ class MissionNode(Node):
         if len(events) > self._events_sent:
             self._events_sent = len(events)
             self.pub_state.publish(String(data=ex.state.value))
-            status = DiagnosticStatus(level=DiagnosticStatus.ERROR if ex.machine.abort_reason else DiagnosticStatus.OK, name="mission: executive", message=ex.machine.abort_reason or ex.state.value, hardware_id="robot")
+            status = DiagnosticStatus(
+                level=DiagnosticStatus.ERROR if ex.machine.abort_reason else DiagnosticStatus.OK,
+                name="mission: executive",
+                message=ex.machine.abort_reason or ex.state.value,
+                hardware_id="robot",
+            )
             status.values = [
                 KeyValue(key="state", value=ex.state.value),
                 KeyValue(key="delivered", value=str(len(ex.delivered))),

@@ -26,7 +26,7 @@ from enum import Enum
 from trolleybot.config import ConfigError
 
 
-class State(str, Enum):
+class State(str, Enum):  # noqa: UP042 - StrEnum changes what str() of a state gives
     OBSERVE = "observe"
     PLAN = "plan"
     APPROACH = "approach"

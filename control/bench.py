@@ -18,8 +18,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 from trolleybot.control.controller import MotionController
 from trolleybot.control.mpc import MpcConfig
+from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import Planner
 from trolleybot.planning.poses import (
@@ -30,8 +32,6 @@ from trolleybot.planning.poses import (
     staging_pose,
 )
 from trolleybot.planning.world import WorldMap, trolley_obstacle
-
-from trolleybot.frames import Pose2
 from trolleybot.report import command_line, machine_info, versions, write_json
 from trolleybot.settings import (
     Pose2Config,
@@ -59,7 +59,7 @@ def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
     for space, planner_name in (("reeds_shepp", "rrt_connect"), ("se2", "rrt_connect"), ("reeds_shepp", "bit_star"), ("se2", "bit_star")):
         c = dataclasses.replace(cfg, state_space=space, planner=planner_name)
         approach, transport, lengths = [], [], []
-        for r in range(repeats):
+        for _ in range(repeats):
             for i, p in enumerate(poses):
                 others = [trolley_obstacle(q, trolley) for j, q in enumerate(poses) if j != i]
                 planner = Planner(WorldMap(scene, others), c)
@@ -155,7 +155,18 @@ def bench_dock_oracle(offsets_lateral_m: tuple[float, ...] = LATERAL_OFFSETS_M, 
                 target = dock_pose(truth.trolleys[0].pose, robot_cfg, trolley_cfg, plan_cfg)
                 err = target.inverse().compose(truth.robot)
                 ok = settled >= 1.0 and abs(err.x) <= tol and abs(err.y) <= tol and abs(math.degrees(err.yaw)) <= 1.0 and not collided
-                runs.append({"lateral_offset_m": float(lat), "yaw_offset_deg": float(yaw), "longitudinal_m": err.x, "lateral_m": err.y, "yaw_deg": math.degrees(err.yaw), "time_s": t, "success": bool(ok), "collision": bool(collided)})
+                runs.append(
+                    {
+                        "lateral_offset_m": float(lat),
+                        "yaw_offset_deg": float(yaw),
+                        "longitudinal_m": err.x,
+                        "lateral_m": err.y,
+                        "yaw_deg": math.degrees(err.yaw),
+                        "time_s": t,
+                        "success": bool(ok),
+                        "collision": bool(collided),
+                    }
+                )
     e = np.array([[abs(r["lateral_m"]), abs(r["longitudinal_m"]), abs(r["yaw_deg"])] for r in runs])
     summary = {"runs": len(runs), "success_rate": float(np.mean([r["success"] for r in runs]))}
     for i, name in enumerate(("lateral_m", "longitudinal_m", "yaw_deg")):
@@ -176,7 +187,14 @@ def run_bench_plan(out: Path, repeats: int = 10) -> dict:
         "command": command_line(),
         "machine": machine_info(),
         "versions": versions("ompl", "casadi", "ruckig", "numpy"),
-        "plan": {"configured": chosen, "approach_ms_median": plan[chosen]["approach_ms"]["median"], "approach_ms_p90": plan[chosen]["approach_ms"]["p90"], "transport_ms_median": plan[chosen]["transport_ms"]["median"], "transport_ms_p90": plan[chosen]["transport_ms"]["p90"], "by_choice": plan},
+        "plan": {
+            "configured": chosen,
+            "approach_ms_median": plan[chosen]["approach_ms"]["median"],
+            "approach_ms_p90": plan[chosen]["approach_ms"]["p90"],
+            "transport_ms_median": plan[chosen]["transport_ms"]["median"],
+            "transport_ms_p90": plan[chosen]["transport_ms"]["p90"],
+            "by_choice": plan,
+        },
         "mpc": mpc,
         "wall_time_s": time.perf_counter() - t0,
     }

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from trolleybot.control.mpc import MpcConfig, UnicycleMpc
 from trolleybot.planning.profile import Trajectory
 

@@ -44,7 +44,7 @@ def plan_move(start: tuple[float, float, float], target: tuple[float, float, flo
         raise ManipulatorError(f"joint positions must be finite, got start {start}, target {target}")
     lo = (cfg.lift_range_m[0], cfg.reach_range_m[0], 0.0)
     hi = (cfg.lift_range_m[1], cfg.reach_range_m[1], cfg.gripper_open_m)
-    for name, v, a, b in zip(("lift", "reach", "gripper"), target, lo, hi):
+    for name, v, a, b in zip(("lift", "reach", "gripper"), target, lo, hi, strict=True):
         if not a - 1e-9 <= v <= b + 1e-9:
             raise ManipulatorError(f"{name} target {v:.3f} m outside [{a:.3f}, {b:.3f}] m")
     otg = Ruckig(3)

@@ -82,7 +82,7 @@ class UnicycleMpc:
         n = cfg.horizon
         opti = ca.Opti()
         xs, us = [], []
-        for k in range(n):
+        for _ in range(n):
             xs.append(opti.variable(5))
             us.append(opti.variable(2))
         xs.append(opti.variable(5))

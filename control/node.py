@@ -8,7 +8,6 @@ odometry). Zero velocity when there is no path, when the path ends, and on any f
 
 from __future__ import annotations
 
-
 import numpy as np
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
@@ -16,10 +15,10 @@ from nav_msgs.msg import Path as PathMsg
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from trolleybot.frames import yaw_from_quaternion
-from trolleybot.node import spin
 from trolleybot.behaviour.executive import load_executive
 from trolleybot.control.controller import MotionController
+from trolleybot.frames import yaw_from_quaternion
+from trolleybot.node import spin
 from trolleybot.planning.profile import time_parameterise
 
 

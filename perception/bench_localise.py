@@ -23,11 +23,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector
 from trolleybot.perception.localise import TrolleyPose, localise, localise_epnp
 from trolleybot.perception.rear_plane import refine_rear_plane
-
-from trolleybot.frames import Pose2
 from trolleybot.report import command_line, machine_info, versions, write_json
 from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene
 
@@ -200,7 +200,9 @@ def run_bench_localise(out: Path, model: Path | None = None, seed: int = 0, head
 
 
 def _markdown(r: dict) -> str:
-    f = lambda v, d=3: "n/a" if v is None else f"{v:.{d}f}"
+    def f(v, d=3):
+        return "n/a" if v is None else f"{v:.{d}f}"
+
     lines = [
         "# Localisation benchmark (twin)",
         "",

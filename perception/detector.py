@@ -12,6 +12,7 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
+
 from trolleybot.perception.model_card import card_sha256, file_sha256
 from trolleybot.perception.onnx_model import ModelError, UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, postprocess

@@ -11,12 +11,14 @@ visibility, trolley count, state, ground distance and build family; when the dat
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from pathlib import Path
 
 import cv2
 import numpy as np
+
 from trolleybot.perception.coco import UNSEEN_FAMILY_SPLIT, has_split, read_coco
 from trolleybot.perception.geometry import (
     FloorCamera,
@@ -33,7 +35,6 @@ from trolleybot.perception.metrics import (
 from trolleybot.perception.onnx_model import UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, RawDetections, postprocess
 from trolleybot.perception.yaw_bins import angular_error_deg
-
 from trolleybot.report import command_line, machine_info, versions, write_json
 from trolleybot.settings import load_trolley
 
@@ -75,10 +76,8 @@ def camera_frame_yaw(model: UmcpOnnx, det: RawDetections, kpts_image: np.ndarray
             yaw[i] = det.yaw_deg[i]
             continue
         obs[i] = det.yaw_deg[i]
-        try:
+        with contextlib.suppress(GeometryError):  # no usable keypoint: NaN, scored 180 deg off
             yaw[i], _ = camera_yaw_from_observation(camera, float(det.yaw_deg[i]), kpts_image[i], det.keypoints[i, :, 2], prior)
-        except GeometryError:
-            pass
     return yaw, obs
 
 
@@ -87,7 +86,7 @@ def run_model(model: UmcpOnnx, data: Path, records: list[dict], anns: list[list[
     results: list[ImageResult] = []
     obs_err: list[float] = []
     times: list[float] = []
-    for rec, a_list in zip(records, anns):
+    for rec, a_list in zip(records, anns, strict=True):
         bgr = cv2.imread(str(data / rec["file_name"]), cv2.IMREAD_COLOR)
         if bgr is None:
             raise ValueError(f"{data / rec['file_name']}: missing or unreadable image")
@@ -215,7 +214,16 @@ def run_evaluate(model_path: Path, data: Path, out: Path, ablation: list[Path] =
     rows = []
     for p in [model_path, *ablation]:
         r = main if p == model_path else evaluate_model(p, data, split, threads, limit)
-        rows.append({"model": str(p), "variant": r["variant"], **r["design"], "aae_deg": r["groups"]["overall"]["aae_deg"], "observation_aae_deg": r["observation_aae_deg"], "groups_aae_deg": {g: v["aae_deg"] for g, v in r["groups"].items()}})
+        rows.append(
+            {
+                "model": str(p),
+                "variant": r["variant"],
+                **r["design"],
+                "aae_deg": r["groups"]["overall"]["aae_deg"],
+                "observation_aae_deg": r["observation_aae_deg"],
+                "groups_aae_deg": {g: v["aae_deg"] for g, v in r["groups"].items()},
+            }
+        )
     c = main["complexity"]
     report = {
         "command": command_line(),

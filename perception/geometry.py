@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from trolleybot.perception.yaw_bins import wrap_deg
 
 

@@ -17,6 +17,9 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
+
+from trolleybot.camera_model import PinholeCamera
+from trolleybot.frames import transform_from, yaw_from_rotation
 from trolleybot.perception.detector import Detection
 from trolleybot.perception.geometry import (
     FloorCamera,
@@ -25,9 +28,6 @@ from trolleybot.perception.geometry import (
     centre_from_keypoints,
     intersect_planes,
 )
-
-from trolleybot.camera_model import PinholeCamera
-from trolleybot.frames import transform_from, yaw_from_rotation
 from trolleybot.settings import TrolleyConfig, load_trolley
 
 

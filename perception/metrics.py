@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from trolleybot.perception.postprocess import iou_matrix
 from trolleybot.perception.yaw_bins import angular_error_deg
 from trolleybot.settings import KEYPOINT_NAMES
@@ -54,7 +55,7 @@ def visibility_group(v: float) -> str:
 def distance_group(distance_m: float) -> str | None:
     """The ground-distance group of a trolley ``distance_m`` (m) from the camera, ``None`` outside
     1-12 m (or NaN)."""
-    for (lo, hi), name in zip(DISTANCE_BINS_M, DISTANCE_GROUPS):
+    for (lo, hi), name in zip(DISTANCE_BINS_M, DISTANCE_GROUPS, strict=True):
         if lo <= distance_m < hi:
             return name
     # the farthest bin is closed: a trolley at exactly 12 m is in it
@@ -229,7 +230,7 @@ def _group_metrics(results: list[ImageResult], matches: list[np.ndarray], g: str
     pck_hits = pck_total = pck_vis_hits = pck_vis_total = 0
     swaps = swap_candidates = 0
     yaw_err: list[float] = []
-    for r, mt in zip(results, matches):
+    for r, mt in zip(results, matches, strict=True):
         image_in = g == "overall" or g in r.image_groups
         gt_in = np.array([_in_group(r, j, g) for j in range(len(r.gt_boxes))], bool)
         if not image_in and not gt_in.any():

@@ -247,7 +247,8 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         *unseen_family_lines(o.get("unseen_family")),
         "",
-        f"Per-group tables (visibility, count, state, ground distance, build family; the same for the unseen family): `{model.stem}_evaluate.md` beside this card, the `evaluate.md` of the same command.",
+        "Per-group tables (visibility, count, state, ground distance, build family; the same for the unseen family): "
+        f"`{model.stem}_evaluate.md` beside this card, the `evaluate.md` of the same command.",
         "",
         "## Ablation (AAE, degrees)",
         "",

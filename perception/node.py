@@ -23,8 +23,8 @@ from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Image, PointCloud2, PointField
 from std_msgs.msg import String
 
-from trolleybot.node import spin
 from trolleybot.camera_model import PinholeCamera
+from trolleybot.node import spin
 from trolleybot.perception.detector import Detector, ImageError
 from trolleybot.perception.image_wire import decode_colour, decode_depth
 from trolleybot.perception.onnx_model import ModelError

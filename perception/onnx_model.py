@@ -9,8 +9,8 @@ import json
 from pathlib import Path
 
 import numpy as np
-from trolleybot.perception.letterbox import Letterbox, letterbox_image
 
+from trolleybot.perception.letterbox import Letterbox, letterbox_image
 from trolleybot.settings import KEYPOINT_NAMES
 
 OUTPUT_NAMES = ("boxes", "scores", "keypoints", "yaw_logits")
@@ -76,4 +76,4 @@ class UmcpOnnx:
     def run(self, x: np.ndarray) -> dict[str, np.ndarray]:
         """Per-anchor outputs for one input, batch dimension removed."""
         outs = self.session.run(list(OUTPUT_NAMES), {"images": x})
-        return {k: v[0] for k, v in zip(OUTPUT_NAMES, outs)}
+        return {k: v[0] for k, v in zip(OUTPUT_NAMES, outs, strict=True)}

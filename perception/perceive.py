@@ -13,6 +13,8 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+
+from trolleybot.camera_model import PinholeCamera
 from trolleybot.perception.detector import Detection, Detector, ImageError
 from trolleybot.perception.localise import TrolleyPose, localise
 from trolleybot.perception.rear_plane import (
@@ -20,8 +22,6 @@ from trolleybot.perception.rear_plane import (
     check_depth,
     refine_rear_plane,
 )
-
-from trolleybot.camera_model import PinholeCamera
 from trolleybot.report import command_line, machine_info, versions, write_json
 from trolleybot.settings import KEYPOINT_NAMES, load_camera, load_robot
 
@@ -81,19 +81,25 @@ def perceive(image: np.ndarray, detector: Detector, camera: PinholeCamera, depth
 def to_json(dets: list[Detection], poses: list, refined: list) -> list[dict]:
     """JSON-ready records, one per detection."""
     out = []
-    for d, p, r in zip(dets, poses, refined):
+    for d, p, r in zip(dets, poses, refined, strict=True):
         best = r.pose if (r is not None and r.used) else p
         out.append(
             {
                 "box_xyxy_px": [round(float(v), 1) for v in d.box],
                 "score": round(d.score, 4),
-                "keypoints": {n: {"uv_px": [round(float(u), 1), round(float(v), 1)], "conf": round(float(c), 3)} for n, (u, v), c in zip(KEYPOINT_NAMES, d.keypoints, d.keypoint_conf)},
+                "keypoints": {n: {"uv_px": [round(float(u), 1), round(float(v), 1)], "conf": round(float(c), 3)} for n, (u, v), c in zip(KEYPOINT_NAMES, d.keypoints, d.keypoint_conf, strict=True)},
                 "yaw_deg": round(d.yaw_deg, 2),
                 "yaw_sigma_deg": round(d.yaw_sigma_deg, 2),
                 "yaw_target": d.yaw_target,
                 "pose_base_link": None
                 if best is None
-                else {"x_m": round(best.x_m, 4), "y_m": round(best.y_m, 4), "yaw_deg": round(math.degrees(best.yaw_rad), 2), "method": best.method, "covariance": np.round(best.covariance, 6).tolist()},
+                else {
+                    "x_m": round(best.x_m, 4),
+                    "y_m": round(best.y_m, 4),
+                    "yaw_deg": round(math.degrees(best.yaw_rad), 2),
+                    "method": best.method,
+                    "covariance": np.round(best.covariance, 6).tolist(),
+                },
                 "keypoint_pose": None if p is None else {"x_m": round(p.x_m, 4), "y_m": round(p.y_m, 4), "yaw_deg": round(math.degrees(p.yaw_rad), 2)},
                 "rear_plane": None if r is None else {"used": r.used, "reason": r.reason, "inlier_ratio": round(r.inlier_ratio, 3), "points": r.points},
             }

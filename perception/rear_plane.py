@@ -19,10 +19,10 @@ from dataclasses import dataclass, field, replace
 
 import cv2
 import numpy as np
-from trolleybot.perception.detector import Detection, ImageError
-from trolleybot.perception.localise import TrolleyPose, default_trolley
 
 from trolleybot.camera_model import PinholeCamera
+from trolleybot.perception.detector import Detection, ImageError
+from trolleybot.perception.localise import TrolleyPose, default_trolley
 from trolleybot.settings import TrolleyConfig
 
 

@@ -14,9 +14,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from trolleybot.perception.localise import TrolleyPose
 
 from trolleybot.frames import Pose2
+from trolleybot.perception.localise import TrolleyPose
 
 
 @dataclass(frozen=True)

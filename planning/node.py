@@ -17,8 +17,8 @@ from nav_msgs.msg import Path as PathMsg
 from nav_msgs.srv import GetPlan
 from rclpy.node import Node
 
-from trolleybot.node import spin
 from trolleybot.frames import Pose2, yaw_from_quaternion
+from trolleybot.node import spin
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import Planner, PlanningError
 from trolleybot.planning.world import WorldMap

@@ -21,10 +21,10 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from trolleybot.planning.footprint import Footprint
-from trolleybot.planning.world import WorldMap
 
 from trolleybot.frames import Pose2
+from trolleybot.planning.footprint import Footprint
+from trolleybot.planning.world import WorldMap
 from trolleybot.settings import PlanningConfig
 
 

@@ -8,9 +8,8 @@
 
 from __future__ import annotations
 
-from trolleybot.planning.footprint import trolley_offset_when_held
-
 from trolleybot.frames import Pose2
+from trolleybot.planning.footprint import trolley_offset_when_held
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
 

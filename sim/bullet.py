@@ -20,7 +20,6 @@ from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.frames import quaternion_from_rotation, rotation_from_quaternion, transform_from
 
-
 _libc = ctypes.CDLL(None)
 
 

@@ -310,7 +310,7 @@ def annotate(twin: Twin, spec: DatasetSpec, staged: StagedImage, image_id: int, 
         x0, y0, x1, y1 = int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1
         labels = truth.keypoints[i]
         kps = []
-        for (u, v), vis in zip(labels.uv, labels.visibility):
+        for (u, v), vis in zip(labels.uv, labels.visibility, strict=True):
             kps += [float(u), float(v), int(vis)] if vis > 0 else [0.0, 0.0, 0]
         tpose = world_truth.trolleys[i].pose
         rel = ground.inverse().compose(tpose)

@@ -141,7 +141,7 @@ class TwinBridge(LifecycleNode):
             self._answered = True
 
     def _on_joints(self, msg: JointState) -> None:
-        got = dict(zip(msg.name, msg.position))
+        got = dict(zip(msg.name, msg.position, strict=False))
         if set(got) != set(JOINTS) or not all(math.isfinite(v) for v in got.values()):
             self.get_logger().warn(f"manipulator/command needs finite positions for {list(JOINTS)}, got {got}: ignored")
             return

@@ -159,7 +159,8 @@ def _plot(path: Path, suite: str, results: list[dict]) -> None:
     ncols = 4 if grid else 3
     fig, axes = plt.subplots(1, ncols, figsize=(4.2 * ncols, 3.8))
     errs = [r["dock_error"] for r in results if r["success"] and r["dock_error"]]
-    for ax, key, scale, label in zip(axes, ("lateral_m", "longitudinal_m", "yaw_deg"), (100, 100, 1), ("|lateral| (cm)", "|longitudinal| (cm)", "|yaw| (deg)")):
+    panels = zip(("lateral_m", "longitudinal_m", "yaw_deg"), (100, 100, 1), ("|lateral| (cm)", "|longitudinal| (cm)", "|yaw| (deg)"), strict=True)
+    for ax, (key, scale, label) in zip(axes, panels, strict=False):  # a grid suite's 4th axis is its heatmap
         v = np.sort(np.abs([e[key] for e in errs])) * scale
         if len(v):
             ax.step(v, np.arange(1, len(v) + 1) / len(v), where="post")

@@ -178,7 +178,17 @@ def select(scenarios: list[Scenario], only: list[str] | None = None, ci: tuple[s
     return picked[:limit] if limit is not None else picked
 
 
-def run_suite_file(name_or_path: str | Path, out: Path | None = None, workers: int = 2, model: Path | None = None, only: list[str] | None = None, ci: bool = False, limit: int | None = None, fresh: bool = False, progress: bool = True) -> dict:
+def run_suite_file(
+    name_or_path: str | Path,
+    out: Path | None = None,
+    workers: int = 2,
+    model: Path | None = None,
+    only: list[str] | None = None,
+    ci: bool = False,
+    limit: int | None = None,
+    fresh: bool = False,
+    progress: bool = True,
+) -> dict:
     """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
 
     The report covers the selected scenarios; bars are checked only on a full run (a subset's

@@ -164,10 +164,7 @@ def sample_build(family: TrolleyFamily, cfg: TrolleyConfig, rng: np.random.Gener
         bz0 = _u(rng, (0.55, 0.72)) * k_h
         bz1 = min(bz0 + _u(rng, (0.14, 0.24)), hz - 0.06)
         depth = _u(rng, (0.25, 0.36)) * L / cfg.length_m
-        if family.basket == "rear":
-            bx = (xr + 0.025, xr + 0.025 + depth)
-        else:
-            bx = (L / 2 - 0.04 - depth, L / 2 - 0.04)
+        bx = (xr + 0.025, xr + 0.025 + depth) if family.basket == "rear" else (L / 2 - 0.04 - depth, L / 2 - 0.04)
         colour = frame if rng.random() < 0.5 else _any_colour(rng)
         basket = BasketBuild(bx, (bz0, bz1), hw - r_tube, _pick(rng, family.basket_styles), colour)
     grip = (0.1, 0.1, 0.1, 1.0) if rng.random() < 0.6 else _any_colour(rng)

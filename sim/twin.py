@@ -12,8 +12,8 @@ from __future__ import annotations
 import hashlib
 import math
 from collections.abc import Sequence
-from pathlib import Path
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Literal
 
 import cv2
@@ -240,7 +240,7 @@ class Twin:
         robot = SimRobot(c, robot_body, self.robot_cfg, np.random.default_rng(rng.integers(2**63)))
         trolleys = [
             SimTrolley(c, self.trolley_cfg, i, Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw), t.state, t.variant, rng, workdir, build)
-            for i, (t, build) in enumerate(zip(scene.trolleys, builds))
+            for i, (t, build) in enumerate(zip(scene.trolleys, builds, strict=True))
         ]
         people = [SimPerson(c, p, rng) for p in scene.people]
         self._ep = _Episode(scene, hall, robot, trolleys, people, np.random.default_rng(rng.integers(2**63)), start)
@@ -419,7 +419,7 @@ class Twin:
         set_base_frame(self.client, body, pose.to_transform())
         self.client.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
         if swivel_rad is not None:
-            for j, angle in zip(ep.trolleys[index].swivel_joints, swivel_rad):
+            for j, angle in zip(ep.trolleys[index].swivel_joints, swivel_rad, strict=True):
                 self.client.resetJointState(body, j, angle)
 
     def place_person(self, index: int, pose: Pose2 | None) -> None:

@@ -145,7 +145,7 @@ def _convert(tp: Any, value: Any, key: str, meta: typing.Mapping[str, Any]) -> A
             return tuple(_convert(args[0], v, f"{key}[{i}]", meta) for i, v in enumerate(value))
         if len(value) != len(args):
             raise ConfigError(f"expected a list of {len(args)} items", key=key, value=value)
-        return tuple(_convert(a, v, f"{key}[{i}]", meta) for i, (a, v) in enumerate(zip(args, value)))
+        return tuple(_convert(a, v, f"{key}[{i}]", meta) for i, (a, v) in enumerate(zip(args, value, strict=True)))
     if origin is dict:
         key_type, value_type = get_args(tp)
         if not isinstance(value, dict):
@@ -198,7 +198,7 @@ def from_mapping(cls: type[T], data: Any, *, prefix: str = "") -> T:
     try:
         return cls(**kwargs)
     except ConfigError as e:
-        raise e.in_file(e.file, prefix) if prefix else e
+        raise (e.in_file(e.file, prefix) if prefix else e) from None
 
 
 def config_path(name: str) -> Path:

@@ -12,6 +12,7 @@ Plain Python (no rclpy): it can supervise anything, and its tests run without RO
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -172,10 +173,8 @@ class Supervisor:
 
 def _signal_group(proc: subprocess.Popen, sig: int) -> None:
     """Signal the process's whole session (its children too); it may be gone already."""
-    try:
+    with contextlib.suppress(ProcessLookupError):
         os.killpg(proc.pid, sig)
-    except ProcessLookupError:
-        pass
 
 
 def node_graph(twin: bool, scene: str = "default", autostart: bool = False, model: str = "") -> list[ProcessSpec]:

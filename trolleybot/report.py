@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import platform
@@ -24,10 +25,8 @@ def _cpu_model() -> str:
 def machine_info() -> dict[str, Any]:
     """Host facts for a benchmark report."""
     mem = None
-    try:
+    with contextlib.suppress(ValueError, OSError, AttributeError):  # not every OS names these
         mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
-    except (ValueError, OSError, AttributeError):
-        pass
     return {
         "hostname": platform.node(),
         "os": platform.platform(),

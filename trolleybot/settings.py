@@ -237,8 +237,8 @@ class TrolleyConfig:
             raise ConfigError("variant names must be unique", key="variants", value=[v.name for v in self.variants])
         # The keypoint prior must describe the body the twin builds from the same file.
         expected = self.model_keypoints()
-        for i, (kp, want) in enumerate(zip(self.keypoints, expected)):
-            if max(abs(a - b) for a, b in zip(kp.offset_m, want)) > 1e-3:
+        for i, (kp, want) in enumerate(zip(self.keypoints, expected, strict=True)):
+            if max(abs(a - b) for a, b in zip(kp.offset_m, want, strict=True)) > 1e-3:
                 raise ConfigError(
                     f"does not match the trolley model, which puts it at {list(want)}",
                     key=f"keypoints[{i}].offset_m",

@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 import torch
+
 from trolleybot.perception.umcp.loss import UMCPLoss
 from trolleybot.perception.umcp.model import build_model
 from trolleybot.perception.umcp.precision import NATIVE_BF16_FLAGS, cpu_flags, native_bf16
 from trolleybot.perception.umcp.train import stage1_parameters, stage1_step
 from trolleybot.perception.yaw_bins import gaussian_targets
-
 from trolleybot.report import command_line, machine_info, versions, write_json
 
 

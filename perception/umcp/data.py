@@ -19,10 +19,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 import torch
+
 from trolleybot.perception.coco import read_coco
 from trolleybot.perception.letterbox import Letterbox, letterbox_image
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
-
 from trolleybot.settings import FLIP_PAIRS, KEYPOINT_NAMES
 
 
@@ -55,7 +55,10 @@ class Split:
     def subset(self, indices: list[int] | np.ndarray) -> Split:
         """The images at ``indices`` (in that order)."""
         idx = [int(i) for i in indices]
-        pick = lambda xs: [xs[i] for i in idx]
+
+        def pick(xs):
+            return [xs[i] for i in idx]
+
         return Split(
             np.asarray(self.images)[idx],
             pick(self.boxes),
@@ -193,7 +196,7 @@ def make_batch(
     rngs = rng if isinstance(rng, list) else [rng] * len(indices)
     if len(rngs) != len(indices):
         raise ValueError(f"{len(rngs)} generators for {len(indices)} images")
-    for i, rng in zip(indices, rngs):
+    for i, rng in zip(indices, rngs, strict=True):
         img = np.asarray(split.images[i])
         b, k = split.boxes[i], split.keypoints[i]
         y_obs, y_cam = split.yaw_observation_deg[i], split.yaw_camera_deg[i]
@@ -214,7 +217,7 @@ def make_batch(
     kpts = np.zeros((n, m, len(KEYPOINT_NAMES), 3), np.float32)
     yaw_obs = np.zeros((n, m), np.float64)
     yaw_cam = np.zeros((n, m), np.float64)
-    for j, (b, k, yo, yc) in enumerate(zip(bxs, kps, yaws_obs, yaws_cam)):
+    for j, (b, k, yo, yc) in enumerate(zip(bxs, kps, yaws_obs, yaws_cam, strict=True)):
         boxes[j, : len(b)] = b
         mask[j, : len(b)] = True
         kpts[j, : len(k)] = k

@@ -44,7 +44,7 @@ class Ranks:
         keys = sorted(values)
         t = torch.tensor([values[k] for k in keys], dtype=torch.float64)
         dist.all_reduce(t)
-        return {k: float(v) / self.world for k, v in zip(keys, t.tolist())}
+        return {k: float(v) / self.world for k, v in zip(keys, t.tolist(), strict=True)}
 
     def mean_tensor(self, t: torch.Tensor) -> torch.Tensor:
         """``t`` (detached) averaged over the processes."""

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import torch
+
 from trolleybot.perception.umcp.model import STRIDES, UMCP, build_model
 from trolleybot.perception.yaw_bins import YAW_BINS
-
 from trolleybot.settings import KEYPOINT_NAMES
 
 OUTPUT_NAMES = ("boxes", "scores", "keypoints", "yaw_logits")

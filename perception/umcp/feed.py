@@ -68,7 +68,7 @@ class BatchFeed:
     workers
         Worker processes (fork); 0 builds batches in one thread of this process.
     device, channels_last
-        Where the batches go, and in which memory format.
+        Where the batches go (the CPU for None), and in which memory format.
     augment
         Strength of the photometric augmentation (see ``photometric``).
     """
@@ -81,7 +81,7 @@ class BatchFeed:
         seeds: list[tuple[int, ...]],
         positions: list[np.ndarray] | None = None,
         workers: int = 0,
-        device: torch.device = torch.device("cpu"),
+        device: torch.device | None = None,
         channels_last: bool = False,
         augment: float = 1.0,
     ) -> None:
@@ -91,7 +91,7 @@ class BatchFeed:
             raise ValueError(f"workers must be >= 0, got {workers}")
         positions = positions if positions is not None else [np.arange(len(b)) for b in batches]
         self.split, self.spec, self.batches, self.seeds = split, spec, batches, seeds
-        self.device, self.channels_last = device, channels_last
+        self.device, self.channels_last = device or torch.device("cpu"), channels_last
         self.depth = 2 * max(workers, 1)
         if workers:
             self._pool = mp.get_context("fork").Pool(workers, initializer=_init_worker, initargs=(split, spec, augment))

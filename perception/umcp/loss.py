@@ -8,13 +8,13 @@ Inside the groups the usual YOLO gains balance the parts: ``L_det = 7.5 CIoU + 0
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import torch
 import torch.nn.functional as F
+
 from trolleybot.perception.umcp.model import UMCP, decode_keypoints
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import torch
 from torch import nn
+
 from trolleybot.perception.umcp.blocks import OFEM, A2C2f, C3k2, Conv, Projection
 from trolleybot.perception.yaw_bins import YAW_BINS
 
@@ -155,7 +156,7 @@ def make_anchors(shapes: list[tuple[int, int]], strides: tuple[int, ...], device
     stride : (A, 1) tensor, pixels per grid unit
     """
     points, stride = [], []
-    for (h, w), s in zip(shapes, strides):
+    for (h, w), s in zip(shapes, strides, strict=True):
         sy, sx = torch.meshgrid(torch.arange(h, device=device) + 0.5, torch.arange(w, device=device) + 0.5, indexing="ij")
         points.append(torch.stack((sx, sy), -1).view(-1, 2))
         stride.append(torch.full((h * w, 1), float(s), device=device))
@@ -184,7 +185,7 @@ class Head(nn.Module):
 
     def init_biases(self, image_hw: tuple[int, int]) -> None:
         """Start with few confident anchors and unit box distances (YOLO practice)."""
-        for box, cls, s in zip(self.box, self.cls, STRIDES):
+        for box, cls, s in zip(self.box, self.cls, STRIDES, strict=True):
             box[-1].bias.data[:] = 1.0
             cells = (image_hw[0] / s) * (image_hw[1] / s)
             cls[-1].bias.data[:] = math.log(5.0 / cells)
@@ -200,7 +201,7 @@ class Head(nn.Module):
         """The orientation branch: own features fused with the keypoint features, enhanced, then
         360 bin logits per anchor, ``(B, A, 360)``."""
         yaw = []
-        for i, (x, kf) in enumerate(zip(feats, kfeats)):
+        for i, (x, kf) in enumerate(zip(feats, kfeats, strict=True)):
             fused = torch.cat((self.yaw_feat[i](x), kf), 1)
             yaw.append(self.yaw_out[i](self.yaw_enhance[i](fused)).flatten(2))
         return torch.cat(yaw, 2).transpose(1, 2)

@@ -176,10 +176,8 @@ def _stage1_log(run: Path) -> list[dict]:
     path = run / "log.csv"
     if not path.exists():
         return []
-    rows = []
-    for row in csv.DictReader(open(path)):
-        rows.append({k: float(v) if k in ("images", "train_s") and v else v for k, v in row.items()})
-    return rows
+    with open(path, newline="") as f:
+        return [{k: float(v) if k in ("images", "train_s") and v else v for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def _f(v, digits: int = 3) -> str:

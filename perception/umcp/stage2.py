@@ -21,8 +21,10 @@ from pathlib import Path
 
 import numpy as np
 import torch
+
 from trolleybot.perception.metrics import evaluate
 from trolleybot.perception.umcp.data import TargetSpec, load_split, make_batch
+from trolleybot.perception.umcp.feed import to_device
 from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss, yaw_loss
 from trolleybot.perception.umcp.model import (
     STRIDES,
@@ -31,7 +33,6 @@ from trolleybot.perception.umcp.model import (
     get_variant,
     make_anchors,
 )
-from trolleybot.perception.umcp.feed import to_device
 from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
 
@@ -95,6 +96,7 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
     variant has a branch to save.
     """
     from tqdm import tqdm
+
     from trolleybot.perception.umcp.train import (
         EMA,
         GROUPS,
@@ -187,13 +189,23 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
         for n in active:
             v = get_variant(n)
             metrics = evaluate(image_results(val_split, predict_split(emas[n].module, val_split), v.yaw_target), GROUPS, 0.25)["overall"]
-            row = {"variant": n, "epoch": state["epoch"], "epoch_fraction": round(done / iters, 3), "lr": lr, "train_yaw": sums[n] / max(done, 1), "train_s": round(train_time, 1), "val_aae_deg": metrics["aae_deg"], "val_yaw_p90_deg": metrics["yaw_p90_deg"]}
+            row = {
+                "variant": n,
+                "epoch": state["epoch"],
+                "epoch_fraction": round(done / iters, 3),
+                "lr": lr,
+                "train_yaw": sums[n] / max(done, 1),
+                "train_s": round(train_time, 1),
+                "val_aae_deg": metrics["aae_deg"],
+                "val_yaw_p90_deg": metrics["yaw_p90_deg"],
+            }
             state["history"].append(row)
             aae = float(np.nan_to_num(metrics["aae_deg"], nan=1e9))  # nothing detected: worst, but kept
             if aae < state["best"][n]:
                 state["best"][n], state["bad"][n] = aae, 0
                 (out / n).mkdir(exist_ok=True)
-                torch.save({"ema": {k: v.cpu() for k, v in emas[n].module.state_dict().items()}, "variant": n, "input_hw": cfg.input_hw, "stage": 2, "metrics": metrics, "init": str(cfg.init)}, out / n / "best.pt")
+                ema_state = {k: v.cpu() for k, v in emas[n].module.state_dict().items()}
+                torch.save({"ema": ema_state, "variant": n, "input_hw": cfg.input_hw, "stage": 2, "metrics": metrics, "init": str(cfg.init)}, out / n / "best.pt")
             else:
                 state["bad"][n] += 1
                 state["done"][n] = state["bad"][n] >= cfg.patience

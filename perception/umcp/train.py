@@ -21,13 +21,14 @@ from pathlib import Path
 
 import numpy as np
 import torch
+
 from trolleybot.perception.metrics import ImageResult, evaluate
 from trolleybot.perception.postprocess import NmsConfig, postprocess
 from trolleybot.perception.umcp.data import Split, TargetSpec, load_split, make_batch
-from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
-from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
 from trolleybot.perception.umcp.distributed import process_group
 from trolleybot.perception.umcp.feed import BatchFeed
+from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
+from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
 from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.umcp.weights import calibrate_batch_norms, save_weights, warm_start_weights
 
@@ -100,7 +101,15 @@ def stage1_parameters(model: UMCP) -> list[torch.nn.Parameter]:
     return [p for p in model.parameters() if p.requires_grad]
 
 
-def stage1_step(model: UMCP, loss_fn: UMCPLoss, optimizer: torch.optim.Optimizer, params: list[torch.nn.Parameter], batch: dict[str, torch.Tensor], bf16: bool, where: str = "stage 1") -> tuple[torch.Tensor, dict[str, float]]:
+def stage1_step(
+    model: UMCP,
+    loss_fn: UMCPLoss,
+    optimizer: torch.optim.Optimizer,
+    params: list[torch.nn.Parameter],
+    batch: dict[str, torch.Tensor],
+    bf16: bool,
+    where: str = "stage 1",
+) -> tuple[torch.Tensor, dict[str, float]]:
     """One stage-1 update on ``batch``: forward without the yaw branch, loss, backward, clipping, step.
 
     Returns the loss and its parts; a non-finite loss raises ``FloatingPointError`` naming ``where``.
@@ -367,7 +376,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
         feed = BatchFeed(
             train_split,
             spec,
-            [b[p] for b, p in zip(batches, positions)],
+            [b[p] for b, p in zip(batches, positions, strict=True)],
             [(cfg.seed, stage, state["epoch"], k) for k in range(iters_per_epoch)],
             positions,
             cfg.workers,

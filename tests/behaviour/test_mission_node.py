@@ -61,7 +61,8 @@ def test_start_and_cancel_say_why_they_cannot():
 @pytest.mark.slow
 def test_ros_launch_starts_every_node_and_sigterm_leaves_none_running():
     env = {**os.environ, "ROS_DOMAIN_ID": str(91 + os.getpid() % 10), "PYTHONUNBUFFERED": "1"}
-    proc = subprocess.Popen([sys.executable, "-m", "trolleybot.cli", "ros", "launch", "--twin", "--scene", "one_trolley"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    command = [sys.executable, "-m", "trolleybot.cli", "ros", "launch", "--twin", "--scene", "one_trolley"]
+    proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     lines = []
     t0 = time.monotonic()
     while time.monotonic() - t0 < 60 and not any("twin ready" in x for x in lines):

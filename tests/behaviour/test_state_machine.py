@@ -1,6 +1,9 @@
 """The mission's transition logic, every recovery path, without the twin."""
 
+import itertools
+
 import pytest
+
 from trolleybot.behaviour.state_machine import MachineConfig, MissionMachine, State
 
 HAPPY = [
@@ -30,7 +33,7 @@ def test_one_trolley_happy_path_then_done_and_every_transition_is_logged():
     t = _run(m, HAPPY)
     assert m.handle(t + 1, "none_left") == State.DONE and m.done
     assert [e.event for e in m.events] == [e for e, _ in HAPPY] + ["none_left"]
-    assert all(b.t >= a.t for a, b in zip(m.events, m.events[1:]))
+    assert all(b.t >= a.t for a, b in itertools.pairwise(m.events))
     assert m.events[0].as_dict() == {"t": 1.0, "from": "observe", "to": "plan", "event": "trolley_found", "detail": ""}
 
 
@@ -106,7 +109,7 @@ def test_dock_failures_back_off_and_retry_then_give_up(failure, state_before):
     m = MissionMachine(MachineConfig(max_dock_retries=2))
     upto = HAPPY[:4] if state_before == State.DOCK else HAPPY[:5]
     t = _run(m, upto)
-    for k in range(2):
+    for _ in range(2):
         assert m.handle(t + 1, failure) == State.BACK_OFF
         assert m.handle(t + 2, "backed_off_retry") == State.REFINE
         assert m.handle(t + 3, "refined") == State.DOCK

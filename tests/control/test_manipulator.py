@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from trolleybot.control.manipulator import ManipulatorError, plan_move, sample
 
+from trolleybot.control.manipulator import ManipulatorError, plan_move, sample
 from trolleybot.settings import load_robot
 
 CFG = load_robot().manipulator

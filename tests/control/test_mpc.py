@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from trolleybot.control.controller import ZERO, MotionController
 from trolleybot.control.mpc import MpcConfig, MpcError, UnicycleMpc, wheel_speeds
 from trolleybot.planning.profile import ProfileLimits, time_parameterise

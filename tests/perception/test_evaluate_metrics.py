@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+
 from trolleybot.perception.evaluate import (
     ACCURACY_KEYS,
     GROUPS,

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from trolleybot.perception.geometry import (
     FloorCamera,
     GeometryError,
@@ -12,7 +13,6 @@ from trolleybot.perception.geometry import (
     intersect_planes,
 )
 from trolleybot.perception.letterbox import Letterbox, letterbox_image
-
 from trolleybot.settings import load_trolley
 
 PRIOR = np.array([k.offset_m for k in load_trolley().keypoints])

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from trolleybot.perception.metrics import (
     ImageResult,
     average_precision,

@@ -22,7 +22,7 @@ def test_poses_covariances_and_rear_plane_outcomes_survive_the_round_trip():
     p = Percept(12.5, (a, b), (), obstacles, rear, True)
     back = percept_from_records(12.5, trolleys_to_records(p), obstacles_to_records(p))
     assert back.network and back.t == 12.5 and len(back.poses) == 2
-    for got, want in zip(back.poses, p.poses):
+    for got, want in zip(back.poses, p.poses, strict=True):
         assert np.isclose(got.x_m, want.x_m) and np.isclose(got.yaw_rad, want.yaw_rad)
         assert np.allclose(got.covariance, want.covariance, atol=1e-7) and got.method == want.method
         assert got.keypoints_used == 5 and np.isclose(got.score, 0.87)

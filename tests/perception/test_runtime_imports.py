@@ -29,6 +29,7 @@ def test_no_runtime_module_imports_torch():
 
 def test_model_errors_name_the_file(tmp_path):
     import pytest
+
     from trolleybot.perception.onnx_model import ModelError, UmcpOnnx
 
     with pytest.raises(ModelError, match="not found"):

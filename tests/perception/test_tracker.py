@@ -33,7 +33,7 @@ def test_two_trolleys_keep_their_ids_while_the_robot_moves():
         if ids is not None:
             assert [t.id for t in by_pos] == ids
     assert len(tracker.confirmed()) == 2
-    for tr, (x, y, yaw) in zip(sorted(tracker.confirmed(), key=lambda t: t.mean[0]), world):
+    for tr, (x, y, yaw) in zip(sorted(tracker.confirmed(), key=lambda t: t.mean[0]), world, strict=True):
         assert np.hypot(tr.mean[0] - x, tr.mean[1] - y) < 0.03
         assert abs(math.atan2(math.sin(tr.mean[2] - yaw), math.cos(tr.mean[2] - yaw))) < 0.03
         assert tr.covariance[0, 0] < 0.05**2

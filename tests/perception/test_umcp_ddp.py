@@ -82,7 +82,8 @@ def test_two_processes_make_the_update_of_one_on_the_whole_batch(tiny_dataset, t
 
 def test_torchrun_trains_with_two_gloo_processes_like_one(tiny_dataset, tmp_path):
     def run(out: Path, launcher: list[str]) -> dict:
-        args = ["train", "--data", str(tiny_dataset), "--out", str(out), "--input", "128x96", "--batch", "4", "--stage1-epochs", "1", "--stages", "1", "--limit-train", "12", "--device", "cpu", "--quiet"]
+        args = ["train", "--data", str(tiny_dataset), "--out", str(out), "--input", "128x96", "--batch", "4", "--stage1-epochs", "1", "--stages", "1"]
+        args += ["--limit-train", "12", "--device", "cpu", "--quiet"]
         # trained weights: batch statistics of 2 images then differ from those of 4 far less than at random init
         args += ["--warm-start", str(MODELS / "umcp_weights.pt"), "--lr", "1e-4"]
         env = {**os.environ, "OMP_NUM_THREADS": "1"}

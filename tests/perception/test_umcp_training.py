@@ -123,13 +123,13 @@ def test_train_cli_writes_checkpoints_logs_and_resumes(tiny_dataset, tmp_path):
         assert (run / name).is_file(), name
     for variant in ("umcp", "baseline", "ofem", "umcp-camera-yaw"):
         assert (run / "stage2" / variant / "best.pt").is_file(), variant
-    rows = list(csv.DictReader(open(run / "log.csv")))
+    rows = list(csv.DictReader((run / "log.csv").read_text().splitlines()))
     assert [r["epoch"] for r in rows] == ["1", "2"]
     assert {"train_box", "train_oks", "val_map50_95", "val_pck_0_01"} <= set(rows[0])
     stamp = (run / "best_stage1.pt").stat().st_mtime
     # a resumed run finds both stages done and does not train again
     assert main([*args, "--resume"]) == 0
     assert (run / "best_stage1.pt").stat().st_mtime == stamp
-    assert len(list(csv.DictReader(open(run / "log.csv")))) == 2
+    assert len(list(csv.DictReader((run / "log.csv").read_text().splitlines()))) == 2
     assert main(["export", str(run / "best.pt"), "--out", str(tmp_path / "m.onnx")]) == 0
     assert (tmp_path / "m.onnx").is_file()

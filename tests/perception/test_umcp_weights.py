@@ -136,9 +136,11 @@ def test_the_card_logs_every_training_leg_of_the_weights_beside_the_model(tmp_pa
 
     model = tmp_path / "m.onnx"
     model.write_bytes(b"onnx")
+    first = {"date": "2026-12-14", "machine": "Xeon (2 CPUs)", "precision": "bf16", "data": {"seed": 2026}, "stage1_epochs": 6, "images_seen": 71200}
+    second = {"date": "2026-12-16", "machine": "EPYC (2 CPUs)", "precision": "fp32", "data": {"seed": 2026}, "warm_start": "umcp_weights.pt", "stage1_epochs": 2.5}
     legs = [
-        {"date": "2026-12-14", "machine": "Xeon (2 CPUs)", "precision": "bf16", "data": {"seed": 2026}, "stage1_epochs": 6, "images_seen": 71200, "wall_hours": 1.8, "cpu_hours": 3.6, "val": {"map50_95": 0.781}},
-        {"date": "2026-12-16", "machine": "EPYC (2 CPUs)", "precision": "fp32", "data": {"seed": 2026}, "warm_start": "umcp_weights.pt", "stage1_epochs": 2.5, "images_seen": 24000, "wall_hours": 1.2, "cpu_hours": 2.3, "val": {"map50_95": 0.80, "pck_0_01_visible": 0.7, "aae_deg": 12.5}},
+        {**first, "wall_hours": 1.8, "cpu_hours": 3.6, "val": {"map50_95": 0.781}},
+        {**second, "images_seen": 24000, "wall_hours": 1.2, "cpu_hours": 2.3, "val": {"map50_95": 0.80, "pck_0_01_visible": 0.7, "aae_deg": 12.5}},
     ]
     save_weights(tmp_path / "m_weights.pt", _randomised(), HW, legs)
     report = {
@@ -170,8 +172,9 @@ def test_an_exported_model_carries_its_legs_ahead_of_the_weights_beside_it(tmp_p
 
 @pytest.mark.slow
 def test_recipes_train_for_equal_time_and_resume(tiny_dataset, tmp_path):
-    from trolleybot.perception.umcp.recipes import RECIPES, run_recipes
     import dataclasses
+
+    from trolleybot.perception.umcp.recipes import RECIPES, run_recipes
 
     tiny = [dataclasses.replace(RECIPES[n], input_hw=HW, batch=2, warmup_iters=5) for n in ("paper", "cpu-first")]
     report = run_recipes(tiny_dataset, tmp_path / "r", 0.15, tiny, threads=1)

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 from trolleybot.perception.yaw_bins import (
     YAW_BINS,
     angular_error_deg,

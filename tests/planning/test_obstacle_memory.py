@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+
 from trolleybot.frames import Pose2
 from trolleybot.planning.obstacle_memory import ObstacleMemory, ObstacleMemoryConfig
 

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+
 from trolleybot.frames import Pose2
 from trolleybot.planning.viewpoints import ViewpointConfig, occluders, viewpoints
 from trolleybot.planning.world import WorldMap

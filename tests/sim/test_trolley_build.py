@@ -130,7 +130,7 @@ def _caster_shapes_in_trolley(build: TrolleyBuild, name: str) -> tuple[list[Shap
     """The caster's fork and wheel (swivel at 0) as shapes of the swivel frame, and that frame."""
     fork, wheel = build.caster_shapes()
     hub = (-build.caster_trail_m, 0.0, build.wheel_radius_m - build.swivel_height_m())
-    shifted = [dataclasses.replace(s, xyz=tuple(a + b for a, b in zip(s.xyz, hub))) for s in wheel]
+    shifted = [dataclasses.replace(s, xyz=tuple(a + b for a, b in zip(s.xyz, hub, strict=True))) for s in wheel]
     x, y = build.caster_axes()[name]
     return fork + shifted, transform_from(np.eye(3), np.array([x, y, build.swivel_height_m()]))
 

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import pytest
 import yaml
@@ -148,7 +149,7 @@ def test_trolley_values():
     assert len(trolley.keypoints) == 6
     assert tuple(k.name for k in trolley.keypoints) == KEYPOINT_NAMES
     assert trolley.keypoints[0].offset_m == (-0.375, 0.245, 0.995)
-    for kp, want in zip(trolley.keypoints, trolley.model_keypoints()):
+    for kp, want in zip(trolley.keypoints, trolley.model_keypoints(), strict=True):
         assert kp.offset_m == pytest.approx(want, abs=1e-9)
     assert trolley.variant("steel_blue").specular == 0.8
     with pytest.raises(KeyError, match="no_such_variant"):
