@@ -116,6 +116,15 @@ def unseen_family_lines(unseen: dict | None) -> list[str]:
     return ["## Unseen build family", "", intro, "", "| metric | value | bar |", "| --- | ---: | --- |", *metric_rows(unseen, UNSEEN_FAMILY_ROWS, UNSEEN_FAMILY_BARS)]
 
 
+def _relative(value) -> str:
+    """A path under the working directory as a relative one (cards are read from the repository)."""
+    path = Path(str(value))
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve())) if path.is_absolute() else str(value)
+    except ValueError:
+        return str(value)
+
+
 def card_sections(text: str) -> dict[str, str]:
     """``{"## Title": body}`` of a Markdown card's level-2 sections, bodies without their title."""
     sections: dict[str, str] = {}
@@ -206,12 +215,14 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         f"Synthetic images of the PyBullet twin: {render} (splits by image: {1 - spec.get('val_fraction', 0.1) - spec.get('test_fraction', 0.1):.0%} "
         f"train, {spec.get('val_fraction', 0.1):.0%} val, {spec.get('test_fraction', 0.1):.0%} test)."
     )
+    flags = [f"--{k.replace('_', '-')} {_relative(cfg[k])}" for k in ("warm_start", "time_budget_min", "lr") if cfg.get(k) is not None]
     training_text = previous.get("## Training") or (
-        f"`trolleybot train --data {cfg.get('data', data_dir)} --out {cfg.get('out', run_dir)}"
+        f"`trolleybot train --data {_relative(cfg.get('data', data_dir))} --out {_relative(cfg.get('out', run_dir))}"
         + (" --ablation" if cfg.get("ablation") else "")
+        + "".join(f" {f}" for f in flags)
         + f"` (seed {cfg.get('seed', 0)}, batch {cfg.get('batch', '?')}, stage 1 up to {cfg.get('stage1_epochs', '?')} epochs, "
         f"stage 2 up to {cfg.get('stage2_epochs', '?')} epochs; wall time {_minutes(summary.get('wall_time_s'))} for the last invocation), then "
-        f"`trolleybot export {cfg.get('out', run_dir)}/best.pt --out {model}`."
+        f"`trolleybot export {_relative(cfg.get('out', run_dir))}/best.pt --out {model}`."
     )
     lines = [
         "# UMCP trolley model",
@@ -256,6 +267,8 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
     if len(report["ablation"]) < 2 and "## Ablation (AAE, degrees)" in previous:
         lines.append(previous["## Ablation (AAE, degrees)"])
     else:
+        if len(report["ablation"]) < 2:
+            lines += ["Only the shipped variant was evaluated: `train --ablation` and `evaluate --ablation` give the others.", ""]
         lines += ["| variant | OFEM | yaw loss | yaw target | AAE |", "| --- | :---: | --- | --- | ---: |"]
         for r in report["ablation"]:
             lines.append(f"| {r['variant']} | {'yes' if r['ofem'] else 'no'} | {r['yaw_loss']} | {r['yaw_target']} | {_shown('aae_deg', r['aae_deg'])} |")
