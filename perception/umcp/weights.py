@@ -233,8 +233,9 @@ def warm_start_weights(path: Path) -> tuple[dict[str, torch.Tensor], list[dict],
         return weights_from_onnx(path).state_dict(), [], True
     ck = torch.load(path, map_location="cpu", weights_only=False)
     if isinstance(ck, dict) and ck.get("format") == WEIGHTS_FORMAT:
-        model, ck = load_weights(path)
-        return model.state_dict(), list(ck.get("legs", [])), False
+        # already read: the fp16 state in float32 is what load_weights would build a model from
+        state = {k: v.float() if v.dtype.is_floating_point else v for k, v in ck["state"].items()}
+        return state, list(ck.get("legs", [])), False
     if isinstance(ck, dict) and "ema" in ck:
         return ck["ema"], list(ck.get("legs", [])), False
     raise ValueError(f"{path}: neither a weights file, an ONNX model nor a training checkpoint")
