@@ -125,7 +125,8 @@ def test_a_time_budget_stops_training_in_time_and_records_the_leg(tiny_dataset, 
     assert summary["epochs"] < 50
     assert elapsed < 30 + 60, f"a 30 s budget took {elapsed:.0f} s (validation, saving and export included)"
     _, ck = load_weights(run / "weights.pt")
-    assert len(ck["legs"]) == 2, "the shipped model's leg and this one"
+    shipped_legs = load_weights(MODELS / "umcp_weights.pt")[1]["legs"]
+    assert ck["legs"][:-1] == shipped_legs, "the shipped weights' legs, then this one"
     leg = ck["legs"][-1]
     assert leg["warm_start"] == "umcp_weights.pt" and leg["images_seen"] > 0 and 0 < leg["wall_hours"] < 0.05
     assert (tmp_path / "m.onnx").is_file()
