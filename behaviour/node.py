@@ -119,7 +119,7 @@ class MissionNode(Node):
         if self.executive is None or self.executive.done:
             response.success, response.message = False, "no mission is running"
             return response
-        self.executive.machine.abort(self.odom[0] if self.odom else 0.0, "cancelled by the operator")
+        self.executive.abort(self.odom[0] if self.odom else 0.0, "cancelled by the operator")
         self._stop()
         self._report()
         response.success, response.message = True, "cancelled"
@@ -196,7 +196,7 @@ class MissionNode(Node):
             cmd = ex.step(RobotState(t, self.odom[1], self.odom[2], self.joints, self.grasp), percept)
         except Exception as e:  # noqa: BLE001 - the control path: whatever failed, stop and say why
             self.get_logger().error(f"executive step failed: {type(e).__name__}: {e}")
-            ex.machine.abort(t, f"mission node: {type(e).__name__}: {e}")
+            ex.abort(t, f"mission node: {type(e).__name__}: {e}")
             self._answer(msg, 0.0, 0.0)
             self._report()
             return
@@ -235,25 +235,25 @@ class MissionNode(Node):
         self.pub_cmd.publish(cmd)
 
     def _report(self) -> None:
-        ex = self.executive
-        events = ex.machine.events
+        seen = self.executive.telemetry()
+        events = seen.events
         for ev in events[self._events_sent :]:
             line = json.dumps(ev.as_dict())
             self.pub_event.publish(String(data=line))
             self.get_logger().info(f"[{ev.t:7.2f} s] {ev.source.value} -> {ev.target.value} {ev.event}: {ev.detail}")
         if len(events) > self._events_sent:
             self._events_sent = len(events)
-            self.pub_state.publish(String(data=ex.state.value))
+            self.pub_state.publish(String(data=seen.state.value))
             status = DiagnosticStatus(
-                level=DiagnosticStatus.ERROR if ex.machine.abort_reason else DiagnosticStatus.OK,
+                level=DiagnosticStatus.ERROR if seen.abort_reason else DiagnosticStatus.OK,
                 name="mission: executive",
-                message=ex.machine.abort_reason or ex.state.value,
+                message=seen.abort_reason or seen.state.value,
                 hardware_id="robot",
             )
             status.values = [
-                KeyValue(key="state", value=ex.state.value),
-                KeyValue(key="delivered", value=str(len(ex.delivered))),
-                KeyValue(key="tracks", value=str(len(ex.tracker.confirmed()))),
+                KeyValue(key="state", value=seen.state.value),
+                KeyValue(key="delivered", value=str(seen.delivered)),
+                KeyValue(key="tracks", value=str(len(seen.tracks_odom))),
                 KeyValue(key="percepts", value=str(self.percepts)),
                 KeyValue(key="network_percepts", value=str(self.network_percepts)),
             ]

@@ -5,21 +5,6 @@
 observe_still_s: 1.0            # stand and look before turning
 coarse_network_period_s: 0.2    # network rate while scanning and approaching (refine and dock: every frame)
 scan_rate_rad_s: 0.6            # turning in place while scanning for trolleys
-min_score: 0.5                  # detections below this do not reach the tracker
-min_track_score: 0.7            # a trolley to collect: its detections scored this on average
-min_wall_clearance_m: 0.15      # a trolley centre closer to a wall or furniture is a false pose
-unseen_s: 1.5                   # a track in plain view and not detected this long is dropped
-unseen_range_m: [1.2, 6.0]      # "plain view": this range from the camera
-unseen_bearing_deg: 20.0        # and within this bearing (the image's half width is 27 deg)
-# trolleys stand still, but far views are biased: the process noise lets closer views win
-tracker:
-  position_noise_m_per_sqrt_s: 0.1
-  yaw_noise_deg_per_sqrt_s: 5.0
-  gate_chi2: 11.34              # 99 % for 3 degrees of freedom
-  confirm_hits: 3
-  max_age_s: 60.0
-  merge_m: 0.45                 # two tracks this close are one trolley
-  yaw_ambiguous_methods: [umcp, epnp]   # their yaw may be half a turn off
 
 # approach and transport: reference profiles (Ruckig) for the MPC to track
 approach_limits: {v_max_m_s: 0.5, a_max_m_s2: 0.4, j_max_m_s3: 2.0, omega_max_rad_s: 0.9, alpha_max_rad_s2: 1.5, jerk_angular_rad_s3: 6.0, v_reverse_max_m_s: 0.25}
@@ -33,27 +18,14 @@ replan_turn_deg: 25.0
 replan_min_distance_m: 1.2      # closer than this the dock corrects instead
 arrive_tolerance_m: 0.15        # end of a tracked path: close enough to the goal
 arrive_extra_s: 4.0             # after the reference ends, time to catch up with it
-trolley_inflate_m: [0.15, 0.45] # tracked trolleys grow by 2 sigma, within these bounds
 
 # people and other things depth sees that the map lacks
 block_lookahead_m: 1.0          # path ahead checked against depth obstacles
 block_margin_m: 0.08            # around the footprint
 obstacle_max_age_s: 0.35        # depth points older than this are not trusted
-map_explained_m: 0.15           # depth points this close to map structure are the map
-body_depth_m: 0.25              # what depth sees of a person is their front; the rest is this deep behind it
-memory:
-  cell_m: 0.15
-  # a cell not seen again this long is forgotten: longer than a refine at the staging pose
-  # (10-15 s facing the trolley) plus the approach that saw the people beside it
-  memory_s: 45.0
-  # a cell seen over this long is something standing; one seen for less is someone walking
-  # through it (a 0.45 m wide person at 0.8 m/s covers a 15 cm cell for about 0.75 s) ...
-  standing_s: 1.0
-  passing_s: 2.0                # ... and is forgotten this soon
-  view_half_angle_deg: 24.0     # within the image's 27.5 deg half width, less its edges
-  view_range_m: [0.7, 3.6]      # where depth sees the floor (obstacles to 4 m)
-  clear_before_m: 0.3           # a cell this much nearer than depth's nearest return on its bearing is free
-  bearing_bin_deg: 1.5
+blocker_search_m: 1.5           # no path: the remembered point nearest the staging pose within this is what to look at
+look_gain_per_s: 1.5            # turning to look: turn rate per rad of heading error (capped at scan_rate_rad_s)
+look_aligned_deg: 10.0          # facing it within this: done turning
 dock_margin_m: 0.05             # the straight drive from staging to dock pose keeps this clear of depth points
 dock_way_wait_s: 8.0            # someone on that drive: stand and wait this long before planning again
 make_room_m: 1.0                # then back up this far (they may be waiting for the robot) before waiting;
@@ -75,7 +47,6 @@ viewpoint:                      # a full turn found no trolley while someone sto
   pose_clearance_m: 0.6         # a viewpoint keeps this far from the map and from depth points
   visited_m: 1.0                # a viewpoint this close to one already used is not offered again
 max_viewpoints: 2               # looks from aside before "no trolley left" (per trolley found)
-max_give_ups: 2                 # a trolley given up this often is not taken again
 
 # refine at the staging pose, then dock
 refine_samples: 5               # rear-plane fits averaged at the staging pose
@@ -83,32 +54,20 @@ refine_samples: 5               # rear-plane fits averaged at the staging pose
 # trolley: the transport leg that follows is driven blind (the held trolley fills the image),
 # so it should start from a map pose without the approach's odometry drift (1-2 deg measured)
 scan_at_staging: true
-scan_point_stride: 3            # keep every 3rd depth obstacle point of a scan frame
-scan_trolley_clear_m: 0.7       # scan points this close to a trolley are not map structure
-relocalise:                     # the scan matched to the map
-  max_shift_m: 0.6
-  max_turn_deg: 8.0
-  truncate_m: 0.25              # a point farther than this from any obstacle costs this much
-  min_points: 300
-  max_points: 3000              # a scan is thinned to this many points
-  min_inliers: 0.5              # accept only a correction that leaves this fraction on the map
-  min_cost_drop: 0.15           # and lowers the mean truncated distance by this fraction
-  min_correction_m: 0.05        # smaller corrections are within the map's grid: not applied
-  min_correction_deg: 0.5
-  prior_per_m: 0.02             # cost per metre of shift: a wall alone does not fix the position along it
-  prior_per_rad: 0.05
 refine_restage_s: 3.0           # no fit this long: plan a new staging pose
+refine_seen_s: 1.0              # no fit by then, but the target detected within this: stage again from its keypoint pose
 # the refined trolley puts the robot this far off its staging pose: stage again, so the dock
 # is a short straight drive (a dock that corrects 5 cm sideways swings a corner into the trolley)
 restage_lateral_m: 0.04
 restage_yaw_deg: 5.0
 max_restages: 2                 # per trolley
 refine_match_m: 0.5             # a fit belongs to the target within this distance
-target_match_m: 1.0             # a track this close to the target's estimate is the target
 dock_refresh_min_m: 0.45        # camera to panel: closer, depth is too near to fit
 dock_tolerance_m: 0.008         # odometry against the refined dock pose, to grasp
 dock_tolerance_deg: 0.6
 dock_settle_s: 0.5
+dock_still_m_s: 0.01            # commanded and measured speed below this counts as standing
+dock_still_rad_s: 0.02          # and a commanded turn rate below this
 # The trolley stands still while the robot docks, so a turn of its fitted pose against the
 # odometry path length is odometry heading drift (one wheel 2 % large: ~3 deg per metre). The dock
 # target is each fit carried to the dock's end by that turn, then averaged.
@@ -123,10 +82,70 @@ dock_drift:
 grasp_lateral_max_m: 0.012      # grasp bar off the gripper axis beyond this: do not try
 grasp_settle_s: 1.0             # after closing, time for the switch to say holding
 back_off_m: 0.75                # from the dock gap back to the staging distance
-corral_margin_m: 0.3            # trolleys this close to the corral count as delivered
-# a track in the corral this close to a slot we filled is that trolley: keypoint poses from
-# the back-off pose, 1-2 m away with the wheels out of view, are 0.2-0.4 m off (bench localise)
-corral_track_match_m: 0.8
+back_off_tolerance_m: 0.05      # backed off: this close to the back-off pose
+back_off_extra_s: 2.0           # or this long after the reverse reference ended
+corral_run_in_m: 0.5            # the straight finish into a slot starts this far outside the corral entry
+
+# what the robot believes about the hall (planning/world_model.py): detections into tracks,
+# depth points the map lacks, the map match, trolleys delivered and given up
+world:
+  min_score: 0.5                  # detections below this do not reach the tracker
+  min_track_score: 0.7            # a trolley to collect: its detections scored this on average
+  min_wall_clearance_m: 0.15      # a trolley centre closer to a wall or furniture is a false pose
+  unseen_s: 1.5                   # a track in plain view and not detected this long is dropped
+  unseen_range_m: [1.2, 6.0]      # "plain view": this range from the camera
+  unseen_bearing_deg: 20.0        # and within this bearing (the image's half width is 27 deg)
+  # trolleys stand still, but far views are biased: the process noise lets closer views win
+  tracker:
+    position_noise_m_per_sqrt_s: 0.1
+    yaw_noise_deg_per_sqrt_s: 5.0
+    gate_chi2: 11.34              # 99 % for 3 degrees of freedom
+    confirm_hits: 3
+    max_age_s: 60.0
+    merge_m: 0.45                 # two tracks this close are one trolley
+    yaw_ambiguous_methods: [umcp, epnp]   # their yaw may be half a turn off
+  trolley_inflate_m: [0.15, 0.45] # tracked trolleys grow by 2 sigma, within these bounds
+  map_explained_m: 0.15           # depth points this close to map structure are the map
+  body_depth_m: 0.25              # what depth sees of a person is their front; the rest is this deep behind it
+  memory:
+    cell_m: 0.15
+    # a cell not seen again this long is forgotten: longer than a refine at the staging pose
+    # (10-15 s facing the trolley) plus the approach that saw the people beside it
+    memory_s: 45.0
+    # a cell seen over this long is something standing; one seen for less is someone walking
+    # through it (a 0.45 m wide person at 0.8 m/s covers a 15 cm cell for about 0.75 s) ...
+    standing_s: 1.0
+    passing_s: 2.0                # ... and is forgotten this soon
+    view_half_angle_deg: 24.0     # within the image's 27.5 deg half width, less its edges
+    view_range_m: [0.7, 3.6]      # where depth sees the floor (obstacles to 4 m)
+    clear_before_m: 0.3           # a cell this much nearer than depth's nearest return on its bearing is free
+    bearing_bin_deg: 1.5
+  depth_cell_radius_m: 0.12      # a remembered memory cell is a disc this wide in the planning map (half the cell diagonal, 0.106 m, and a little)
+  trolley_points_margin_m: 0.15   # depth points this far around a trolley's box are the trolley's (its pose is not exact)
+  held_points_margin_m: 0.05      # and around the held trolley, whose place on the robot is known
+  held_track_match_m: 0.8         # a track this close to the held trolley's spot is that trolley (its id may have changed)
+  held_forget_m: 0.7              # grasped: remembered points this close to the trolley's centre leave with it (half its diagonal)
+  max_give_ups: 2                 # a trolley given up this often is not taken again
+  give_up_match_m: 0.6            # a trolley this close to one given up is that trolley
+  scan_point_stride: 3            # keep every 3rd depth obstacle point of a scan frame
+  scan_trolley_clear_m: 0.7       # scan points this close to a trolley are not map structure
+  relocalise:                     # the scan matched to the map
+    max_shift_m: 0.6
+    max_turn_deg: 8.0
+    truncate_m: 0.25              # a point farther than this from any obstacle costs this much
+    min_points: 300
+    max_points: 3000              # a scan is thinned to this many points
+    min_inliers: 0.5              # accept only a correction that leaves this fraction on the map
+    min_cost_drop: 0.15           # and lowers the mean truncated distance by this fraction
+    min_correction_m: 0.05        # smaller corrections are within the map's grid: not applied
+    min_correction_deg: 0.5
+    prior_per_m: 0.02             # cost per metre of shift: a wall alone does not fix the position along it
+    prior_per_rad: 0.05
+  target_match_m: 1.0             # a track this close to the target's estimate is the target
+  corral_margin_m: 0.3            # trolleys this close to the corral count as delivered
+  # a track in the corral this close to a slot we filled is that trolley: keypoint poses from
+  # the back-off pose, 1-2 m away with the wheels out of view, are 0.2-0.4 m off (bench localise)
+  corral_track_match_m: 0.8
 
 # recovery: retries per trolley and leg, and the longest each state may last (s of sim time)
 machine:

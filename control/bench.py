@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from trolleybot.control.controller import MotionController
-from trolleybot.control.mpc import MpcConfig
+from trolleybot.control.mpc import load_control
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import Planner
@@ -79,7 +79,7 @@ def bench_mpc(horizons: tuple[int, ...] = (20, 40), runs: int = 6) -> dict:
     """Solve time per step (ms) of docking runs on the kinematic unicycle."""
     out = {}
     for n in horizons:
-        ctrl = MotionController(MpcConfig(horizon=n))
+        ctrl = MotionController(dataclasses.replace(load_control().mpc, horizon=n))
         times, fallbacks = [], 0
         for r in range(runs):
             lat = -0.3 + 0.6 * r / max(1, runs - 1)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trolleybot.control.mpc import MpcConfig, UnicycleMpc
+from trolleybot.control.mpc import MpcConfig, UnicycleMpc, load_control
 from trolleybot.planning.profile import Trajectory
 
 
@@ -30,7 +30,8 @@ ZERO = Twist()
 class MotionController:
     """Path tracking and docking on one MPC (see ``mpc.py``)."""
 
-    def __init__(self, cfg: MpcConfig = MpcConfig()) -> None:  # noqa: B008
+    def __init__(self, cfg: MpcConfig | None = None) -> None:
+        cfg = cfg or load_control().mpc
         self.mpc = UnicycleMpc(cfg)
         self.cfg = cfg
         self.mode: str = "idle"

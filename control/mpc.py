@@ -20,8 +20,13 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from trolleybot.config import ConfigError, config_path, load, quantity
+from trolleybot.planning.profile import ProfileLimits
+from trolleybot.settings import DriveLimits, load_robot
 
 
 class MpcError(RuntimeError):
@@ -30,29 +35,71 @@ class MpcError(RuntimeError):
 
 @dataclass(frozen=True)
 class MpcConfig:
-    """Horizon, bounds and weights (SI units; weights per squared unit)."""
+    """Horizon, bounds and weights (``config/control.yaml``, where each value's reason is;
+    weights per squared unit). The bounds must lie within the robot's drive limits."""
 
-    horizon: int = 20
-    dt_s: float = 0.1
-    v_max_m_s: float = 0.6
-    v_min_m_s: float = -0.3  # reversing is allowed, slower
-    omega_max_rad_s: float = 1.2
-    a_max_m_s2: float = 0.5
-    alpha_max_rad_s2: float = 2.0
-    w_long: float = 200.0
-    w_lat: float = 200.0
-    w_yaw: float = 20.0
-    w_v: float = 5.0  # match the reference speed
-    w_a: float = 0.1
-    w_alpha: float = 0.05
-    terminal_factor: float = 10.0  # terminal pose weight = factor x stage weight
-    dock_w_lat: float = 300.0
-    dock_w_yaw: float = 60.0
-    dock_w_long: float = 60.0
-    dock_speed_m_s: float = 0.2  # approach speed along the docking curve
-    dock_decel_m_s2: float = 0.15  # how the reference slows to rest at the dock
-    solver: str = "fatrop"
-    fallback: str = "ipopt"
+    horizon: int = quantity("", ge=2)
+    dt_s: float = quantity("s", gt=0)
+    v_max_m_s: float = quantity("m/s", gt=0)
+    v_min_m_s: float = quantity("m/s", le=0)  # reversing is allowed, slower
+    omega_max_rad_s: float = quantity("rad/s", gt=0)
+    a_max_m_s2: float = quantity("m/s^2", gt=0)
+    alpha_max_rad_s2: float = quantity("rad/s^2", gt=0)
+    w_long: float = quantity("", ge=0)
+    w_lat: float = quantity("", ge=0)
+    w_yaw: float = quantity("", ge=0)
+    w_v: float = quantity("", ge=0)  # match the reference speed
+    w_a: float = quantity("", ge=0)
+    w_alpha: float = quantity("", ge=0)
+    terminal_factor: float = quantity("", ge=0)  # terminal pose weight = factor x stage weight
+    dock_w_lat: float = quantity("", ge=0)
+    dock_w_yaw: float = quantity("", ge=0)
+    dock_w_long: float = quantity("", ge=0)
+    dock_speed_m_s: float = quantity("m/s", gt=0)  # approach speed along the docking curve
+    dock_decel_m_s2: float = quantity("m/s^2", gt=0)  # how the reference slows to rest at the dock
+    solver: str
+    fallback: str
+
+
+@dataclass(frozen=True)
+class ControlConfig:
+    """``config/control.yaml``: the MPC, and the profile the stand-alone path follower drives."""
+
+    mpc: MpcConfig
+    follow_limits: ProfileLimits  # the path_follower node's reference profile
+
+
+def check_within(name: str, limits: ProfileLimits, mpc: MpcConfig) -> None:
+    """Raise ``ConfigError`` unless the reference profile ``limits`` (named ``name``) is one the
+    MPC can track: speeds and rates within its bounds."""
+    pairs = (("v_max_m_s", limits.v_max_m_s, mpc.v_max_m_s), ("v_reverse_max_m_s", limits.v_reverse_max_m_s, -mpc.v_min_m_s), ("omega_max_rad_s", limits.omega_max_rad_s, mpc.omega_max_rad_s))
+    for key, value, bound in pairs:
+        if value > bound:
+            raise ConfigError(f"above the MPC's bound of {bound} in control.yaml", key=f"{name}.{key}", value=value)
+
+
+def load_control(path: str | Path | None = None, drive: DriveLimits | None = None) -> ControlConfig:
+    """``config/control.yaml`` (or ``path``), its MPC bounds checked against the robot's drive
+    limits (``drive``, default robot.yaml's)."""
+    file = path or config_path("control.yaml")
+    cfg = load(ControlConfig, file)
+    drive = drive or load_robot().limits
+    m = cfg.mpc
+    pairs = (
+        ("v_max_m_s", m.v_max_m_s, drive.v_max_m_s),
+        ("v_min_m_s", -m.v_min_m_s, drive.v_max_m_s),
+        ("omega_max_rad_s", m.omega_max_rad_s, drive.omega_max_rad_s),
+        ("a_max_m_s2", m.a_max_m_s2, drive.accel_max_m_s2),
+        ("alpha_max_rad_s2", m.alpha_max_rad_s2, drive.alpha_max_rad_s2),
+    )
+    for key, value, bound in pairs:
+        if value > bound:
+            raise ConfigError(f"beyond the robot's drive limit of {bound} (robot.yaml)", key=f"mpc.{key}", value=value, file=str(file))
+    try:
+        check_within("follow_limits", cfg.follow_limits, m)
+    except ConfigError as e:
+        raise e.in_file(file) from None
+    return cfg
 
 
 @dataclass(frozen=True)
@@ -75,9 +122,10 @@ def _wrap(a):
 class UnicycleMpc:
     """One optimal control problem, two kinds of reference (``track`` and ``dock``)."""
 
-    def __init__(self, cfg: MpcConfig = MpcConfig()) -> None:
+    def __init__(self, cfg: MpcConfig | None = None) -> None:
         import casadi as ca
 
+        cfg = cfg or load_control().mpc
         self.cfg = cfg
         n = cfg.horizon
         opti = ca.Opti()

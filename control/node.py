@@ -1,7 +1,7 @@
 """``path_follower``: the MPC tracking a nav_msgs/Path on ROS 2.
 
 The mission node runs the same ``MotionController`` in-process; this node offers it on its own:
-a ``path`` (poses in ``odom``) is time-parameterised with the approach limits (Ruckig profiles)
+a ``path`` (poses in ``odom``) is time-parameterised with ``follow_limits`` (control.yaml; Ruckig profiles)
 and tracked on each ``odom`` message, answered by a ``cmd_vel`` TwistStamped (stamp echoing the
 odometry). Zero velocity when there is no path, when the path ends, and on any failure.
 """
@@ -15,8 +15,8 @@ from nav_msgs.msg import Path as PathMsg
 from rclpy.node import Node
 from std_msgs.msg import String
 
-from trolleybot.behaviour.executive import load_executive
 from trolleybot.control.controller import MotionController
+from trolleybot.control.mpc import load_control
 from trolleybot.frames import yaw_from_quaternion
 from trolleybot.node import spin
 from trolleybot.planning.profile import time_parameterise
@@ -31,8 +31,9 @@ class PathFollowerNode(Node):
         super().__init__("path_follower")
         self.declare_parameter("control_dt_s", 0.05)
         self.dt = float(self.get_parameter("control_dt_s").value)
-        self.limits = load_executive().approach_limits
-        self.controller = MotionController()
+        control = load_control()
+        self.limits = control.follow_limits
+        self.controller = MotionController(control.mpc)
         self._pending: np.ndarray | None = None
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_status = self.create_publisher(String, "path_follower/status", 10)

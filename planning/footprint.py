@@ -66,3 +66,18 @@ def transport_footprint(robot: RobotConfig, trolley: TrolleyConfig, gap_m: float
     """Robot plus the trolley it holds in front of it."""
     x = trolley_offset_when_held(robot, trolley, gap_m)
     return robot_footprint(robot) + rectangle("trolley", (x - trolley.length_m / 2, x + trolley.length_m / 2), trolley.width_m / 2)
+
+
+def points_in_box(local: np.ndarray, x_lo: float, x_hi: float, half_width_m: float) -> np.ndarray:
+    """Mask ``(N,)`` of points ``(N, 2)``, in the box's own frame, strictly inside
+    ``x_lo < x < x_hi``, ``|y| < half_width_m`` (m)."""
+    return (local[:, 0] > x_lo) & (local[:, 0] < x_hi) & (np.abs(local[:, 1]) < half_width_m)
+
+
+def held_trolley_points(pts: np.ndarray, robot_pose: Pose2, held_x_m: float, trolley: TrolleyConfig, margin_m: float) -> np.ndarray:
+    """Mask ``(N,)`` of map points ``(N, 2)`` on the trolley held by the robot at ``robot_pose``
+    (its origin ``held_x_m`` ahead of base_link, see :func:`trolley_offset_when_held`), its box
+    grown by ``margin_m``."""
+    q = robot_pose.inverse().transform_points(pts) - (held_x_m, 0.0)
+    hx, hy = trolley.length_m / 2 + margin_m, trolley.width_m / 2 + margin_m
+    return points_in_box(q, -hx, hx, hy)

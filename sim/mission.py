@@ -21,7 +21,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from trolleybot.behaviour.executive import ExecutiveConfig, MissionExecutive, RobotState, load_executive
+from trolleybot.behaviour.executive import ExecutiveConfig, MissionExecutive, MissionTelemetry, RobotState, load_executive
 from trolleybot.behaviour.state_machine import State
 from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detector, ImageError, default_model
@@ -169,6 +169,7 @@ def run_mission(
                 t_step = time.perf_counter()
                 cmd = mission.step(robot, percept)
                 step_ms.append((1e3 * (time.perf_counter() - t_step), percept is not None))
+                seen = mission.telemetry()
                 joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
                 if recorder is not None:
                     recorder.odom(robot.t, robot.odom, robot.twist)
@@ -176,7 +177,7 @@ def run_mission(
                     if obs.image is not None:
                         recorder.image(robot.t, obs.image.rgb)
                     if percept is not None:
-                        recorder.trolleys(robot.t, [tr.pose for tr in mission.tracker.confirmed()])
+                        recorder.trolleys(robot.t, list(seen.tracks_odom))
                 twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
                 obs = twin.step(Command(cmd.v, cmd.omega, joints))
                 truth = twin.truth()
@@ -186,9 +187,9 @@ def run_mission(
                 odom_path.append(start.compose(obs.odom).as_array())
                 for i, p in enumerate(truth.people):
                     people_paths[i].append((p.x, p.y))
-                _inject(twin, mission, faults, fs, obs.t)
+                _inject(twin, seen, faults, fs, obs.t)
                 # events of this step: progress line, records, snapshots
-                for ev in mission.machine.events[seen_events:]:
+                for ev in seen.events[seen_events:]:
                     err = truth.robot.inverse().compose(mission.pose_in_map(obs.odom))
                     localisation_error.append({"t": round(ev.t, 2), "event": ev.event, "position_m": round(math.hypot(err.x, err.y), 3), "yaw_deg": round(math.degrees(err.yaw), 2)})
                     if recorder is not None:
@@ -204,7 +205,7 @@ def run_mission(
                     if ev.event in ("docked", "dock_out_of_tolerance"):
                         truth = twin.truth()
                         idx, err = _dock_error(twin, truth, plan_cfg)
-                        current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(mission)))
+                        current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(seen.events)))
                         current.dock_attempts += 1
                         if ev.event == "docked":
                             current.docked_t, current.dock_error = ev.t, err
@@ -212,11 +213,11 @@ def run_mission(
                         current.delivered_t = ev.t
                         current = None
                     stopped = stopped or ev.event == stop_event
-                seen_events = len(mission.machine.events)
+                seen_events = len(seen.events)
                 if live:
-                    print(f"\r[{obs.t:7.2f} s] {mission.state.value:<9} delivered {len(mission.delivered)}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
+                    print(f"\r[{obs.t:7.2f} s] {seen.state.value:<9} delivered {seen.delivered}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
         if not mission.done and not stopped:
-            mission.machine.abort(obs.t, f"sim time limit {max_sim_s:.0f} s reached")
+            mission.abort(obs.t, f"sim time limit {max_sim_s:.0f} s reached")
         for _ in range(10):  # come to rest
             obs = twin.step(Command(0.0, 0.0))
         truth = twin.truth()
@@ -250,6 +251,7 @@ def run_mission(
             [np.array(p) for p in people_paths if p],
             title=f"trolleybot mission: scene '{scene.name}', seed {seed}: {sum(t['success'] for t in trolleys)}/{len(trolleys)} delivered",
         )
+        final = mission.telemetry()
         report = {
             "command": command_line(),
             "machine": machine_info(),
@@ -258,8 +260,8 @@ def run_mission(
             "seed": seed,
             "renderer": twin.renderer,
             "model": str(model or default_model()),
-            "outcome": "stopped" if stopped and not mission.done else mission.state.value,
-            "abort_reason": mission.machine.abort_reason,
+            "outcome": "stopped" if stopped and not final.done else final.state.value,
+            "abort_reason": final.abort_reason,
             "delivered": sum(t["success"] for t in trolleys),
             "trolleys_in_scene": len(trolleys),
             "trolleys": trolleys,
@@ -277,9 +279,9 @@ def run_mission(
             },
             "executive": _step_stats(step_ms),
             "faults": fs.log,
-            "relocalisations": mission.relocalisations,
+            "relocalisations": list(final.relocalisations),
             "localisation_error": localisation_error,
-            "events": [e.as_dict() for e in mission.machine.events],
+            "events": [e.as_dict() for e in final.events],
             "snapshots": snaps,
             "bag": "bag" if bag else None,
         }
@@ -303,8 +305,8 @@ def _step_stats(step_ms: list[tuple[float, bool]]) -> dict:
     }
 
 
-def _found_time(mission: MissionExecutive) -> float:
-    for ev in reversed(mission.machine.events):
+def _found_time(events) -> float:
+    for ev in reversed(events):
         if ev.event == "trolley_found":
             return ev.t
     return 0.0
@@ -330,7 +332,7 @@ def _snapshot(out: Path, name: str, image, percept: Percept | None, snaps: list[
     snaps.append(path.name)
 
 
-def _inject(twin: Twin, mission: MissionExecutive, faults: Faults, fs: _FaultState, t: float) -> None:
+def _inject(twin: Twin, mission: MissionTelemetry, faults: Faults, fs: _FaultState, t: float) -> None:
     """Apply the configured faults at their moment (sim side only)."""
     approaching = mission.state == State.APPROACH
     if approaching and fs.approach_t0 is None:
@@ -361,7 +363,7 @@ def _inject(twin: Twin, mission: MissionExecutive, faults: Faults, fs: _FaultSta
             fs.log.append({"t": t, "fault": "person_left", "person": pf.index})
 
 
-def _on_path_ahead(mission: MissionExecutive, robot: Pose2, ahead_m: float) -> Pose2:
+def _on_path_ahead(mission: MissionTelemetry, robot: Pose2, ahead_m: float) -> Pose2:
     """A point on the executive's current path about ``ahead_m`` ahead of the robot (map)."""
     tr = mission.trajectory
     if tr is None:

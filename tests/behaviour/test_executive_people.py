@@ -12,6 +12,7 @@ import numpy as np
 
 from trolleybot.behaviour.executive import MissionExecutive, RobotState
 from trolleybot.behaviour.state_machine import State
+from trolleybot.behaviour.tasks.plan import Plan
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
@@ -24,7 +25,7 @@ TROLLEY_AT = Pose2(0.0, 0.0, 0.0)  # in the one_trolley hall's open middle
 
 def _executive() -> MissionExecutive:
     ex = MissionExecutive(load_scene("one_trolley"), Pose2(-4.0, 0.0, 0.0), ROBOT, TROLLEY, PLANNING, 0.05)
-    ex.target = TROLLEY_AT
+    ex.ctx.target = TROLLEY_AT
     return ex
 
 
@@ -32,16 +33,16 @@ def _see_person(ex: MissionExecutive, x: float, y: float, t: float = 0.0) -> Non
     """Depth points on a person at (x, y) (map), seen by a camera 1.5 m away facing them."""
     pts = np.array([[x + 0.2 * math.cos(a), y + 0.2 * math.sin(a)] for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)])
     cam = Pose2(x - 1.5, y, 0.0)
-    odom = ex.start.inverse()
+    odom = ex.ctx.world.start.inverse()
     for dt in np.arange(0.0, 1.5, 0.1):  # standing there: seen for 1.5 s
-        ex.memory.add(t + dt, odom.transform_points(pts), odom.compose(cam))
+        ex.ctx.world.memory.add(t + dt, odom.transform_points(pts), odom.compose(cam))
 
 
 def test_a_person_behind_the_staging_pose_moves_it_along_the_axis_not_off_it():
     ex = _executive()
     default = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
     _see_person(ex, default.x - 0.55, 0.35)  # just behind the robot's back corner at the default pose
-    trajectory, goal = ex._make_plan(Pose2(-4.0, 0.0, 0.0))
+    trajectory, goal = Plan()._make_plan(ex.ctx, Pose2(-4.0, 0.0, 0.0))
     assert abs(goal.y) < 1e-9 and abs(goal.yaw) < 1e-9  # still on the trolley's axis, facing it
     assert goal.x > default.x + 0.1  # nearer the trolley: room left behind the robot
     assert trajectory.duration_s > 0
@@ -49,7 +50,7 @@ def test_a_person_behind_the_staging_pose_moves_it_along_the_axis_not_off_it():
 
 def test_without_anyone_in_the_way_the_configured_staging_distance_is_used():
     ex = _executive()
-    _, goal = ex._make_plan(Pose2(-4.0, 0.0, 0.0))
+    _, goal = Plan()._make_plan(ex.ctx, Pose2(-4.0, 0.0, 0.0))
     default = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
     assert math.hypot(goal.x - default.x, goal.y - default.y) < 1e-9
 
@@ -57,15 +58,19 @@ def test_without_anyone_in_the_way_the_configured_staging_distance_is_used():
 def test_the_straight_drive_to_the_dock_pose_is_checked_against_remembered_people():
     ex = _executive()
     at = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
-    assert ex._dock_way_blocked(at, ex._remembered_points()) == ""
+    assert _way(ex, at, ex.ctx.world.remembered_points()) == ""
     dock = dock_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
     _see_person(ex, (at.x + dock.x) / 2, 0.25)  # beside the way, overlapping the robot's side
-    why = ex._dock_way_blocked(at, ex._remembered_points())
+    why = _way(ex, at, ex.ctx.world.remembered_points())
     assert "on the way to the dock pose" in why
     # the trolley's own depth points (its rear panel, just ahead of the dock pose) block nothing
     ex2 = _executive()
     panel = np.array([[-TROLLEY.length_m / 2, y] for y in np.linspace(-0.25, 0.25, 8)])
-    assert ex2._dock_way_blocked(at, panel) == ""
+    assert _way(ex2, at, panel) == ""
+
+
+def _way(ex: MissionExecutive, at: Pose2, points: np.ndarray) -> str:
+    return ex.ctx.dock.way_blocked(at, TROLLEY_AT, points, ex.ctx.world, None)
 
 
 def _robot(t: float, odom: Pose2, twist: tuple[float, float] = (0.0, 0.0)) -> RobotState:
@@ -87,7 +92,7 @@ def test_blocked_on_the_way_to_the_dock_it_backs_up_to_make_room_then_plans_agai
         twist = (cmd.v, cmd.omega)
         commands.append(cmd.v)
     assert min(commands) < -0.1  # it reversed
-    assert abs(here.x + ex.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02
+    assert abs(here.x + ex.ctx.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02
     assert ex.state == State.PLAN and ex.machine.events[-1].detail == "replan the approach"
     ex.step(_robot(t + 0.05, here), None)
     assert ex.state == State.APPROACH  # back to the staging pose
@@ -113,9 +118,9 @@ def test_a_person_seen_face_on_is_remembered_as_a_body_not_a_surface():
     for k in range(15):  # 1.5 s of frames: someone standing
         t = 0.1 * k
         ex.step(_robot(t, Pose2(0.0, 0.0, 0.0)), Percept(t, (), (), front, (), False))
-    xs = ex._remembered_points()[:, 0] - ex.start.x  # map -> base_link (the robot has not moved)
+    xs = ex.ctx.world.remembered_points()[:, 0] - ex.ctx.world.start.x  # map -> base_link (the robot has not moved)
     assert xs.min() < 2.05 and xs.max() > 2.15  # the seen front and the body behind it
-    assert xs.max() < 2.0 + ex.cfg.body_depth_m + 0.1
+    assert xs.max() < 2.0 + ex.ctx.cfg.world.body_depth_m + 0.1
 
 
 def test_a_trolley_estimate_over_the_robot_makes_it_step_away_then_plan_again():
@@ -123,7 +128,7 @@ def test_a_trolley_estimate_over_the_robot_makes_it_step_away_then_plan_again():
     # a close keypoint estimate just behind the robot, sideways: its grown box takes in the robot
     behind = TrolleyPose(-0.55, 0.0, math.pi / 2, np.diag([0.2**2, 0.2**2, 0.01]), "umcp", 2, 0.9)
     for k in range(3):
-        ex.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
+        ex.ctx.world.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
     ex.machine.state = State.PLAN
     here, t, twist = Pose2(0.0, 0.0, 0.0), 0.3, (0.0, 0.0)
     ex.step(_robot(t, here), None)
@@ -134,7 +139,7 @@ def test_a_trolley_estimate_over_the_robot_makes_it_step_away_then_plan_again():
         cmd = ex.step(_robot(t, here, twist), None)
         here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
         twist = (cmd.v, cmd.omega)
-    assert abs(here.x - ex.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02  # ahead: away from the estimate
+    assert abs(here.x - ex.ctx.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02  # ahead: away from the estimate
     assert ex.state == State.PLAN
     ex.step(_robot(t + 0.05, here), None)
     assert ex.state == State.APPROACH  # the start is clear of the estimate now
@@ -144,7 +149,7 @@ def test_no_step_away_into_someone():
     ex = _executive()
     behind = TrolleyPose(-0.55, 0.0, math.pi / 2, np.diag([0.2**2, 0.2**2, 0.01]), "umcp", 2, 0.9)
     for k in range(3):
-        ex.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
+        ex.ctx.world.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
     _see_person(ex, -4.0 + 0.9, 0.0)  # right ahead of the robot
     ex.machine.state = State.PLAN
     ex.step(_robot(0.3, Pose2(0.0, 0.0, 0.0)), None)

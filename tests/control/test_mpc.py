@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from trolleybot.control.controller import ZERO, MotionController
-from trolleybot.control.mpc import MpcConfig, MpcError, UnicycleMpc, wheel_speeds
+from trolleybot.control.mpc import MpcError, UnicycleMpc, load_control, wheel_speeds
 from trolleybot.planning.profile import ProfileLimits, time_parameterise
 
 
@@ -66,7 +66,7 @@ def test_a_planned_path_is_tracked_closely():
 
 
 def test_an_infeasible_problem_is_an_error_and_the_controller_stands_still():
-    mpc = UnicycleMpc(MpcConfig())
+    mpc = UnicycleMpc(load_control().mpc)
     # 3 m/s now, but the speed bound is 0.6 m/s from the next step on with 0.5 m/s^2: infeasible
     with pytest.raises(MpcError, match="every solver"):
         mpc.solve(np.array([0.0, 0.0, 0.0, 3.0, 0.0]), mpc.dock_reference(np.zeros(5), (1.0, 0.0, 0.0)), mpc.dock_weights())

@@ -16,6 +16,7 @@ import pytest
 import yaml
 
 from trolleybot.behaviour.executive import ExecutiveConfig, load_executive
+from trolleybot.control.mpc import ControlConfig, load_control
 from trolleybot.config import ConfigError, config_path, from_mapping, load
 from trolleybot.settings import (
     KEYPOINT_NAMES,
@@ -40,6 +41,7 @@ CLASSES = {
     "mission.yaml": MissionConfig,
     "scenes/default.yaml": SceneConfig,
     "executive.yaml": ExecutiveConfig,
+    "control.yaml": ControlConfig,
 }
 
 Mutation = Callable[[dict], Any]
@@ -167,7 +169,7 @@ def test_executive_values():
     ex = load_executive()
     assert ex.approach_limits.v_max_m_s == 0.5 and ex.transport_limits.omega_max_rad_s == 0.35
     assert ex.staging_fallbacks_m == (0.65, 1.0, 1.2)
-    assert ex.memory.memory_s == 45.0 and ex.tracker.yaw_ambiguous_methods == ("umcp", "epnp")
+    assert ex.world.memory.memory_s == 45.0 and ex.world.tracker.yaw_ambiguous_methods == ("umcp", "epnp")
     assert ex.machine.timeouts_s["refine"] == 35.0 and ex.machine.timeouts_s["search"] == 45.0
 
 
@@ -195,7 +197,7 @@ def test_configs_are_frozen():
         ("robot.yaml", setitem(("colour",), "red"), "colour", "red"),
         ("robot.yaml", setitem(("wheels", "radius_mm"), 80), "wheels.radius_mm", 80),
         ("scenes/default.yaml", setitem(("trolleys", 1, "colour"), "blue"), "trolleys[1].colour", "blue"),
-        ("executive.yaml", setitem(("memory", "memory_seconds"), 4), "memory.memory_seconds", 4),
+        ("executive.yaml", setitem(("world", "memory", "memory_seconds"), 4), "world.memory.memory_seconds", 4),
     ],
     ids=["top-level", "nested", "in-list", "executive-nested"],
 )
@@ -384,7 +386,7 @@ def _duplicate_variant(data: dict) -> None:
         ("mission.yaml", setitem(("timing", "physics_rate_hz"), 250.0), "timing.physics_rate_hz", 250.0, "whole multiple"),
         ("executive.yaml", setitem(("machine", "timeouts_s", "docking"), 40.0), "machine.timeouts_s.docking", "docking", "not a state with a timeout"),
         ("executive.yaml", setitem(("machine", "timeouts_s", "dock"), 0.0), "machine.timeouts_s.dock", 0.0, "must be > 0 s"),
-        ("executive.yaml", setitem(("trolley_inflate_m",), [0.5, 0.2]), "trolley_inflate_m", [0.5, 0.2], "must not exceed"),
+        ("executive.yaml", setitem(("world", "trolley_inflate_m"), [0.5, 0.2]), "world.trolley_inflate_m", [0.5, 0.2], "must not exceed"),
     ],
     ids=[
         "keypoint-off-model",
@@ -410,6 +412,23 @@ def test_cross_field_check(tmp_path, name, mutate, key, value, reason):
     err = load_bad(path, CLASSES[name])
     assert_names(err, path, key, value)
     assert reason in str(err)
+
+
+def test_a_leg_faster_than_the_mpc_allows_is_refused_at_load(tmp_path):
+    path = write_modified(tmp_path, "executive.yaml", setitem(("transport_limits", "v_max_m_s"), 0.7))
+    with pytest.raises(ConfigError) as info:
+        load_executive(path)
+    assert_names(info.value, path, "transport_limits.v_max_m_s", 0.7)
+    assert "MPC's bound of 0.6" in str(info.value)
+
+
+def test_mpc_bounds_beyond_the_drive_limits_are_refused_at_load(tmp_path):
+    path = write_modified(tmp_path, "control.yaml", setitem(("mpc", "omega_max_rad_s"), 2.0))
+    with pytest.raises(ConfigError) as info:
+        load_control(path)
+    assert_names(info.value, path, "mpc.omega_max_rad_s", 2.0)
+    assert "drive limit of 1.5" in str(info.value)
+    assert load_control().mpc.v_max_m_s <= load_robot().limits.v_max_m_s
 
 
 def test_from_mapping_names_the_mapping():

@@ -1,0 +1,111 @@
+"""The trolley as a dock: its staging and dock poses, its rear-plane fits, docked or not, the grasp.
+
+In the spirit of opennav_docking's ``ChargingDock`` plugin: the dock knows where the robot stands
+before it docks (the staging pose), where it stands docked, how its pose is refined from sensor
+fits while the robot approaches (``DockFits``: each fit carried through odometry heading drift),
+when the robot counts as docked, and where the grasp bar is from there.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from trolleybot.behaviour.dock_fits import DockFits
+from trolleybot.behaviour.executive_config import ExecutiveConfig
+from trolleybot.control.collision import SweepChecker, line_to
+from trolleybot.frames import Pose2
+from trolleybot.perception.pipeline import Percept
+from trolleybot.planning.poses import dock_pose, staging_pose
+from trolleybot.planning.world_model import WorldModel
+from trolleybot.settings import PlanningConfig, RobotConfig, TrolleyConfig
+
+
+@dataclass(frozen=True)
+class GraspReach:
+    """Where the grasp bar is from the robot: ``ahead_m`` and ``across_m`` in base_link, the
+    gripper's ``reach_m`` and ``lift_m`` to it, and whether the gripper can take it."""
+
+    ahead_m: float
+    across_m: float
+    reach_m: float
+    lift_m: float
+    feasible: bool
+
+
+class TrolleyDock:
+    """The target trolley as a dock, and what has been seen of its rear panel.
+
+    Attributes
+    ----------
+    fits : rear-plane fits of the target (map), with the robot pose and odometry path length of each
+    seen_t, seen_pose : the target's last detection (s, map), in refine and dock
+    rear_reason : why the last detection gave no usable rear-plane fit
+    """
+
+    def __init__(self, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, cfg: ExecutiveConfig, checker: SweepChecker) -> None:
+        self.robot_cfg, self.trolley_cfg, self.plan_cfg, self.cfg, self.checker = robot, trolley, planning, cfg, checker
+        self.fits = DockFits(cfg.dock_drift)
+        self.seen_t, self.seen_pose, self.rear_reason = -math.inf, Pose2(0.0, 0.0, 0.0), ""
+
+    def staging_pose(self, trolley: Pose2, distance_m: float | None = None) -> Pose2:
+        """Where the robot stands before it docks to the trolley at ``trolley`` (map): its front
+        ``distance_m`` behind the trolley's rear (default: planning.yaml's staging distance)."""
+        cfg = self.plan_cfg if distance_m is None else replace(self.plan_cfg, staging_distance_m=distance_m)
+        return staging_pose(trolley, self.robot_cfg, self.trolley_cfg, cfg)
+
+    def dock_pose(self, trolley: Pose2) -> Pose2:
+        return dock_pose(trolley, self.robot_cfg, self.trolley_cfg, self.plan_cfg)
+
+    def start_refine(self, target: Pose2) -> None:
+        """A new refine at the staging pose: no fits yet, the target as last estimated."""
+        self.fits.clear()
+        self.seen_t, self.seen_pose, self.rear_reason = -math.inf, target, "no fit tried"
+
+    def take_fits(self, t: float, percept: Percept, keep: list[int], pose: Pose2, target: Pose2, odometry_m: float) -> None:
+        """The detections of the target among ``keep`` (within ``target_match_m`` of ``target``,
+        map): the last sighting, and each rear-plane fit with both panel edges seen, taken from far
+        enough for depth, with the robot's ``pose`` and odometry path length ``odometry_m``."""
+        cam_x = self.robot_cfg.camera_mount.x_m
+        face = -self.trolley_cfg.panel_rear_face_x_m()
+        for k in keep:
+            p = percept.poses[k]
+            in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
+            if math.hypot(in_map.x - target.x, in_map.y - target.y) >= self.cfg.world.target_match_m:
+                continue
+            self.seen_t, self.seen_pose = t, in_map
+            fit = percept.rear_plane[k] if k < len(percept.rear_plane) else None
+            if fit is not None and fit.used and fit.lateral_from_plane:
+                if math.hypot(in_map.x - target.x, in_map.y - target.y) > self.cfg.refine_match_m:
+                    continue
+                if math.hypot(p.x_m - cam_x, p.y_m) - face < self.cfg.dock_refresh_min_m:
+                    continue
+                self.fits.add(in_map, pose, odometry_m)
+            elif fit is not None:
+                self.rear_reason = fit.reason or "the panel's edges were not both seen"
+
+    def docked(self, err: Pose2) -> bool:
+        """Whether the robot's error ``err`` in the dock pose's frame is within the dock tolerances."""
+        c = self.cfg
+        return abs(err.x) <= c.dock_tolerance_m and abs(err.y) <= c.dock_tolerance_m and abs(math.degrees(err.yaw)) <= c.dock_tolerance_deg
+
+    def grasp_reach(self, pose: Pose2, target: Pose2) -> GraspReach:
+        """The grasp bar of the trolley at ``target`` seen from the robot at ``pose`` (both map)."""
+        m = self.robot_cfg.manipulator
+        bar = pose.inverse().compose(target).transform_points(np.array([self.trolley_cfg.grasp_feature_m[:2]]))[0]
+        reach = bar[0] - self.robot_cfg.base.length_m / 2 - m.finger_length_m
+        feasible = abs(bar[1]) <= self.cfg.grasp_lateral_max_m and m.reach_range_m[0] <= reach <= m.reach_range_m[1]
+        return GraspReach(float(bar[0]), float(bar[1]), float(reach), self.trolley_cfg.grasp_feature_m[2], bool(feasible))
+
+    def way_blocked(self, pose: Pose2, target: Pose2, points: np.ndarray, world: WorldModel, held_at: Pose2 | None) -> str:
+        """Why the straight drive from ``pose`` to the dock pose of ``target`` is not clear of
+        ``points`` (map; points on the map and on the trolleys are dropped: people, mostly), or
+        "" when it is."""
+        goal = self.dock_pose(target)
+        _, rects = world.trolley_obstacles(None, True, held_at)
+        pts = points[world.static_map.clearance(points) > self.cfg.world.map_explained_m] if len(points) else points
+        pts = world.unexplained(pts, rects + [target], held_at)
+        hit = self.checker.sweep_hit(pts, line_to(pose, goal), self.cfg.dock_margin_m, held_at is not None)
+        return "" if hit is None else f"depth points at ({hit[0]:.2f}, {hit[1]:.2f}) m on the way to the dock pose"

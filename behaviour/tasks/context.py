@@ -1,0 +1,188 @@
+"""What the tasks share: ``MissionContext``, the blackboard, and ``Task``, the shape of a state's work.
+
+Every field the tasks read or write is declared here, with its frame and unit, as py_trees'
+blackboard and Nav2's BT ports declare theirs: a task's needs are visible without reading it.
+The executive (``executive.py``) builds the context, updates it from the robot and perception,
+and steps the task of the machine's state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from trolleybot.behaviour.docking import TrolleyDock
+from trolleybot.behaviour.executive_config import ExecutiveConfig, RobotCommand, RobotState
+from trolleybot.behaviour.state_machine import MissionMachine
+from trolleybot.control.collision import SweepChecker
+from trolleybot.control.controller import MotionController
+from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.planning.planner import Planner
+from trolleybot.planning.profile import Trajectory, time_parameterise
+from trolleybot.planning.world import WorldMap
+from trolleybot.planning.world_model import WorldModel
+from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
+
+Event = tuple[str, str]  # (event name for the state machine, detail in words)
+Outcome = tuple[RobotCommand, Event | None]
+
+
+@dataclass
+class MissionContext:
+    """The blackboard of one mission (map frame for every pose unless said otherwise).
+
+    Settings and components are set once; the rest is what the tasks hand each other.
+    """
+
+    # -- settings -----------------------------------------------------------------------------
+    scene: SceneConfig
+    robot_cfg: RobotConfig
+    trolley_cfg: TrolleyConfig
+    plan_cfg: PlanningConfig
+    cfg: ExecutiveConfig
+    dt: float  # control period, s
+    # -- components ---------------------------------------------------------------------------
+    machine: MissionMachine
+    world: WorldModel
+    dock: TrolleyDock
+    checker: SweepChecker
+    controller: MotionController
+    slots: list[Pose2]  # corral slots in the order they are filled
+    # -- the robot now (the executive writes these each step) ---------------------------------
+    pose: Pose2 = Pose2(0.0, 0.0, 0.0)  # base_link in the map
+    odometry_m: float = 0.0  # signed path length driven by odometry, forward positive (the fits' arc length)
+    joints: tuple[float, float, float] = (0.0, 0.0, 0.0)  # manipulator targets last sent (lift, reach, gripper), m
+    # -- the target -----------------------------------------------------------------------------
+    target_id: int | None = None  # its track
+    target: Pose2 | None = None  # best estimate of the trolley's pose
+    target_from_panel: bool = False  # the pose comes from rear-plane fits: its rear is known
+    restages: int = 0  # staging poses planned again from a refined pose
+    staging_scanned: bool = False  # the target's staging scan is done
+    retry: bool = False  # a dock or grasp failed: back off and dock again
+    slots_used: int = 0
+    # -- the path -------------------------------------------------------------------------------
+    plan_goal: Pose2 | None = None
+    trajectory: Trajectory | None = None
+    follow_t0: float = 0.0  # s, when the controller started tracking ``trajectory``
+    last_pose: Pose2 = Pose2(0.0, 0.0, 0.0)  # the robot when last planning or following
+    last_t: float = 0.0  # s, and when
+    # -- search and recovery --------------------------------------------------------------------
+    viewpoint: Pose2 | None = None  # where the next search looks from
+    viewpoints_used: list[Pose2] = field(default_factory=list)
+    look_at: np.ndarray | None = None  # a remembered point blocking the goal, to turn to
+    step_away_from: Pose2 | None = None  # a trolley estimate whose box takes in the robot
+
+    @property
+    def carrying(self) -> bool:
+        return self.machine.carrying
+
+    def held_at(self) -> Pose2 | None:
+        """The robot pose that places the held trolley (the last planned or followed), or None."""
+        return self.last_pose if self.machine.carrying else None
+
+    def halt(self) -> RobotCommand:
+        self.controller.stop()
+        return RobotCommand(0.0, 0.0, None)
+
+    def follow(self, trajectory: Trajectory, goal: Pose2, t: float) -> None:
+        """Track ``trajectory`` (ending at ``goal``) from ``t``."""
+        self.trajectory, self.plan_goal = trajectory, goal
+        self.controller.follow(trajectory, t)
+        self.follow_t0 = t
+
+    def follow_line(self, line: np.ndarray, t: float) -> None:
+        """Track the straight ``line (K, 3)`` at back-off limits."""
+        self.follow(time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1]), t)
+
+    def planner(self, world: WorldMap) -> Planner:
+        return Planner(world, self.plan_cfg)
+
+    def people_points(self, also: list[Pose2] = ()) -> np.ndarray:
+        return self.world.people_points(self.target_id, self.held_at(), also)
+
+    def target_track(self):
+        """The target's track (see ``WorldModel.target_track``); its id becomes the target's."""
+        tr = self.world.target_track(self.target_id, self.target)
+        if tr is not None:
+            self.target_id = tr.id
+        return tr
+
+    def relocalise(self, t: float) -> None:
+        """Match the scan just done to the map; poses kept in the map move with the correction."""
+        fix = self.world.relocalise(t)
+        if fix is None:
+            return
+        if self.target is not None:
+            self.target = fix.compose(self.target)
+        if self.plan_goal is not None and not self.machine.carrying:
+            self.plan_goal = fix.compose(self.plan_goal)
+
+    def path_blocked(self, pose: Pose2) -> bool:
+        """Whether the newest depth obstacles (fresh within ``obstacle_max_age_s``) lie on the
+        path ahead (within ``block_lookahead_m``), the held trolley's own points left out."""
+        w = self.world
+        if self.last_t - w.obstacles_t > self.cfg.obstacle_max_age_s or not len(w.obstacles_map):
+            return False
+        pts = w.obstacles_map
+        if self.machine.carrying:
+            pts = pts[~self.checker.held_points(pts, pose, self.cfg.world.held_points_margin_m)]
+        if not len(pts):
+            return False
+        hit = self.checker.path_ahead_hit(pts, pose, self.trajectory, self.last_t - self.follow_t0, self.cfg.block_lookahead_m, self.cfg.block_margin_m, self.machine.carrying)
+        return hit is not None
+
+
+class Arrival:
+    """When a tracked path counts as driven: at its goal within ``arrive_tolerance_m`` once the
+    reference has ended, or ``extra_s`` after it ended wherever the robot is."""
+
+    def __init__(self) -> None:
+        self.ended_t: float | None = None  # s, when the reference ended
+
+    def reset(self) -> None:
+        self.ended_t = None
+
+    def check(self, ctx: MissionContext, robot: RobotState, pose: Pose2, tolerance_m: float, extra_s: float) -> float | None:
+        """Distance (m) to ``ctx.plan_goal`` once arrived; None while still on the way."""
+        if not ctx.controller.tracking_done(robot.t):
+            return None
+        if self.ended_t is None:
+            self.ended_t = robot.t
+        err = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y)
+        return err if err < tolerance_m or robot.t - self.ended_t > extra_s else None
+
+
+class Task:
+    """One state's work. ``enter`` runs on the first step in the state (a re-entry counts);
+    ``step`` gives this period's command and at most one event for the state machine.
+
+    ``phase`` (an Enum of the task's own, or None) says where in its work the task is; the
+    executive reads it to schedule the network and the map match.
+    """
+
+    phase: Enum | None = None
+
+    def enter(self, ctx: MissionContext, robot: RobotState) -> None:
+        pass
+
+    def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
+        raise NotImplementedError
+
+
+class Scan:
+    """A turn in place while looking: still first, then a full circle."""
+
+    def __init__(self, t0: float) -> None:
+        self.t0 = t0
+        self.last_yaw: float | None = None
+        self.turned = 0.0
+
+    def advance(self, yaw: float) -> bool:
+        """Count the turn since the last call (heading ``yaw``, rad); True once a full circle is done."""
+        if self.last_yaw is not None:
+            self.turned += abs(float(wrap_angle(yaw - self.last_yaw)))
+        self.last_yaw = yaw
+        return self.turned >= 2 * math.pi

@@ -1,0 +1,105 @@
+"""Plan: an OMPL path to the staging pose behind the target (or, holding a trolley, to a free
+corral slot), time-parameterised by Ruckig, around the map, the tracked trolleys and the depth
+obstacles of the last seconds (``planning/obstacle_memory.py``: what stood beside the robot is
+out of view when it plans)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from trolleybot.behaviour.executive_config import RobotCommand, RobotState
+from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
+from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.planning.footprint import robot_footprint, transport_footprint
+from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError, StartOccupied
+from trolleybot.planning.poses import corral_entry, release_pose
+from trolleybot.planning.profile import Trajectory, time_parameterise
+from trolleybot.planning.world import Rect, WorldMap
+
+
+class Plan(Task):
+    """Events: ``planned``, ``no_path`` (with what to look at or step away from while waiting)."""
+
+    def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
+        pose = ctx.pose
+        ctx.last_pose = pose
+        try:
+            trajectory, goal = self._make_plan(ctx, pose)
+        except PlanningError as e:
+            ctx.look_at = self._blocker_near_goal(ctx)
+            ctx.step_away_from = self._track_over_robot(ctx, pose) if isinstance(e, StartOccupied) else None
+            return ctx.halt(), ("no_path", str(e))
+        ctx.follow(trajectory, goal, robot.t)
+        return RobotCommand(), ("planned", f"{'transport' if ctx.carrying else 'approach'} to ({goal.x:.2f}, {goal.y:.2f}) m, {trajectory.duration_s:.1f} s")
+
+    def _make_plan(self, ctx: MissionContext, pose: Pose2) -> tuple[Trajectory, Pose2]:
+        if ctx.carrying:
+            if ctx.slots_used >= len(ctx.slots):
+                raise PlanningError(f"the corral is full ({len(ctx.slots)} slots)")
+            slot = ctx.slots[ctx.slots_used]
+            goal = release_pose(slot, ctx.robot_cfg, ctx.trolley_cfg, ctx.plan_cfg)
+            finish = slot.inverse().compose(corral_entry(ctx.scene)).x * -1 + ctx.cfg.corral_run_in_m
+            planner = ctx.planner(ctx.world.planning_map(ctx.target_id, False, ctx.held_at()))
+            footprint = transport_footprint(ctx.robot_cfg, ctx.trolley_cfg, ctx.plan_cfg.dock_gap_m)
+            path = planner.plan(pose, goal, footprint, straight_finish_m=finish, turning_radius_m=ctx.cfg.transport_turning_radius_m)
+            return time_parameterise(path.poses, ctx.cfg.transport_limits, ctx.dt), goal
+        planner = ctx.planner(ctx.world.planning_map(ctx.target_id, True, ctx.held_at()))
+        try:
+            path, goal = self._plan_to_staging(ctx, planner, pose, ctx.target)
+        except GoalOccupied:
+            tr = ctx.target_track()
+            if ctx.target_from_panel or (tr is not None and tr.method == "rear_plane"):
+                raise  # the panel was seen: this is the rear, and something stands behind it
+            fixed = ctx.planner(WorldMap(ctx.scene, ctx.world.trolley_obstacles(ctx.target_id, True, ctx.held_at())[0]))
+            if fixed.is_free(ctx.dock.staging_pose(ctx.target), robot_footprint(ctx.robot_cfg)):
+                raise  # only depth points (people) are in the way: wait for them; the side is not in doubt
+            # the network mistakes a trolley's front for its rear now and then: a staging pose
+            # inside furniture says so; the rear panel will tell at the other side
+            flipped = Pose2(ctx.target.x, ctx.target.y, float(wrap_angle(ctx.target.yaw + math.pi)))
+            path, goal = self._plan_to_staging(ctx, planner, pose, flipped)
+            ctx.target = flipped
+        return time_parameterise(path.poses, ctx.cfg.approach_limits, ctx.dt), goal
+
+    @staticmethod
+    def _plan_to_staging(ctx: MissionContext, planner: Planner, pose: Pose2, trolley: Pose2):
+        """A path to the first free staging pose behind ``trolley``: the configured distance,
+        then ``staging_fallbacks_m`` in order; GoalOccupied for the configured one when none is free."""
+        fp = robot_footprint(ctx.robot_cfg)
+        first = ctx.dock.staging_pose(trolley)
+        for d in ctx.cfg.staging_fallbacks_m:
+            if planner.is_free(first, fp):
+                break
+            goal = ctx.dock.staging_pose(trolley, distance_m=d)
+            if planner.is_free(goal, fp):
+                return planner.plan(pose, goal, fp), goal
+        return planner.plan(pose, first, fp), first
+
+    @staticmethod
+    def _track_over_robot(ctx: MissionContext, pose: Pose2) -> Pose2 | None:
+        """The tracked trolley (map) whose uncertainty-grown box takes in the robot at ``pose``.
+
+        The robot stands there, so that estimate is off, as keypoint poses from close by often
+        are (0.7-1.7 m, or half a turn, with the wheels out of view): plans cannot leave a start
+        inside it, and a better view needs distance."""
+        if ctx.carrying:
+            return None
+        pts = robot_footprint(ctx.robot_cfg).in_map(pose)
+        for ob, p in zip(*ctx.world.trolley_obstacles(ctx.target_id, True, ctx.held_at()), strict=True):
+            if isinstance(ob, Rect) and ob.label.startswith("tracked trolley") and float(ob.distance(pts).min()) <= ctx.plan_cfg.clearance_margin_m:
+                return p
+        return None
+
+    @staticmethod
+    def _blocker_near_goal(ctx: MissionContext) -> np.ndarray | None:
+        """The remembered depth point nearest the staging pose (map), within ``blocker_search_m``:
+        what to look at while waiting, so the memory learns whether they are still there."""
+        if ctx.carrying or ctx.target is None:
+            return None
+        goal = ctx.dock.staging_pose(ctx.target)
+        pts = ctx.people_points()
+        if not len(pts):
+            return None
+        d = np.hypot(pts[:, 0] - goal.x, pts[:, 1] - goal.y)
+        return pts[int(np.argmin(d))] if d.min() < ctx.cfg.blocker_search_m else None

@@ -1,0 +1,86 @@
+"""Refine: at the staging pose, average rear-plane fits of the target into its pose.
+
+Before the first dock of a trolley the robot first turns a full circle matched to the map: the
+transport leg after the grasp is driven blind (the held trolley fills the image), so it should
+start from a map pose without the approach's odometry drift.
+"""
+
+from __future__ import annotations
+
+import math
+from enum import Enum
+
+from trolleybot.behaviour.executive_config import RobotCommand, RobotState
+from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Scan, Task
+from trolleybot.behaviour.tasks.dock import WayClock
+
+
+class RefinePhase(Enum):
+    FIT = "fit"  # facing the trolley, collecting fits
+    SCAN = "scan"  # the staging scan first
+
+
+class Refine(Task):
+    """Events: ``refined``, ``target_moved`` (stage again: the robot is off the refined axis,
+    or no fit came and a fresh keypoint pose is there), ``target_lost``, ``path_blocked``."""
+
+    def __init__(self) -> None:
+        self.phase = RefinePhase.FIT
+        self.scan = Scan(0.0)
+        self.fit_t0 = -math.inf  # s, when the fits' clock started (facing the trolley)
+        self.way = WayClock()
+
+    def enter(self, ctx: MissionContext, robot: RobotState) -> None:
+        self.phase, self.fit_t0 = RefinePhase.FIT, -math.inf
+        self.way.reset()
+        ctx.controller.stop()
+        ctx.dock.start_refine(ctx.target)
+        if ctx.cfg.scan_at_staging and not ctx.staging_scanned:
+            ctx.staging_scanned = True
+            self.phase, self.scan = RefinePhase.SCAN, Scan(robot.t)
+            ctx.world.start_scan()
+
+    def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
+        pose, cfg, dock = ctx.pose, ctx.cfg, ctx.dock
+        if self.phase is RefinePhase.SCAN:
+            if not self.scan.advance(pose.yaw):
+                return RobotCommand(0.0, cfg.scan_rate_rad_s), None
+            ctx.relocalise(robot.t)
+            self.phase, self.fit_t0 = RefinePhase.FIT, robot.t
+            ctx.controller.stop()
+            return RobotCommand(), None
+        t_fit = max(ctx.machine.entered_t, self.fit_t0)
+        if len(dock.fits) >= cfg.refine_samples:
+            ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target  # standing: the average
+            ctx.target_from_panel = True
+            off = dock.staging_pose(ctx.target).inverse().compose(pose)
+            where = f"trolley at ({ctx.target.x:.3f}, {ctx.target.y:.3f}) m, {math.degrees(ctx.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
+            if (abs(off.y) > cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > cfg.restage_yaw_deg) and ctx.restages < cfg.max_restages:
+                ctx.restages += 1
+                return RobotCommand(), ("target_moved", f"refined: {where}: stage again")
+            held, event = self._way_held(ctx, robot)
+            if held:
+                return RobotCommand(), event
+            return RobotCommand(), ("refined", f"{len(dock.fits)} rear-plane fits, {where}")
+        if robot.t - t_fit > cfg.refine_restage_s:
+            # someone between the robot and the trolley hides it (a walker stops for the robot
+            # there): that is a blocked way, not a lost trolley; make room for them to pass
+            held, event = self._way_held(ctx, robot)
+            if held:
+                return RobotCommand(), event
+            if robot.t - dock.seen_t > cfg.refine_seen_s:
+                return RobotCommand(), ("target_lost", "no detection of the target at the staging pose")
+            ctx.target = dock.seen_pose
+            return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}): new staging pose from the keypoint estimate")
+        return RobotCommand(), None
+
+    def _way_held(self, ctx: MissionContext, robot: RobotState):
+        """``(hold, event)``: hold while remembered points block the drive to the dock pose, for
+        ``dock_way_wait_s``; then the event ``path_blocked``."""
+        why = ctx.dock.way_blocked(ctx.pose, ctx.target, ctx.world.remembered_points(), ctx.world, ctx.held_at())
+        if not why:
+            self.way.reset()
+            return False, None
+        if self.way.blocked_for(robot.t) > ctx.cfg.dock_way_wait_s:
+            return True, ("path_blocked", f"{why} for {ctx.cfg.dock_way_wait_s:.0f} s")
+        return True, None  # someone passing, most likely: wait here for the way to clear

@@ -1,0 +1,85 @@
+"""Wait: stand for ``wait_s``, then plan again.
+
+Blocked on the way to the dock, first back up ``make_room_m``: a person who stops for the robot
+there would otherwise wait for it while it waits for them. With no path because a trolley
+estimate takes in the robot's start, first step away from it; with no path because someone
+stands near the goal, first turn to face them, so the obstacle memory learns whether they are
+still there (out of view, it can only time them out).
+"""
+
+from __future__ import annotations
+
+import math
+from enum import Enum
+
+import numpy as np
+
+from trolleybot.behaviour.executive_config import RobotCommand, RobotState
+from trolleybot.behaviour.state_machine import State
+from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
+from trolleybot.control.collision import straight_line
+from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.planning.footprint import robot_footprint
+
+
+class WaitPhase(Enum):
+    WAIT = "wait"
+    MAKE_ROOM = "make_room"  # a straight drive back (or ahead) first
+    LOOK = "look"  # turning to face what blocks the goal first
+
+
+class Wait(Task):
+    """Event: ``wait_over``."""
+
+    def __init__(self) -> None:
+        self.phase = WaitPhase.WAIT
+        self.since_t = 0.0  # s, the wait's clock
+
+    def enter(self, ctx: MissionContext, robot: RobotState) -> None:
+        self.phase = WaitPhase.WAIT
+        ctx.controller.stop()
+        self.since_t = robot.t
+        pose, last = ctx.pose, ctx.machine.events[-1]
+        if last.event == "path_blocked" and last.source in (State.REFINE, State.DOCK) and not ctx.carrying:
+            self._drive_if_clear(ctx, robot, straight_line(pose, -ctx.cfg.make_room_m), ctx.people_points())
+        elif last.event == "no_path" and ctx.step_away_from is not None:
+            self._step_away(ctx, robot)
+        elif last.event == "no_path" and ctx.look_at is not None:
+            self.phase = WaitPhase.LOOK
+
+    def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
+        pose = ctx.pose
+        if self.phase is WaitPhase.MAKE_ROOM:
+            cmd = ctx.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
+            if not ctx.controller.tracking_done(robot.t):
+                return RobotCommand(cmd.v, cmd.omega), None
+            ctx.controller.stop()
+            self.phase, self.since_t = WaitPhase.WAIT, robot.t
+        if self.phase is WaitPhase.LOOK:
+            cam = pose.compose(Pose2(ctx.robot_cfg.camera_mount.x_m, ctx.robot_cfg.camera_mount.y_m, 0.0))
+            err = float(wrap_angle(math.atan2(ctx.look_at[1] - cam.y, ctx.look_at[0] - cam.x) - pose.yaw))
+            if abs(err) > math.radians(ctx.cfg.look_aligned_deg) and robot.t - ctx.machine.entered_t < ctx.cfg.look_turn_s:
+                rate = ctx.cfg.scan_rate_rad_s
+                return RobotCommand(0.0, float(np.clip(ctx.cfg.look_gain_per_s * err, -rate, rate))), None
+            self.phase, self.since_t, ctx.look_at = WaitPhase.WAIT, robot.t, None
+        if robot.t - self.since_t >= ctx.cfg.wait_s:
+            return RobotCommand(), ("wait_over", "")
+        return RobotCommand(), None
+
+    def _step_away(self, ctx: MissionContext, robot: RobotState) -> None:
+        """Drive ``make_room_m`` straight ahead or back, whichever leaves the trolley estimate
+        that takes in the robot, when the map and the remembered depth points allow: the view
+        from there is farther, and the next plan starts outside that estimate's box."""
+        c, pose = ctx.step_away_from, ctx.pose
+        ahead = math.cos(pose.yaw) * (pose.x - c.x) + math.sin(pose.yaw) * (pose.y - c.y) >= 0.0
+        # every remembered point counts here, the trolley's own too: the estimate is off
+        self._drive_if_clear(ctx, robot, straight_line(pose, ctx.cfg.make_room_m if ahead else -ctx.cfg.make_room_m), ctx.world.remembered_points(), first=1)
+        ctx.step_away_from = None
+
+    def _drive_if_clear(self, ctx: MissionContext, robot: RobotState, line: np.ndarray, pts: np.ndarray, first: int = 0) -> None:
+        """Follow the straight ``line (K, 3)`` (map) at back-off limits (phase ``MAKE_ROOM``) when
+        the depth points ``pts (N, 2)`` clear its poses from ``first`` on and the map its end."""
+        clear = ctx.checker.sweep_hit(pts, line[first:], ctx.cfg.block_margin_m, ctx.carrying) is None
+        if clear and ctx.planner(ctx.world.static_map).is_free(Pose2(*line[-1]), robot_footprint(ctx.robot_cfg)):
+            ctx.follow_line(line, robot.t)
+            self.phase = WaitPhase.MAKE_ROOM

@@ -1,0 +1,247 @@
+"""Each task alone, on a context with no twin and no network: what it reports, and what it leaves.
+
+The context is the executive's own (real world model, dock, controller and planner over the
+one_trolley hall); the robot is moved by integrating the commands (a perfect drive), and the
+manipulator follows its targets exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from trolleybot.behaviour.executive import MissionExecutive, RobotCommand, RobotState
+from trolleybot.behaviour.state_machine import State
+from trolleybot.behaviour.tasks.back_off import BackOff
+from trolleybot.behaviour.tasks.context import MissionContext
+from trolleybot.behaviour.tasks.dock import Dock
+from trolleybot.behaviour.tasks.grasp import Grasp, GraspPhase
+from trolleybot.behaviour.tasks.observe import Observe
+from trolleybot.behaviour.tasks.refine import Refine
+from trolleybot.frames import Pose2
+from trolleybot.perception.localise import TrolleyPose
+from trolleybot.perception.pipeline import Percept
+from trolleybot.perception.rear_plane import RearPlaneResult
+from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
+
+ROBOT, TROLLEY, PLANNING = load_robot(), load_trolley(), load_planning()
+START = Pose2(-4.0, 0.0, 0.0)
+TROLLEY_AT = Pose2(0.0, 0.0, 0.0)
+DT = 0.05
+
+
+def _context(state: State = State.OBSERVE) -> MissionContext:
+    ctx = MissionExecutive(load_scene("one_trolley"), START, ROBOT, TROLLEY, PLANNING, DT).ctx
+    ctx.machine.state = state
+    ctx.pose = START
+    return ctx
+
+
+class _Robot:
+    """A perfect drive and manipulator: odometry integrates the commands."""
+
+    def __init__(self, ctx: MissionContext, at: Pose2, t: float = 0.0, grasp: str = "open") -> None:
+        self.ctx, self.odom, self.t, self.grasp = ctx, ctx.world.start.inverse().compose(at), t, grasp
+        self.twist, self.joints = (0.0, 0.0), ctx.joints
+        ctx.pose = at
+
+    def state(self) -> RobotState:
+        return RobotState(self.t, self.odom, self.twist, self.joints, self.grasp)
+
+    def run(self, task, steps: int, enter: bool = True) -> list[tuple[float, str, str]]:
+        """Step ``task`` (entering it first) up to ``steps`` periods or its first event."""
+        if enter:
+            task.enter(self.ctx, self.state())
+        for _ in range(steps):
+            cmd, event = task.step(self.ctx, self.state())
+            if event is not None:
+                return [(self.t, *event)]
+            self.apply(cmd)
+        return []
+
+    def apply(self, cmd: RobotCommand) -> None:
+        self.odom = self.odom.compose(Pose2(cmd.v * DT, 0.0, cmd.omega * DT))
+        self.twist = (cmd.v, cmd.omega)
+        if cmd.joints is not None:
+            self.joints = cmd.joints
+        self.t += DT
+        self.ctx.pose = self.ctx.world.pose_in_map(self.odom)
+
+
+def _confirmed_trolleys(ctx: MissionContext, trolleys: list[tuple[Pose2, float]]) -> None:
+    """Tracks of trolleys at these poses (map) with these scores, seen three times from the start pose."""
+    poses = []
+    for at, score in trolleys:
+        seen = START.inverse().compose(at)
+        poses.append(TrolleyPose(seen.x, seen.y, seen.yaw, np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, score))
+    for k in range(3):
+        ctx.world.tracker.update(0.1 * k, poses, ctx.world.start.inverse().compose(START))
+
+
+# -- observe -----------------------------------------------------------------------------------
+
+
+def test_observe_stands_turns_a_full_circle_then_takes_the_trolley_it_found():
+    ctx = _context()
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    robot = _Robot(ctx, START)
+    events = robot.run(Observe(), 400)
+    assert [e[1] for e in events] == ["trolley_found"]
+    t = events[0][0]
+    turn_s = 2 * math.pi / ctx.cfg.scan_rate_rad_s
+    assert ctx.cfg.observe_still_s + turn_s - 0.2 < t < ctx.cfg.observe_still_s + turn_s + 0.3  # stood, then one full turn
+    assert ctx.target_id is not None and math.hypot(ctx.target.x - TROLLEY_AT.x, ctx.target.y - TROLLEY_AT.y) < 0.05
+
+
+def test_observe_with_nothing_in_view_says_none_left():
+    ctx = _context()
+    events = _Robot(ctx, START).run(Observe(), 400)
+    assert [e[1] for e in events] == ["none_left"] and ctx.target is None and ctx.viewpoint is None
+
+
+def test_observe_passes_over_a_weak_track_and_one_in_the_corral():
+    ctx = _context()
+    c = ctx.scene.corral
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.3), (Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw), 0.9)])  # weak; in the corral
+    assert len(ctx.world.tracker.confirmed()) == 2
+    events = _Robot(ctx, START).run(Observe(), 400)
+    assert [e[1] for e in events] == ["none_left"]
+
+
+# -- refine ------------------------------------------------------------------------------------
+
+
+def _at_staging(state: State = State.REFINE) -> tuple[MissionContext, _Robot]:
+    ctx = _context(state)
+    ctx.target, ctx.staging_scanned = TROLLEY_AT, True  # no staging scan: straight to the fits
+    return ctx, _Robot(ctx, ctx.dock.staging_pose(TROLLEY_AT), t=10.0)
+
+
+def _fit_percept(ctx: MissionContext, t: float, trolley: Pose2, used: bool = True, reason: str = "") -> Percept:
+    """A network percept of ``trolley`` (map) with a rear-plane fit, from the robot at ``ctx.pose``."""
+    seen = ctx.pose.inverse().compose(trolley)
+    pose = TrolleyPose(seen.x, seen.y, seen.yaw, np.diag([0.01**2, 0.01**2, 1e-4]), "rear_plane" if used else "umcp", 6, 0.95)
+    fit = RearPlaneResult(pose, used, reason, 0.9 if used else 0.0, 400 if used else 0, lateral_from_plane=used)
+    return Percept(t, (pose,), (), np.zeros((0, 2)), (fit,), True)
+
+
+def test_refine_averages_the_fits_and_reports_the_refined_pose():
+    ctx, robot = _at_staging()
+    task = Refine()
+    task.enter(ctx, robot.state())
+    for k in range(ctx.cfg.refine_samples):
+        ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, Pose2(0.003 * (-1) ** k, 0.0, 0.0)), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    events = robot.run(task, 5, enter=False)
+    assert [e[1] for e in events] == ["refined"]
+    assert ctx.target_from_panel and abs(ctx.target.x) < 0.003 and abs(ctx.target.y) < 1e-9
+
+
+def test_refine_refuses_fits_from_too_close_and_fits_of_another_trolley():
+    ctx, robot = _at_staging()
+    Refine().enter(ctx, robot.state())
+    other = Pose2(0.0, 0.8, 0.0)  # beyond refine_match_m of the target
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, other), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 0
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 1  # the target, from the staging pose: taken
+    ctx.pose = ctx.dock.dock_pose(TROLLEY_AT)  # the panel a few cm from the lens: depth is too near
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 1
+
+
+def test_refine_without_fits_stages_again_from_the_keypoint_pose_or_reports_the_target_lost():
+    ctx, robot = _at_staging()
+    task = Refine()
+    task.enter(ctx, robot.state())
+    moved = Pose2(0.1, 0.05, 0.02)
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, moved, used=False, reason="one panel edge out of view"), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    steps = int((ctx.cfg.refine_restage_s + 0.5) / DT)
+    ctx.machine.entered_t = robot.t
+    ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s  # still in view when the clock runs out
+    events = robot.run(task, steps, enter=False)
+    assert [e[1] for e in events] == ["target_moved"] and "one panel edge out of view" in events[0][2]
+    assert math.hypot(ctx.target.x - moved.x, ctx.target.y - moved.y) < 1e-9 and abs(ctx.target.yaw - moved.yaw) < 1e-9
+    ctx2, robot2 = _at_staging()
+    ctx2.machine.entered_t = robot2.t
+    events = robot2.run(Refine(), steps)  # nothing seen at all
+    assert [e[1] for e in events] == ["target_lost"]
+
+
+# -- dock --------------------------------------------------------------------------------------
+
+
+def test_dock_standing_at_the_dock_pose_reports_docked():
+    ctx = _context(State.DOCK)
+    ctx.target = TROLLEY_AT
+    robot = _Robot(ctx, ctx.dock.dock_pose(TROLLEY_AT), t=20.0)
+    events = robot.run(Dock(), 100)
+    assert [e[1] for e in events] == ["docked"] and not ctx.retry
+    assert events[0][0] - 20.0 >= ctx.cfg.dock_settle_s - 1e-9
+
+
+def test_dock_settled_out_of_tolerance_asks_for_a_retry():
+    ctx = _context(State.DOCK)
+    ctx.target = TROLLEY_AT
+    robot = _Robot(ctx, ctx.dock.dock_pose(TROLLEY_AT), t=20.0)
+    # odometry sees the robot 3 cm to the side of the dock pose, and the controller cannot
+    # turn it back there in place (a settled MPC never reaches it): the dock reports it
+    ctx.controller.step = lambda t, pose, twist: type("Twist", (), {"v": 0.0, "omega": 0.0})()  # noqa: ARG005 - stands still
+    robot.odom = robot.odom.compose(Pose2(0.0, 0.03, 0.0))
+    robot.ctx.pose = ctx.world.pose_in_map(robot.odom)
+    events = robot.run(Dock(), 100)
+    assert [e[1] for e in events] == ["dock_out_of_tolerance"] and ctx.retry
+    assert "+30.0 mm across" in events[0][2]
+
+
+# -- grasp and back off ------------------------------------------------------------------------
+
+
+def _docked(target: Pose2) -> tuple[MissionContext, _Robot]:
+    ctx = _context(State.GRASP)
+    ctx.target = target
+    return ctx, _Robot(ctx, ctx.dock.dock_pose(TROLLEY_AT), t=30.0)
+
+
+def test_grasp_refuses_a_bar_off_the_gripper_axis_then_takes_it_once_docked_again():
+    ctx, robot = _docked(Pose2(0.0, 0.03, 0.0))  # the bar 3 cm across: out of the gripper's reach
+    task = Grasp()
+    events = robot.run(task, 5)
+    assert [e[1] for e in events] == ["grasp_refused"] and ctx.retry and "mm across" in events[0][2]
+    ctx.retry = False  # backed off and docked again: on the axis now
+    ctx.target = TROLLEY_AT
+    task.enter(ctx, robot.state())
+    assert task.phase is GraspPhase.REACH
+    for _ in range(200):  # reach to the bar
+        cmd, event = task.step(ctx, robot.state())
+        assert event is None
+        robot.apply(cmd)
+        if task.phase is GraspPhase.CLOSE:
+            break
+    assert task.phase is GraspPhase.CLOSE
+    robot.run(task, 10, enter=False)  # closing
+    assert robot.joints[2] < ROBOT.manipulator.gripper_open_m
+    robot.grasp = "holding"
+    events = robot.run(task, 1, enter=False)
+    assert [e[1] for e in events] == ["held"]
+
+
+def test_grasp_that_closes_on_nothing_is_refused_after_the_settle_time():
+    ctx, robot = _docked(TROLLEY_AT)
+    events = robot.run(Grasp(), 400)  # the switch never says holding
+    assert [e[1] for e in events] == ["grasp_refused"] and events[0][2] == "the gripper closed on nothing" and ctx.retry
+
+
+def test_back_off_retracts_then_reverses_to_the_staging_distance():
+    for retry in (True, False):
+        ctx = _context(State.BACK_OFF)
+        m = ROBOT.manipulator
+        ctx.joints, ctx.retry = (0.3, m.reach_range_m[1], m.gripper_open_m), retry
+        start = ctx.dock.dock_pose(TROLLEY_AT)
+        robot = _Robot(ctx, start, t=40.0)
+        robot.joints = ctx.joints
+        events = robot.run(BackOff(), 600)
+        assert [e[1] for e in events] == ["backed_off_retry" if retry else "backed_off_empty"]
+        assert not ctx.retry and robot.joints[1] == m.reach_range_m[0]
+        back = start.inverse().compose(ctx.pose)
+        assert abs(back.x + ctx.cfg.back_off_m) < ctx.cfg.back_off_tolerance_m and abs(back.y) < 0.01
