@@ -16,8 +16,8 @@ import pytest
 import yaml
 
 from trolleybot.behaviour.executive import ExecutiveConfig, load_executive
-from trolleybot.control.mpc import ControlConfig, load_control
 from trolleybot.config import ConfigError, config_path, from_mapping, load
+from trolleybot.control.mpc import ControlConfig, load_control
 from trolleybot.settings import (
     KEYPOINT_NAMES,
     CameraConfig,
