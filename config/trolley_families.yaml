@@ -1,4 +1,4 @@
-# Procedural trolley families for dataset rendering (sim/trolley_build.py). Each build draws every
+# Procedural trolley families for dataset rendering (sim/twin/trolley_build.py). Each build draws every
 # range uniformly and every choice from its list; *_scale multiplies config/trolley.yaml's
 # dimension (length, width, handle height). The 6 keypoints are computed from each build.
 # `held_out` is never rendered into train/val/test: it is the dataset's `unseen_family` split.

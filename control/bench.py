@@ -32,7 +32,7 @@ from trolleybot.planning.poses import (
     staging_pose,
 )
 from trolleybot.planning.world import WorldMap, trolley_obstacle
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, stats, write_json
 from trolleybot.settings import (
     Pose2Config,
     TrolleyPlacement,
@@ -41,11 +41,6 @@ from trolleybot.settings import (
     load_scene,
     load_trolley,
 )
-
-
-def _stats(xs: list[float], scale: float = 1.0) -> dict:
-    a = np.asarray(xs, np.float64) * scale
-    return {"median": float(np.median(a)), "p90": float(np.percentile(a, 90)), "max": float(a.max()), "n": len(a)}
 
 
 def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
@@ -71,7 +66,7 @@ def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
                 finish = slot.inverse().compose(corral_entry(scene)).x * -1 + 0.5
                 path = planner.plan(dock_pose(p, robot, trolley, c), release_pose(slot, robot, trolley, c), transport_footprint(robot, trolley, c.dock_gap_m), straight_finish_m=finish)
                 transport.append(path.planning_time_s)
-        out[f"{space}/{planner_name}"] = {"approach_ms": _stats(approach, 1000), "transport_ms": _stats(transport, 1000), "approach_length_m_median": float(np.median(lengths))}
+        out[f"{space}/{planner_name}"] = {"approach_ms": stats(approach, scale=1000), "transport_ms": stats(transport, scale=1000), "approach_length_m_median": float(np.median(lengths))}
     return out
 
 
@@ -94,7 +89,7 @@ def bench_mpc(horizons: tuple[int, ...] = (20, 40), runs: int = 6) -> dict:
                     fallbacks += ctrl.last_solver != ctrl.cfg.solver
                 v, w = tw.v, tw.omega
                 x, y, th = x + v * math.cos(th) * 0.05, y + v * math.sin(th) * 0.05, th + w * 0.05
-        out[f"n{n}"] = {**{f"solve_ms_{k}": v for k, v in _stats(times, 1000).items() if k != "n"}, "solves": len(times), "fallbacks": fallbacks}
+        out[f"n{n}"] = {**{f"solve_ms_{k}": v for k, v in stats(times, scale=1000).items() if k != "n"}, "solves": len(times), "fallbacks": fallbacks}
     return out
 
 
@@ -104,7 +99,7 @@ YAW_OFFSETS_DEG = tuple(float(v) for v in np.linspace(-20.0, 20.0, 8))
 
 def bench_dock_oracle(offsets_lateral_m: tuple[float, ...] = LATERAL_OFFSETS_M, offsets_yaw_deg: tuple[float, ...] = YAW_OFFSETS_DEG, timeout_s: float = 25.0, seed: int = 0) -> dict:
     """Docking runs in the twin onto the true trolley pose; results per run and summarised."""
-    from trolleybot.sim.twin import Command, Twin
+    from trolleybot.sim.twin.twin import Command, Twin
 
     robot_cfg, trolley_cfg, plan_cfg = load_robot(), load_trolley(), load_planning()
     trolley_pose = Pose2(0.0, 0.0, 0.0)
@@ -184,9 +179,7 @@ def run_bench_plan(out: Path, repeats: int = 10) -> dict:
     cfg = load_planning()
     chosen = f"{cfg.state_space}/{cfg.planner}"
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("ompl", "casadi", "ruckig", "numpy"),
+        **report_header("ompl", "casadi", "ruckig", "numpy"),
         "plan": {
             "configured": chosen,
             "approach_ms_median": plan[chosen]["approach_ms"]["median"],
@@ -207,9 +200,7 @@ def run_bench_dock(out: Path, seed: int = 0) -> dict:
     dock = bench_dock_oracle(seed=seed)
     s = dock["summary"]
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("casadi", "pybullet", "numpy"),
+        **report_header("casadi", "pybullet", "numpy"),
         "mode": "oracle (true trolley pose as the dock target; camera off)",
         "dock": {"success_rate": s["success_rate"], "lateral_m_p95": s["lateral_m_p95"], "longitudinal_m_p95": s["longitudinal_m_p95"], "yaw_deg_p95": s["yaw_deg_p95"], **s},
         "runs": dock["runs"],

@@ -17,19 +17,19 @@ and ``localise.png`` (mean estimate per test point joined to its ground truth).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
+from trolleybot.camera_model import PinholeCamera
 from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector
 from trolleybot.perception.localise import TrolleyPose, localise, localise_epnp
 from trolleybot.perception.rear_plane import refine_rear_plane
-from trolleybot.report import command_line, machine_info, versions, write_json
-from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene
+from trolleybot.report import report_header, write_json
 
 ROBOT = Pose2(-9.0, -6.0, 0.0)  # a corner of the default hall, looking along the long side
 DIRECTIONS_DEG = tuple(range(0, 91, 15))
@@ -38,30 +38,6 @@ HEADINGS_DEG = tuple(range(0, 360, 30))
 DOCK_DISTANCES_M = (0.8, 1.0, 1.25, 1.5)
 DOCK_BEARINGS_DEG = (-8.0, 0.0, 8.0)
 DOCK_YAWS_DEG = (-20.0, -10.0, 0.0, 10.0, 20.0)  # trolley heading relative to the viewing ray
-
-
-def _empty_scene():
-    base = load_scene("default")
-    return dataclasses.replace(
-        base,
-        name="bench_localise",
-        pillars=(),
-        benches=(),
-        people=(),
-        trolleys=(TrolleyPlacement(Pose2Config((0.0, 0.0), 0.0), "idle", "steel_blue"),),
-        robot_start=Pose2Config((ROBOT.x, ROBOT.y), math.degrees(ROBOT.yaw)),
-        demo_route_m=(),
-    )
-
-
-def _in_frame(twin, truth_pose: Pose2) -> bool:
-    """At least 4 of the trolley's keypoints project inside the image."""
-    cam = twin.camera_model
-    kp = twin.truth().trolleys[0].keypoints_in_world
-    world2base = ROBOT.inverse().to_transform()
-    pts = (cam.base2optical @ world2base @ np.c_[kp, np.ones(len(kp))].T).T[:, :3]
-    uv, front = cam.project(pts)
-    return int((front & cam.in_image(uv)).sum()) >= 4
 
 
 def _best(dets: list[Detection]) -> Detection | None:
@@ -89,75 +65,80 @@ def _summary(errs: list[tuple[float, float, float]], views: int) -> dict:
     }
 
 
-def run_bench_localise(out: Path, model: Path | None = None, seed: int = 0, headings_deg: tuple[float, ...] = HEADINGS_DEG) -> dict:
-    """Run both sets and write the reports into ``out``."""
-    from trolleybot.sim.twin import Twin
+class ViewSource(Protocol):
+    """Where the views come from (the twin's ``TrolleyViews``): a robot standing at ``robot``
+    (map) with ``camera``, and the trolley placed and rendered anywhere."""
 
+    robot: Pose2
+    camera: PinholeCamera
+
+    def keypoints_in_image(self, trolley_map: Pose2) -> int: ...
+
+    def render(self, trolley_map: Pose2): ...  # .rgb, .depth, .truth (base_link)
+
+
+def run_bench_localise(out: Path, views_source: ViewSource, model: Path | None = None, headings_deg: tuple[float, ...] = HEADINGS_DEG) -> dict:
+    """Run both sets on views from ``views_source`` (robot at ``ROBOT``) and write the reports into ``out``."""
     detector = Detector(model)
     per_method: dict[str, list] = {"umcp": [], "epnp": []}
     points: dict[tuple[int, float], dict[str, list]] = {}
     views = 0
     missed = 0
     t0 = time.perf_counter()
-    with Twin() as twin:
-        twin.reset(seed, _empty_scene())
-        cam = twin.camera_model
-        cam_xy = ROBOT.transform_points(cam.optical2base[None, :2, 3])[0]
-        for direction in DIRECTIONS_DEG:
-            for dist in DISTANCES_M:
-                a = math.radians(direction)
-                xy = cam_xy + dist * np.array([math.cos(a), math.sin(a)])
-                for heading in headings_deg:
-                    truth_map = Pose2(float(xy[0]), float(xy[1]), math.radians(heading))
-                    twin.place_trolley(0, truth_map)
-                    twin.place_robot(ROBOT)
-                    if not _in_frame(twin, truth_map):
-                        continue
-                    views += 1
-                    image = twin.render()
-                    truth = ROBOT.inverse().compose(twin.truth().trolleys[0].pose)
-                    det = _best(detector.detect(image.rgb))
-                    if det is None:
-                        missed += 1
-                        continue
-                    key = (direction, dist)
-                    points.setdefault(key, {"truth": [truth.x, truth.y], "umcp": [], "epnp": []})
-                    for name, fn in (("umcp", localise), ("epnp", localise_epnp)):
-                        poses = fn([det], cam)
-                        if poses:
-                            e = _err(poses[0], truth)
-                            per_method[name].append(e)
-                            points[key][name].append([poses[0].x_m, poses[0].y_m])
-        dock, dock_full, dock_start, refused = [], [], [], []
-        partial_axis_m: list[float] = []  # partial fits: error along the trolley's axis (what they refine)
-        dock_views = 0
-        for dist in DOCK_DISTANCES_M:
-            for bearing in DOCK_BEARINGS_DEG:
-                for rel_yaw in DOCK_YAWS_DEG:
-                    b = math.radians(bearing)
-                    xy = cam_xy + dist * np.array([math.cos(b), math.sin(b)])
-                    truth_map = Pose2(float(xy[0]), float(xy[1]), b + math.radians(rel_yaw))
-                    twin.place_trolley(0, truth_map)
-                    twin.place_robot(ROBOT)
-                    dock_views += 1
-                    image = twin.render()
-                    truth = ROBOT.inverse().compose(twin.truth().trolleys[0].pose)
-                    det = _best(detector.detect(image.rgb))
-                    poses = localise([det], cam) if det is not None else []
-                    if not poses:
-                        refused.append("no detection" if det is None else "no keypoint pose")
-                        continue
-                    result = refine_rear_plane(image.depth, det, poses[0], cam)
-                    dock_start.append(_err(poses[0], truth))
-                    if result.used:
-                        dock.append(_err(result.pose, truth))
-                        if result.lateral_from_plane:
-                            dock_full.append(dock[-1])
-                        else:
-                            ex, ey, _ = dock[-1]
-                            partial_axis_m.append(abs(ex * math.cos(truth.yaw) + ey * math.sin(truth.yaw)))
+    src = views_source
+    cam = src.camera
+    cam_xy = src.robot.transform_points(cam.optical2base[None, :2, 3])[0]
+    for direction in DIRECTIONS_DEG:
+        for dist in DISTANCES_M:
+            a = math.radians(direction)
+            xy = cam_xy + dist * np.array([math.cos(a), math.sin(a)])
+            for heading in headings_deg:
+                truth_map = Pose2(float(xy[0]), float(xy[1]), math.radians(heading))
+                if src.keypoints_in_image(truth_map) < 4:
+                    continue  # at least 4 keypoints in the frame
+                views += 1
+                image = src.render(truth_map)
+                truth = image.truth
+                det = _best(detector.detect(image.rgb))
+                if det is None:
+                    missed += 1
+                    continue
+                key = (direction, dist)
+                points.setdefault(key, {"truth": [truth.x, truth.y], "umcp": [], "epnp": []})
+                for name, fn in (("umcp", localise), ("epnp", localise_epnp)):
+                    poses = fn([det], cam)
+                    if poses:
+                        e = _err(poses[0], truth)
+                        per_method[name].append(e)
+                        points[key][name].append([poses[0].x_m, poses[0].y_m])
+    dock, dock_full, dock_start, refused = [], [], [], []
+    partial_axis_m: list[float] = []  # partial fits: error along the trolley's axis (what they refine)
+    dock_views = 0
+    for dist in DOCK_DISTANCES_M:
+        for bearing in DOCK_BEARINGS_DEG:
+            for rel_yaw in DOCK_YAWS_DEG:
+                b = math.radians(bearing)
+                xy = cam_xy + dist * np.array([math.cos(b), math.sin(b)])
+                truth_map = Pose2(float(xy[0]), float(xy[1]), b + math.radians(rel_yaw))
+                dock_views += 1
+                image = src.render(truth_map)
+                truth = image.truth
+                det = _best(detector.detect(image.rgb))
+                poses = localise([det], cam) if det is not None else []
+                if not poses:
+                    refused.append("no detection" if det is None else "no keypoint pose")
+                    continue
+                result = refine_rear_plane(image.depth, det, poses[0], cam)
+                dock_start.append(_err(poses[0], truth))
+                if result.used:
+                    dock.append(_err(result.pose, truth))
+                    if result.lateral_from_plane:
+                        dock_full.append(dock[-1])
                     else:
-                        refused.append(result.reason)
+                        ex, ey, _ = dock[-1]
+                        partial_axis_m.append(abs(ex * math.cos(truth.yaw) + ey * math.sin(truth.yaw)))
+                else:
+                    refused.append(result.reason)
     methods = {
         "umcp": _summary(per_method["umcp"], views),
         "epnp": _summary(per_method["epnp"], views),
@@ -176,9 +157,7 @@ def run_bench_localise(out: Path, model: Path | None = None, seed: int = 0, head
     }
     u, p = methods["umcp"]["mae_m"], methods["epnp"]["mae_m"]
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("onnxruntime", "numpy", "opencv-python-headless", "pybullet"),
+        **report_header("onnxruntime", "numpy", "opencv-python-headless", "pybullet"),
         "model": str(detector.model.path),
         "grid": {"directions_deg": list(DIRECTIONS_DEG), "distances_m": list(DISTANCES_M), "headings_deg": list(headings_deg), "views_in_frame": views, "views_missed": missed},
         "dock_set": {"distances_m": list(DOCK_DISTANCES_M), "bearings_deg": list(DOCK_BEARINGS_DEG), "relative_yaws_deg": list(DOCK_YAWS_DEG), "views": dock_views},

@@ -35,7 +35,7 @@ from trolleybot.perception.metrics import (
 from trolleybot.perception.onnx_model import UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, RawDetections, postprocess
 from trolleybot.perception.yaw_bins import angular_error_deg
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, write_json
 from trolleybot.settings import load_trolley
 
 GROUPS = {
@@ -226,9 +226,7 @@ def run_evaluate(model_path: Path, data: Path, out: Path, ablation: list[Path] =
         )
     c = main["complexity"]
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("onnxruntime", "numpy", "opencv-python-headless"),
+        **report_header("onnxruntime", "numpy", "opencv-python-headless"),
         "data": str(data),
         "split": split,
         "overall": {

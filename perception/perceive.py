@@ -22,7 +22,7 @@ from trolleybot.perception.rear_plane import (
     check_depth,
     refine_rear_plane,
 )
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, write_json
 from trolleybot.settings import KEYPOINT_NAMES, load_camera, load_robot
 
 
@@ -123,20 +123,6 @@ def annotate(image: np.ndarray, records: list[dict]) -> np.ndarray:
     return img
 
 
-def _frames(frames: int, seed: int) -> tuple[list[np.ndarray], object]:
-    """``frames`` rendered RGB frames of the default scene while the robot drives, and the camera."""
-    from trolleybot.sim.twin import Command, Twin
-
-    with Twin() as twin:
-        twin.reset(seed, "default")
-        images = []
-        while len(images) < frames:
-            obs = twin.step(Command(0.3, 0.15))
-            if obs.image is not None:
-                images.append(obs.image.rgb)
-        return images, twin.camera_model
-
-
 def _time_frames(detector: Detector, images: list[np.ndarray], cam) -> dict[str, dict[str, float]]:
     """Per-stage median / p90 ms of detect + localise over ``images`` (after one warm-up pass)."""
     times: dict[str, list[float]] = {"preprocess": [], "inference": [], "decode": [], "geometry": [], "total": []}
@@ -158,19 +144,19 @@ def _time_frames(detector: Detector, images: list[np.ndarray], cam) -> dict[str,
 
 def run_bench_perceive(
     out: Path,
+    images: list[np.ndarray],
+    cam: PinholeCamera,
     model: Path | None = None,
-    frames: int = 60,
-    seed: int = 0,
     threads: int = 2,
     spinning: bool = True,
     sweep: bool = False,
 ) -> dict:
-    """Latency of detect + localise per rendered frame of the default scene (render excluded).
+    """Latency of detect + localise per frame of ``images`` (RGB ``(H, W, 3)``, taken by ``cam``;
+    the CLI renders them from the twin's default scene; render excluded).
 
     With ``sweep``, every combination of 1 / 2 threads and spinning on / off is timed too, in
     turn over the same frames, so the settings can be chosen by measurement on this machine.
     """
-    images, cam = _frames(frames, seed)
     detector = Detector(model, threads=threads, spinning=spinning)
     stats = _time_frames(detector, images, cam)
     settings = []
@@ -181,13 +167,11 @@ def run_bench_perceive(
                 s = _time_frames(d, images, cam)
                 settings.append({"session_options": d.model.session_options, "median_ms": s["total"]["median_ms"], "p90_ms": s["total"]["p90_ms"], "inference_median_ms": s["inference"]["median_ms"]})
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("onnxruntime", "numpy", "opencv-python-headless"),
+        **report_header("onnxruntime", "numpy", "opencv-python-headless"),
         "model": str(detector.model.path),
         "providers": detector.model.providers,
         "session_options": detector.model.session_options,
-        "frames": frames,
+        "frames": len(images),
         "per_frame": stats,
         "median_ms": stats["total"]["median_ms"],
         "p90_ms": stats["total"]["p90_ms"],

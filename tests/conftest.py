@@ -1,6 +1,6 @@
 import pytest
 
-from trolleybot.sim.twin import Twin
+from trolleybot.sim.twin.twin import Twin
 
 
 @pytest.fixture

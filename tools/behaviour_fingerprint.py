@@ -36,7 +36,7 @@ def _mission_scene(start_xy, people=()):
 
 
 def _faults(kind: str):
-    from trolleybot.sim.mission import Dropout, Faults, Nudge, PersonInPath
+    from trolleybot.sim.missions.mission import Dropout, Faults, Nudge, PersonInPath
 
     return {
         "none": Faults(),
@@ -59,9 +59,9 @@ def _summary(report: dict) -> dict:
 
 def run(out: Path) -> None:
     from trolleybot.settings import load_scene
-    from trolleybot.sim.mission import run_mission
-    from trolleybot.sim.scenarios import expand, load_suite, suite_names
-    from trolleybot.sim.suite_runner import run_suite
+    from trolleybot.sim.missions.mission import run_mission
+    from trolleybot.sim.suites.runner import run_suite
+    from trolleybot.sim.suites.scenarios import expand, load_suite, suite_names
 
     result = {}
     with tempfile.TemporaryDirectory() as tmp:

@@ -2,6 +2,9 @@
 
 Each subcommand imports its area lazily, so ``trolleybot --help`` is fast and a missing optional
 dependency only affects the subcommand that needs it.
+
+It is over 400 lines because it is the one table of every command, its options and a thin
+handler each; the work itself lives in the areas.
 """
 
 from __future__ import annotations
@@ -37,7 +40,7 @@ examples:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from trolleybot.sim.demo import run_demo
+    from trolleybot.sim.missions.demo import run_demo
 
     summary = run_demo(Path(args.out), args.scene, args.seed)
     print(
@@ -49,7 +52,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_mission(args: argparse.Namespace) -> int:
-    from trolleybot.sim.mission import run_mission
+    from trolleybot.sim.missions.mission import run_mission
 
     report = run_mission(Path(args.out), args.scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet)
     for t in report["trolleys"]:
@@ -66,7 +69,7 @@ def _cmd_mission(args: argparse.Namespace) -> int:
 
 
 def _cmd_scenarios_run(args: argparse.Namespace) -> int:
-    from trolleybot.sim.suite_runner import run_suite_file
+    from trolleybot.sim.suites.runner import run_suite_file
 
     r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, Path(args.model) if args.model else None, args.only, args.ci, args.limit, args.fresh)
     p95 = (
@@ -86,7 +89,7 @@ def _cmd_scenarios_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_scenarios_list(args: argparse.Namespace) -> int:
-    from trolleybot.sim.scenarios import expand, load_suite, suite_names
+    from trolleybot.sim.suites.scenarios import expand, load_suite, suite_names
 
     for name in suite_names():
         suite = load_suite(name)
@@ -104,7 +107,7 @@ def _cmd_ros_launch(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench_sim(args: argparse.Namespace) -> int:
-    from trolleybot.sim.bench import run_bench_sim
+    from trolleybot.sim.twin.bench import run_bench_sim
 
     report = run_bench_sim(Path(args.out), frames=args.frames, sim_seconds=args.sim_seconds, seed=args.seed, scene=args.scene)
     print(json.dumps({k: report[k] for k in ("render", "physics", "realtime")}, indent=2))
@@ -113,7 +116,7 @@ def _cmd_bench_sim(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_render(args: argparse.Namespace) -> int:
-    from trolleybot.sim.dataset import DatasetSpec, render_dataset
+    from trolleybot.sim.dataset.render import DatasetSpec, render_dataset
 
     spec = DatasetSpec(count=args.count, seed=args.seed, block_size=args.block_size)
     summary = render_dataset(Path(args.out), spec, workers=args.workers, progress=not args.quiet)
@@ -127,7 +130,7 @@ def _cmd_dataset_render(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_check(args: argparse.Namespace) -> int:
-    from trolleybot.sim.dataset_check import check_integrity, write_report
+    from trolleybot.sim.dataset.check import check_integrity, write_report
 
     data = Path(args.dir)
     splits = check_integrity(data)
@@ -142,7 +145,7 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_pack(args: argparse.Namespace) -> int:
-    from trolleybot.sim.dataset_pack import pack_dataset, parse_limits
+    from trolleybot.sim.dataset.pack import pack_dataset, parse_limits
 
     h, w = _parse_hw(args.input)
     r = pack_dataset(Path(args.dir), Path(args.out), (w, h), parse_limits(args.limit), args.quality)
@@ -151,7 +154,7 @@ def _cmd_dataset_pack(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_show(args: argparse.Namespace) -> int:
-    from trolleybot.sim.dataset_show import contact_sheet
+    from trolleybot.sim.dataset.show import contact_sheet
 
     data = Path(args.dir)
     out = Path(args.out) if args.out else data / f"contact_sheet_{args.split}.png"
@@ -160,12 +163,16 @@ def _cmd_dataset_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _needs_training_extra(command: str, e: ImportError) -> int:
+    print(f"trolleybot {command}: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
+    return 2
+
+
 def _cmd_train(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.train import TrainConfig, train
     except ImportError as e:
-        print(f"trolleybot train: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
-        return 2
+        return _needs_training_extra("train", e)
     h, w = _parse_hw(args.input)
     cfg = TrainConfig(
         data=args.data,
@@ -215,8 +222,7 @@ def _cmd_weights(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.weights import load_weights, save_weights, weights_from_onnx
     except ImportError as e:
-        print(f"trolleybot weights: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
-        return 2
+        return _needs_training_extra("weights", e)
     if args.weights_cmd == "from-onnx":
         legs = []
         if args.legs:
@@ -252,8 +258,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.export import checkpoint_legs, export_onnx, load_checkpoint
     except ImportError as e:
-        print(f"trolleybot export: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
-        return 2
+        return _needs_training_extra("export", e)
     model = load_checkpoint(Path(args.checkpoint))
     hw = _parse_hw(args.input) if args.input else tuple(int(v) for v in model_input_hw(Path(args.checkpoint)))
     facts = export_onnx(model, Path(args.out), hw, checkpoint_legs(Path(args.checkpoint)))
@@ -317,9 +322,11 @@ def _cmd_perceive(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench_localise(args: argparse.Namespace) -> int:
-    from trolleybot.perception.bench_localise import run_bench_localise
+    from trolleybot.perception.bench_localise import ROBOT, run_bench_localise
+    from trolleybot.sim.twin.views import TrolleyViews
 
-    report = run_bench_localise(Path(args.out), Path(args.model) if args.model else None, args.seed)
+    with TrolleyViews(ROBOT, args.seed) as views:
+        report = run_bench_localise(Path(args.out), views, Path(args.model) if args.model else None)
     print(json.dumps({"methods": {k: {m: v.get(m) for m in ("localised", "views", "mae_m", "rmse_m", "yaw_mae_deg")} for k, v in report["methods"].items()}, "bars": report["bars"]}, indent=2))
     print(f"wrote {Path(args.out) / 'localise.json'}")
     return 0
@@ -327,8 +334,10 @@ def _cmd_bench_localise(args: argparse.Namespace) -> int:
 
 def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     from trolleybot.perception.perceive import run_bench_perceive
+    from trolleybot.sim.twin.views import drive_frames
 
-    report = run_bench_perceive(Path(args.out), Path(args.model) if args.model else None, args.frames, args.seed, args.threads, not args.no_spinning, args.sweep)
+    images, cam = drive_frames(args.frames, args.seed)
+    report = run_bench_perceive(Path(args.out), images, cam, Path(args.model) if args.model else None, args.threads, not args.no_spinning, args.sweep)
     print(json.dumps({"session_options": report["session_options"], "per_frame": report["per_frame"], "sweep": report["sweep"]}, indent=2))
     print(f"wrote {Path(args.out) / 'perceive.json'}")
     return 0
@@ -338,8 +347,7 @@ def _cmd_bench_recipes(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.recipes import recipes_named, run_recipes
     except ImportError as e:
-        print(f"trolleybot bench recipes: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
-        return 2
+        return _needs_training_extra("bench recipes", e)
     try:
         recipes = recipes_named(args.recipes)
     except KeyError as e:
@@ -356,8 +364,7 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.bench_train import run_bench_train
     except ImportError as e:
-        print(f"trolleybot bench train: needs the training extra (pip install -e '.[train]'): {e}", file=sys.stderr)
-        return 2
+        return _needs_training_extra("bench train", e)
     report = run_bench_train(Path(args.out), _parse_hw(args.input), args.batch, args.steps)
     r = report["results"]
     print(

@@ -191,7 +191,7 @@ def node_graph(twin: bool, scene: str = "default", autostart: bool = False, mode
     py = sys.executable
     specs = []
     if twin:
-        specs.append(ProcessSpec("twin_bridge", (py, "-m", "trolleybot.sim.node", "--ros-args", "-p", f"scene:={scene}"), env=env))
+        specs.append(ProcessSpec("twin_bridge", (py, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", f"scene:={scene}"), env=env))
     perception = (py, "-m", "trolleybot.perception.node") + (("--ros-args", "-p", f"model:={model}") if model else ())
     specs.append(ProcessSpec("perception", perception, env=env))
     specs.append(ProcessSpec("mission", (py, "-m", "trolleybot.behaviour.node", "--ros-args", "-p", f"scene:={scene}", "-p", f"autostart:={'true' if autostart else 'false'}"), env=env))

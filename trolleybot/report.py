@@ -58,3 +58,35 @@ def write_json(path: str | Path, data: dict[str, Any]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(data, indent=2) + "\n")
     return path
+
+
+def report_header(*packages: str) -> dict[str, Any]:
+    """The head of every benchmark report: the command, the machine and the versions of ``packages``."""
+    return {"command": command_line(), "machine": machine_info(), "versions": versions(*packages)}
+
+
+def stats(values, *, scale: float = 1.0, suffix: str = "", which: tuple[str, ...] = ("median", "p90", "max", "n")) -> dict[str, float | int | None]:
+    """Summary figures of ``values`` (times ``scale``), keyed by ``which`` plus ``suffix``:
+    ``median``, ``mean``, ``max``, ``pNN`` (a percentile) and ``n`` (the count, never suffixed).
+    With no values every figure is None (and ``n`` 0)."""
+    import numpy as np  # noqa: PLC0415 - report.py is imported by commands that never need numpy
+
+    a = np.asarray(list(values), np.float64) * scale
+    out: dict[str, float | int | None] = {}
+    for key in which:
+        if key == "n":
+            out["n"] = len(a)
+            continue
+        if not len(a):
+            out[key + suffix] = None
+        elif key == "median":
+            out[key + suffix] = float(np.median(a))
+        elif key == "mean":
+            out[key + suffix] = float(a.mean())
+        elif key == "max":
+            out[key + suffix] = float(a.max())
+        elif key.startswith("p") and key[1:].isdigit():
+            out[key + suffix] = float(np.percentile(a, int(key[1:])))
+        else:
+            raise ValueError(f"unknown figure {key!r}: median, mean, max, pNN or n")
+    return out

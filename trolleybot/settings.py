@@ -3,6 +3,9 @@
 Each field carries its unit (``quantity(unit=...)``) and valid range; the YAML in ``config/``
 fills them through :func:`trolleybot.config.load`. Internally everything is SI (m, rad, s, kg);
 scene files are written by people, so poses there carry ``yaw_deg`` and expose ``.yaw`` in rad.
+
+It is over 400 lines because it is the whole schema of the shared config files in one place,
+each dataclass with its cross-field checks; split by file, the checks between them would scatter.
 """
 
 from __future__ import annotations

@@ -21,7 +21,7 @@ from trolleybot.perception.umcp.model import build_model
 from trolleybot.perception.umcp.precision import NATIVE_BF16_FLAGS, cpu_flags, native_bf16
 from trolleybot.perception.umcp.train import stage1_parameters, stage1_step
 from trolleybot.perception.yaw_bins import gaussian_targets
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, write_json
 
 
 def synthetic_batch(batch: int, input_hw: tuple[int, int], seed: int = 0) -> dict[str, torch.Tensor]:
@@ -80,9 +80,7 @@ def run_bench_train(out: Path, input_hw: tuple[int, int] = (288, 384), batch: in
         med = float(np.median(t[1:]))
         results[name] = {"step_s": [round(x, 3) for x in t], "step_s_median": round(med, 3), "images_per_s": round(batch / med, 2)}
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("torch"),
+        **report_header("torch"),
         "input_hw": list(input_hw),
         "batch": batch,
         "threads": threads,

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, write_json
 
 
 @dataclass(frozen=True)
@@ -156,9 +156,7 @@ def run_recipes(data: Path, out: Path, minutes: float, recipes: list[Recipe], se
     for row in rows:
         row["inference_ms"] = latency[row["recipe"]["name"]]
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("torch", "onnxruntime", "numpy"),
+        **report_header("torch", "onnxruntime", "numpy"),
         "data": str(data),
         "minutes_each": minutes,
         "seed": seed,

@@ -7,6 +7,10 @@ with ``ablation`` it trains every registered variant's branch side by side on th
 Stage 1 writes, every epoch, ``last.pt`` (model, EMA, optimiser, history: enough to resume),
 ``best_stage1.pt`` (the EMA weights with the best validation fitness), a row of ``log.csv`` and
 ``curves.png``. ``best.pt`` is the final model. An interrupted run resumes with ``--resume``.
+
+It is over 400 lines because the stage-1 loop, its validation, checkpointing, time budget and
+logging share one run state; the data feed, the loss, the weights file, DDP and stage 2 have
+modules of their own.
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ import math
 import pytest
 
 from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene
-from trolleybot.sim.mission import Dropout, Faults, Nudge, PersonInPath, run_mission
+from trolleybot.sim.missions.mission import Dropout, Faults, Nudge, PersonInPath, run_mission
 
 pytestmark = [pytest.mark.sim, pytest.mark.slow]
 

@@ -6,9 +6,9 @@ import json
 
 import pytest
 
-from trolleybot.sim.scenarios import expand, load_suite, suite_names
-from trolleybot.sim.suite_report import write_report
-from trolleybot.sim.suite_runner import run_suite
+from trolleybot.sim.suites.report import write_report
+from trolleybot.sim.suites.runner import run_suite
+from trolleybot.sim.suites.scenarios import expand, load_suite, suite_names
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
 

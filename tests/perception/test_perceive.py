@@ -31,7 +31,7 @@ def frame():
     import dataclasses
 
     from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene
-    from trolleybot.sim.twin import Twin
+    from trolleybot.sim.twin.twin import Twin
 
     scene = dataclasses.replace(
         load_scene("default"),
@@ -136,8 +136,10 @@ def test_cli_reports_bad_files_without_a_traceback(tmp_path, capsys):
 @pytest.mark.sim
 def test_bench_perceive_records_its_session_options_and_sweeps_them(tmp_path):
     from trolleybot.perception.perceive import run_bench_perceive
+    from trolleybot.sim.twin.views import drive_frames
 
-    report = run_bench_perceive(tmp_path, frames=3, threads=1, spinning=False, sweep=True)
+    images, cam = drive_frames(3, seed=0)
+    report = run_bench_perceive(tmp_path, images, cam, threads=1, spinning=False, sweep=True)
     assert report["session_options"] == {"intra_op_num_threads": 1, "inter_op_num_threads": 1, "session.intra_op.allow_spinning": "0"}
     assert report["median_ms"] > 0 and report["per_frame"]["inference"]["median_ms"] > 0
     combos = {(s["session_options"]["intra_op_num_threads"], s["session_options"]["session.intra_op.allow_spinning"]) for s in report["sweep"]}

@@ -33,7 +33,7 @@ def test_poses_from_the_twin_a_malformed_frame_is_skipped_and_a_killed_node_come
     os.environ["ROS_DOMAIN_ID"] = domain
     log = io.StringIO()
     sup = Supervisor(
-        [ProcessSpec("twin_bridge", (sys.executable, "-m", "trolleybot.sim.node"), env=env), ProcessSpec("perception", (sys.executable, "-m", "trolleybot.perception.node"), env=env)],
+        [ProcessSpec("twin_bridge", (sys.executable, "-m", "trolleybot.sim.twin.node"), env=env), ProcessSpec("perception", (sys.executable, "-m", "trolleybot.perception.node"), env=env)],
         SupervisorConfig(backoff_initial_s=0.5, stop_grace_s=5.0),
         log,
     )

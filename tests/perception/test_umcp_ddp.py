@@ -100,7 +100,7 @@ def test_torchrun_trains_with_two_gloo_processes_like_one(tiny_dataset, tmp_path
 
 def test_the_device_leg_script_trains_exports_and_evaluates(tiny_dataset, tmp_path):
     """The one-command leg for a lent accelerator, run here on the CPU (DEVICE=cpu)."""
-    from trolleybot.sim.dataset_pack import pack_dataset
+    from trolleybot.sim.dataset.pack import pack_dataset
 
     pack = tmp_path / "pack"
     pack_dataset(tiny_dataset, pack, (128, 96))

@@ -28,7 +28,7 @@ def test_a_planned_path_is_served_and_followed_by_the_twin():
 
     domain = str(41 + os.getpid() % 20)
     os.environ["ROS_DOMAIN_ID"] = domain
-    bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.node", "--ros-args", "-p", "scene:=one_trolley"], env={**os.environ}, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", "scene:=one_trolley"], env={**os.environ}, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     rclpy.init()
     planner = PlannerNode()  # the default scene's map: the one_trolley scene is the same hall
     follower = PathFollowerNode()

@@ -9,7 +9,7 @@ import pytest
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.settings import load_camera, load_robot
-from trolleybot.sim.camera import add_depth_noise, projection_matrix
+from trolleybot.sim.twin.camera import add_depth_noise, projection_matrix
 
 
 @pytest.fixture

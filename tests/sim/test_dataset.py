@@ -14,10 +14,10 @@ from twin_scenes import ROBOT_START
 from trolleybot.cli import main
 from trolleybot.frames import Pose2
 from trolleybot.settings import KEYPOINT_NAMES, load_scene
-from trolleybot.sim.camera import Lighting
-from trolleybot.sim.dataset import SPLITS, DatasetSpec, StagedImage, _stage_scene, annotate, open_block_stage, render_dataset, stage_image
-from trolleybot.sim.trolley_families import load_trolley_families
-from trolleybot.sim.twin import Twin
+from trolleybot.sim.dataset.render import SPLITS, DatasetSpec, StagedImage, _stage_scene, annotate, open_block_stage, render_dataset, stage_image
+from trolleybot.sim.twin.camera import Lighting
+from trolleybot.sim.twin.trolley_families import load_trolley_families
+from trolleybot.sim.twin.twin import Twin
 
 pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
@@ -168,7 +168,7 @@ def test_show_writes_a_contact_sheet(rendered, tmp_path):
 
 
 def test_show_puts_every_family_on_the_sheet():
-    from trolleybot.sim.dataset_show import choose_images
+    from trolleybot.sim.dataset.show import choose_images
 
     images = [{"id": i} for i in range(10)]
     by_image = {i: [{"family": "a"}] for i in range(8)} | {8: [{"family": "b"}], 9: [{"family": "c"}, {"family": "a"}]}
@@ -193,7 +193,7 @@ def test_check_passes_and_reports(rendered, tmp_path):
 def test_check_rejects_a_corrupted_label_file(rendered, tmp_path, capsys):
     import shutil
 
-    from trolleybot.sim.dataset_check import DatasetError, check_integrity
+    from trolleybot.sim.dataset.check import DatasetError, check_integrity
 
     copy = tmp_path / "ds"
     shutil.copytree(rendered, copy)
@@ -219,7 +219,7 @@ def test_check_rejects_a_corrupted_label_file(rendered, tmp_path, capsys):
 
 
 def test_pack_scales_frames_and_labels_to_the_network_input(rendered, tmp_path):
-    from trolleybot.sim.dataset_pack import pack_dataset, parse_limits
+    from trolleybot.sim.dataset.pack import pack_dataset, parse_limits
 
     r = pack_dataset(rendered, tmp_path / "pack", (384, 288), parse_limits(["train=3", "val=1"]), quality=90)
     assert r["images"]["train"] == 3 and r["images"]["val"] == min(1, len(_load(rendered, "val")["images"])) and r["images"]["unseen_family"] == 6

@@ -14,9 +14,9 @@ import pytest
 from trolleybot.cli import main
 from trolleybot.config import ConfigError
 from trolleybot.frames import Pose2
-from trolleybot.sim.scenarios import expand, keypoints_in_view, load_suite, suite_names
-from trolleybot.sim.suite_report import reason_key, summarise, write_report
-from trolleybot.sim.suite_runner import RESULT, _reason, load_results, run_suite, select
+from trolleybot.sim.suites.report import reason_key, summarise, write_report
+from trolleybot.sim.suites.runner import RESULT, _reason, load_results, run_suite, select
+from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, suite_names
 
 SUITES = ["clutter", "faults", "occlusion", "paper_grid"]
 
@@ -199,7 +199,7 @@ def test_a_suite_resumes_from_the_results_on_disk(tmp_path):
 _POOL_THEN_WAIT = """
 import multiprocessing, os, time
 from concurrent.futures import ProcessPoolExecutor
-from trolleybot.sim.suite_runner import _exit_with_parent
+from trolleybot.sim.suites.runner import _exit_with_parent
 
 if __name__ == "__main__":
     pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"), initializer=_exit_with_parent, initargs=(os.getpid(), 0.1))

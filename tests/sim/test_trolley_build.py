@@ -16,11 +16,11 @@ from trolleybot.camera_model import PinholeCamera
 from trolleybot.config import ConfigError, from_mapping
 from trolleybot.frames import Pose2, rotation_x, rotation_y, rotation_z, transform_from
 from trolleybot.settings import load_camera, load_robot, load_trolley
-from trolleybot.sim.bullet import joint_indices, load_urdf_text, new_workdir, quiet_stdout, static_body
-from trolleybot.sim.camera import SimCamera
-from trolleybot.sim.trolley_build import CASTERS, TrolleyBuild
-from trolleybot.sim.trolley_families import TrolleyFamilies, TrolleyFamily, load_trolley_families, sample_build
-from trolleybot.sim.urdf import Shape, trolley_urdf
+from trolleybot.sim.twin.bullet import joint_indices, load_urdf_text, new_workdir, quiet_stdout, static_body
+from trolleybot.sim.twin.camera import SimCamera
+from trolleybot.sim.twin.trolley_build import CASTERS, TrolleyBuild
+from trolleybot.sim.twin.trolley_families import TrolleyFamilies, TrolleyFamily, load_trolley_families, sample_build
+from trolleybot.sim.twin.urdf import Shape, trolley_urdf
 
 FAMILIES = load_trolley_families()
 CFG = load_trolley()

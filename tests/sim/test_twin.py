@@ -12,9 +12,9 @@ from twin_scenes import ROBOT_START, scene_with
 
 from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.settings import load_robot
-from trolleybot.sim.labels import OCCLUDED, VISIBLE
-from trolleybot.sim.robot import JointTargets
-from trolleybot.sim.twin import Command, Twin, TwinError
+from trolleybot.sim.dataset.labels import OCCLUDED, VISIBLE
+from trolleybot.sim.twin.robot import JointTargets
+from trolleybot.sim.twin.twin import Command, Twin, TwinError
 
 pytestmark = pytest.mark.sim
 
@@ -241,7 +241,7 @@ def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
 
 def test_trolley_casters_roll_and_swivel(twin):
     """Pull a grasped trolley through a turn: its wheels roll and its casters swivel."""
-    from trolleybot.sim.bullet import joint_indices
+    from trolleybot.sim.twin.bullet import joint_indices
 
     trolley_cfg = twin.trolley_cfg
     trolley_x, gz, reach = _docking_geometry(twin)

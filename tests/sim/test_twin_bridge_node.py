@@ -23,7 +23,7 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
 
     domain = str(1 + os.getpid() % 20)  # 1-20: apart from the other DDS tests (Linux-safe ids are 0-101)
     env = {**os.environ, "ROS_DOMAIN_ID": domain, "PYTHONUNBUFFERED": "1"}
-    bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.node", "--ros-args", "-p", "scene:=default"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", "scene:=default"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     os.environ["ROS_DOMAIN_ID"] = domain
     rclpy.init()
     node = rclpy.create_node("bridge_test")

@@ -31,7 +31,7 @@ NOT_SOURCE = {".git", ".venv", "build", "dist", "data", "out", "runs", "tests", 
 IMPORT_INSTALLED = """
 import importlib, importlib.metadata, json, sys
 import trolleybot, trolleybot.perception, trolleybot.planning, trolleybot.control
-import trolleybot.behaviour, trolleybot.sim, trolleybot.sim.twin, trolleybot.settings, trolleybot.cli
+import trolleybot.behaviour, trolleybot.sim, trolleybot.sim.twin.twin, trolleybot.settings, trolleybot.cli
 import trolleybot.perception.evaluate, trolleybot.perception.umcp.model
 from trolleybot.config import config_path
 from trolleybot.settings import load_robot, load_scene
@@ -136,7 +136,7 @@ def test_non_editable_install_carries_packages_and_yaml(tmp_path):
     source_folders = [REPO / name for name in ("trolleybot", *TOP_LEVEL_FOLDERS)]
     from_repo = [f for f in info["modules"] if any(is_inside(f, folder) for folder in source_folders)]
     assert from_repo == []
-    assert any(f.endswith("trolleybot/sim/twin.py") for f in info["modules"])
+    assert any(f.endswith("trolleybot/sim/twin/twin.py") for f in info["modules"])
     assert any(f.endswith("trolleybot/perception/umcp/model.py") for f in info["modules"])
 
 

@@ -41,7 +41,7 @@ def test_the_core_imports_with_ros_hidden():
         "    def find_spec(self, name, path, target=None):\n"
         "        if name.split('.')[0] in ROS: raise ImportError('no ROS here: ' + name)\n"
         "sys.meta_path.insert(0, NoRos())\n"
-        "import trolleybot.cli, trolleybot.launch, trolleybot.sim.mission, trolleybot.sim.suite_runner, trolleybot.perception.image_wire, trolleybot.behaviour.executive\n"
+        "import trolleybot.cli, trolleybot.launch, trolleybot.sim.missions.mission, trolleybot.sim.suites.runner, trolleybot.perception.image_wire, trolleybot.behaviour.executive\n"
         "print('ok')\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

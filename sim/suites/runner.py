@@ -22,7 +22,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from trolleybot.report import write_json
-from trolleybot.sim.scenarios import Scenario
+from trolleybot.sim.suites.scenarios import Scenario
 
 RESULT = "result.json"
 
@@ -74,7 +74,7 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
 def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1) -> dict:
     """Run one scenario into ``out`` (its mission report, trajectory, snapshots) and return its
     result; an exception becomes a failed result with the error as its reason."""
-    from trolleybot.sim.mission import run_mission  # in the worker: keeps the parent light
+    from trolleybot.sim.missions.mission import run_mission  # in the worker: keeps the parent light
 
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
@@ -194,8 +194,8 @@ def run_suite_file(
     The report covers the selected scenarios; bars are checked only on a full run (a subset's
     figures say little about the suite).
     """
-    from trolleybot.sim.scenarios import expand, load_suite
-    from trolleybot.sim.suite_report import write_report
+    from trolleybot.sim.suites.report import write_report
+    from trolleybot.sim.suites.scenarios import expand, load_suite
 
     suite = load_suite(name_or_path)
     scenarios = expand(suite)

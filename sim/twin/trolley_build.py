@@ -4,7 +4,7 @@ A :class:`TrolleyBuild` is everything the twin needs to make one trolley body: o
 dimensions, frame tubes, handle, deck, rear panel, basket, casters, extras and colours. The
 default build comes from ``config/trolley.yaml`` (what missions and suites use); procedural
 builds are drawn from the families of ``config/trolley_families.yaml`` by
-:mod:`trolleybot.sim.trolley_families` (what the dataset renders, so that the network learns
+:mod:`trolleybot.sim.twin.trolley_families` (what the dataset renders, so that the network learns
 what a trolley is rather than what one trolley looks like).
 
 The 6 keypoints keep their meaning on every build and are computed from the build's own
@@ -25,7 +25,7 @@ from typing import Literal
 import numpy as np
 
 from trolleybot.settings import TrolleyConfig, TrolleyVariant
-from trolleybot.sim.urdf import Rgba, Shape
+from trolleybot.sim.twin.urdf import Rgba, Shape
 
 CASTERS = ("rear_left", "rear_right", "front_left", "front_right")
 HALF_PI = math.pi / 2

@@ -19,14 +19,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from trolleybot.report import command_line, machine_info, versions, write_json  # noqa: E402
+from trolleybot.report import report_header, stats, write_json  # noqa: E402
 
 
 def _stats(values: list[float]) -> dict:
-    if not values:
-        return {"mean": None, "p95": None, "max": None}
-    a = np.abs(np.asarray(values, float))
-    return {"mean": float(a.mean()), "p95": float(np.percentile(a, 95)), "max": float(a.max())}
+    return stats(np.abs(np.asarray(values, float)), which=("mean", "p95", "max"))
 
 
 def reason_key(reason: str) -> str:
@@ -95,9 +92,7 @@ def write_report(out: Path, suite: str, description: str, results: list[dict], b
     wall = [r["wall_time_s"] for r in results if r.get("wall_time_s")]
     sim = [r["sim_time_s"] for r in results if r.get("sim_time_s")]
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("onnxruntime", "pybullet", "ompl", "casadi", "numpy"),
+        **report_header("onnxruntime", "pybullet", "ompl", "casadi", "numpy"),
         **summary,
         "sim_time_s_total": float(np.sum(sim)) if sim else 0.0,
         "wall_time_s_total": float(np.sum(wall)) if wall else 0.0,

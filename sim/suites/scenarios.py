@@ -1,7 +1,7 @@
 """Scenario suites of docking accuracy (``config/scenarios/*.yaml``).
 
 A suite is a hall and a list of scenarios: where the robot starts, which trolleys, people and
-pillars stand where, and what goes wrong (:class:`~trolleybot.sim.mission.Faults`). Every
+pillars stand where, and what goes wrong (:class:`~trolleybot.sim.missions.mission.Faults`). Every
 scenario runs the mission's own loop, perception in the loop, from the first scan until the
 grasp holds (``observe -> ... -> dock -> grasp``); the run's ``mission.json`` gives the final
 docking error against the twin's ground truth, the time to dock and, on failure, the reason.
@@ -37,7 +37,7 @@ from trolleybot.settings import (
     load_robot,
     load_trolley,
 )
-from trolleybot.sim.mission import Faults
+from trolleybot.sim.missions.mission import Faults
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,10 @@
 what the robot's own sensors give (odometry, joint states, grasp switch, camera frames); ground
 truth comes from :meth:`Twin.truth` and :meth:`Twin.frame_truth` and is for labels, metrics and
 tests only.
+
+It is over 400 lines because the reset/step contract (physics stepping, drive and manipulator,
+sensors, collisions and truth) is one state machine over one Bullet client; the bodies, camera,
+people, hall and URDFs it drives have modules of their own.
 """
 
 from __future__ import annotations
@@ -35,15 +39,15 @@ from trolleybot.settings import (
     load_scene,
     load_trolley,
 )
-from trolleybot.sim.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
-from trolleybot.sim.camera import Lighting, RenderTruth, RgbdImage, SimCamera
-from trolleybot.sim.hall import HallBodies, build_hall
-from trolleybot.sim.labels import KeypointLabels, keypoint_labels
-from trolleybot.sim.people import SimPerson
-from trolleybot.sim.robot import JointStates, JointTargets, SimRobot
-from trolleybot.sim.trolley import SimTrolley, TrolleyTruth
-from trolleybot.sim.trolley_build import TrolleyBuild
-from trolleybot.sim.urdf import robot_urdf
+from trolleybot.sim.dataset.labels import KeypointLabels, keypoint_labels
+from trolleybot.sim.twin.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
+from trolleybot.sim.twin.camera import Lighting, RenderTruth, RgbdImage, SimCamera
+from trolleybot.sim.twin.hall import HallBodies, build_hall
+from trolleybot.sim.twin.people import SimPerson
+from trolleybot.sim.twin.robot import JointStates, JointTargets, SimRobot
+from trolleybot.sim.twin.trolley import SimTrolley, TrolleyTruth
+from trolleybot.sim.twin.trolley_build import TrolleyBuild
+from trolleybot.sim.twin.urdf import robot_urdf
 
 GraspState = Literal["open", "closing", "holding", "refused"]
 
@@ -476,7 +480,7 @@ class Twin:
 
     def add_props(self, props: Sequence[list]) -> tuple[int, ...]:
         """Add static props (each a list of ``(kind, size, link2body, rgba)`` primitives, see
-        :mod:`trolleybot.sim.props`) out of sight; returns their body ids.
+        :mod:`trolleybot.sim.twin.props`) out of sight; returns their body ids.
 
         They count as obstacles and stay until the next :meth:`reset`. Stand one on the floor
         with :meth:`place_prop`.

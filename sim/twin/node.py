@@ -36,8 +36,8 @@ from std_msgs.msg import String
 from trolleybot.node import spin
 from trolleybot.perception.image_wire import encode_colour, encode_depth
 from trolleybot.settings import load_mission
-from trolleybot.sim.robot import JointTargets
-from trolleybot.sim.twin import Command, Twin
+from trolleybot.sim.twin.robot import JointTargets
+from trolleybot.sim.twin.twin import Command, Twin
 
 JOINTS = ("lift", "reach", "gripper")
 

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 from trolleybot.settings import RobotConfig
 
 if TYPE_CHECKING:  # the build module imports Shape from here
-    from trolleybot.sim.trolley_build import TrolleyBuild
+    from trolleybot.sim.twin.trolley_build import TrolleyBuild
 
 Rgba = tuple[float, float, float, float]
 

@@ -87,3 +87,20 @@ def plot_topdown(
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def plot_run(path: str | Path, scene: SceneConfig, twin, gt_path: list, odom_path: list, people_paths: list[list], title: str) -> Path:
+    """The top-down plot of a run in ``twin``: where its trolleys stand now, the true and the
+    odometry path of the robot (lists of ``[x, y, yaw]``) and each person's path."""
+    truth = twin.truth()
+    return plot_topdown(
+        path,
+        scene,
+        twin.robot_cfg,
+        twin.trolley_cfg,
+        [t.pose for t in truth.trolleys],
+        np.array(gt_path),
+        np.array(odom_path),
+        [np.array(p) for p in people_paths if p],
+        title=title,
+    )

@@ -2,7 +2,7 @@
 
 ``config/trolley_families.yaml`` lists the families, each a set of ranges and choices
 (:class:`TrolleyFamily`), and names the one never used in training. :func:`sample_build` draws
-a :class:`~trolleybot.sim.trolley_build.TrolleyBuild` of a family with its dimensions scaled from
+a :class:`~trolleybot.sim.twin.trolley_build.TrolleyBuild` of a family with its dimensions scaled from
 the config trolley, so that every build keeps the keypoints' meaning.
 """
 
@@ -18,8 +18,8 @@ import numpy as np
 
 from trolleybot.config import ConfigError, config_path, load, quantity
 from trolleybot.settings import TrolleyConfig
-from trolleybot.sim.trolley_build import BasketBuild, PanelBuild, TrolleyBuild
-from trolleybot.sim.urdf import Rgba
+from trolleybot.sim.twin.trolley_build import BasketBuild, PanelBuild, TrolleyBuild
+from trolleybot.sim.twin.urdf import Rgba
 
 Range = tuple[float, float]
 

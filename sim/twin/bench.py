@@ -8,14 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, stats, write_json
 from trolleybot.settings import load_camera
-from trolleybot.sim.twin import Command, Twin
+from trolleybot.sim.twin.twin import Command, Twin
 
 
 def _stats_ms(samples_s: list[float]) -> dict[str, float]:
-    a = np.array(samples_s) * 1e3
-    return {"median_ms": float(np.median(a)), "p90_ms": float(np.percentile(a, 90)), "n": len(a)}
+    return stats(samples_s, scale=1e3, suffix="_ms", which=("median", "p90", "n"))
 
 
 def bench_render(renderer: str, frames: int, seed: int, scene: str) -> dict:
@@ -74,9 +73,7 @@ def run_bench_sim(out: Path, frames: int = 30, physics_steps: int = 2400, sim_se
     if renders[0]["renderer"] != "tiny":
         renders.append(bench_render("tiny", frames, seed, scene))
     report = {
-        "command": command_line(),
-        "machine": machine_info(),
-        "versions": versions("pybullet", "numpy"),
+        **report_header("pybullet", "numpy"),
         "scene": scene,
         "image_px": [load_camera().width_px, load_camera().height_px],
         "render": renders,

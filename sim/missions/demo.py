@@ -14,10 +14,10 @@ import cv2
 import numpy as np
 
 from trolleybot.frames import Pose2, wrap_angle
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, write_json
 from trolleybot.settings import SceneConfig, load_scene
-from trolleybot.sim.topdown import plot_topdown
-from trolleybot.sim.twin import Command, Twin
+from trolleybot.sim.missions.topdown import plot_run
+from trolleybot.sim.twin.twin import Command, Twin
 
 
 def go_to_point(pose: Pose2, goal: np.ndarray, v_max: float, omega_max: float) -> tuple[float, float]:
@@ -66,22 +66,10 @@ def run_demo(out: Path, scene_name: str = "default", seed: int = 0, tolerance_m:
             obs = twin.step(Command(0.0, 0.0))
         truth = twin.truth()
         odom_in_map = start.compose(obs.odom)
-        plot_topdown(
-            out / "topdown.png",
-            scene,
-            twin.robot_cfg,
-            twin.trolley_cfg,
-            [t.pose for t in truth.trolleys],
-            np.array(gt_path),
-            np.array(odom_path),
-            [np.array(p) for p in people_paths if p],
-            title=f"trolleybot demo: scene '{scene.name}', seed {seed}",
-        )
+        plot_run(out / "topdown.png", scene, twin, gt_path, odom_path, people_paths, f"trolleybot demo: scene '{scene.name}', seed {seed}")
         travelled = float(np.sum(np.linalg.norm(np.diff(np.array(gt_path)[:, :2], axis=0), axis=1)))
         summary = {
-            "command": command_line(),
-            "machine": machine_info(),
-            "versions": versions("pybullet", "numpy"),
+            **report_header("pybullet", "numpy"),
             "scene": scene.name,
             "seed": seed,
             "renderer": twin.renderer,

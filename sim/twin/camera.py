@@ -11,7 +11,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.settings import CameraConfig, DepthNoiseConfig
-from trolleybot.sim.bullet import quiet_stdout
+from trolleybot.sim.twin.bullet import quiet_stdout
 
 # OpenGL's camera looks down -z with y up; the optical frame looks down +z with y down.
 optical2gl = np.diag([1.0, -1.0, -1.0, 1.0])

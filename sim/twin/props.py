@@ -1,7 +1,7 @@
 """Distractor props for dataset scenes: things an airport floor holds that are not trolleys.
 
 Each prop is a list of ``(kind, size, link2body, rgba)`` primitives for
-:func:`trolleybot.sim.bullet.static_body`, in a body frame on the floor (x forward, z up). Kinds:
+:func:`trolleybot.sim.twin.bullet.static_body`, in a body frame on the floor (x forward, z up). Kinds:
 suitcases standing or lying, benches, bins, signs (post or A-frame), cleaning carts, flat
 baggage carts and other robots. Carts share a trolley's tubes and wheels on purpose: the network
 must learn the trolley's whole shape, not "tubes on wheels".

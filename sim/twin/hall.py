@@ -13,7 +13,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.frames import Pose2, rotation_z, transform_from
 from trolleybot.settings import SceneConfig
-from trolleybot.sim.bullet import static_body
+from trolleybot.sim.twin.bullet import static_body
 
 
 def _pose(x: float, y: float, z: float, yaw: float = 0.0) -> np.ndarray:

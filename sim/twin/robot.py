@@ -11,7 +11,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.frames import Pose2, wrap_angle, yaw_from_rotation
 from trolleybot.settings import RobotConfig
-from trolleybot.sim.bullet import base_frame, joint_indices, link_frame
+from trolleybot.sim.twin.bullet import base_frame, joint_indices, link_frame
 
 
 @dataclass(frozen=True)

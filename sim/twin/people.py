@@ -14,7 +14,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.frames import Pose2, rotation_z, transform_from
 from trolleybot.settings import PersonConfig
-from trolleybot.sim.bullet import set_base_frame, static_body
+from trolleybot.sim.twin.bullet import set_base_frame, static_body
 
 BODY_RADIUS_M = 0.22  # shoulders, for collision and planning
 YIELD_GAP_M = 0.35  # a person stops when their next step would come this close to a blocker

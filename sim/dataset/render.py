@@ -10,6 +10,9 @@ looks. Image ``i`` draws its staging from ``(seed, i)`` only and block ``b``'s p
 interrupted. A finished block writes ``blocks/block_NNNNN.json`` atomically; a second run skips
 finished blocks (resume) and then merges all blocks into COCO files per split.
 
+It is over 400 lines because the block and image staging, the split rules and the merge share
+the dataset spec and its seeds; labels, checks, the viewer and the pack have modules of their own.
+
 Trolleys are procedural builds of the families in ``config/trolley_families.yaml`` (and, for a
 quarter of the pool, the config trolley the missions use). A block is either a training block,
 whose images go to train / val / test and whose pool draws from every family but the held-out
@@ -46,12 +49,12 @@ from trolleybot.settings import (
     TrolleyPlacement,
     load_scene,
 )
-from trolleybot.sim.camera import Lighting
-from trolleybot.sim.props import PROP_KINDS, prop_parts, prop_radius_m
-from trolleybot.sim.textures import floor_texture, wall_texture
-from trolleybot.sim.trolley_build import TrolleyBuild
-from trolleybot.sim.trolley_families import load_trolley_families, sample_build
-from trolleybot.sim.twin import Twin
+from trolleybot.sim.twin.camera import Lighting
+from trolleybot.sim.twin.props import PROP_KINDS, prop_parts, prop_radius_m
+from trolleybot.sim.twin.textures import floor_texture, wall_texture
+from trolleybot.sim.twin.trolley_build import TrolleyBuild
+from trolleybot.sim.twin.trolley_families import load_trolley_families, sample_build
+from trolleybot.sim.twin.twin import Twin
 
 SPLITS = ("train", "val", "test", "unseen_family")
 CONFIG_BUILD_FRACTION = 0.25  # of a training pool: the config trolley the missions meet

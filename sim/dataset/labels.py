@@ -8,8 +8,8 @@ import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.frames import transform_points
-from trolleybot.sim.camera import RenderTruth
-from trolleybot.sim.trolley import TrolleyTruth
+from trolleybot.sim.twin.camera import RenderTruth
+from trolleybot.sim.twin.trolley import TrolleyTruth
 
 # COCO keypoint visibility: 0 not labelled (here: out of frame), 1 labelled but hidden, 2 visible.
 OUT_OF_FRAME, OCCLUDED, VISIBLE = 0, 1, 2

@@ -29,12 +29,12 @@ from trolleybot.perception.perceive import annotate, to_json
 from trolleybot.perception.pipeline import Percept, Perception
 from trolleybot.planning.planner import seed_planners
 from trolleybot.planning.poses import dock_pose
-from trolleybot.report import command_line, machine_info, versions, write_json
+from trolleybot.report import report_header, write_json
 from trolleybot.settings import SceneConfig, load_mission, load_planning, load_scene
-from trolleybot.sim.bag import MissionBag
-from trolleybot.sim.robot import JointTargets
-from trolleybot.sim.topdown import plot_topdown
-from trolleybot.sim.twin import Command, Twin
+from trolleybot.sim.missions.bag import MissionBag
+from trolleybot.sim.missions.topdown import plot_run
+from trolleybot.sim.twin.robot import JointTargets
+from trolleybot.sim.twin.twin import Command, Twin
 
 
 @dataclass(frozen=True)
@@ -240,22 +240,11 @@ def run_mission(
                     "final_pose": {"x_m": t.pose.x, "y_m": t.pose.y, "yaw_deg": math.degrees(t.pose.yaw)},
                 }
             )
-        plot_topdown(
-            out / "trajectory.png",
-            scene,
-            twin.robot_cfg,
-            twin.trolley_cfg,
-            [t.pose for t in truth.trolleys],
-            np.array(gt_path),
-            np.array(odom_path),
-            [np.array(p) for p in people_paths if p],
-            title=f"trolleybot mission: scene '{scene.name}', seed {seed}: {sum(t['success'] for t in trolleys)}/{len(trolleys)} delivered",
-        )
+        title = f"trolleybot mission: scene '{scene.name}', seed {seed}: {sum(t['success'] for t in trolleys)}/{len(trolleys)} delivered"
+        plot_run(out / "trajectory.png", scene, twin, gt_path, odom_path, people_paths, title)
         final = mission.telemetry()
         report = {
-            "command": command_line(),
-            "machine": machine_info(),
-            "versions": versions("onnxruntime", "pybullet", "ompl", "casadi", "ruckig", "numpy"),
+            **report_header("onnxruntime", "pybullet", "ompl", "casadi", "ruckig", "numpy"),
             "scene": scene.name,
             "seed": seed,
             "renderer": twin.renderer,

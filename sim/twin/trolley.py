@@ -12,9 +12,9 @@ from pybullet_utils.bullet_client import BulletClient
 
 from trolleybot.frames import Pose2, transform_points, yaw_from_rotation
 from trolleybot.settings import TrolleyConfig
-from trolleybot.sim.bullet import base_frame, joint_indices, load_urdf_text
-from trolleybot.sim.trolley_build import TrolleyBuild
-from trolleybot.sim.urdf import Shape, trolley_urdf
+from trolleybot.sim.twin.bullet import base_frame, joint_indices, load_urdf_text
+from trolleybot.sim.twin.trolley_build import TrolleyBuild
+from trolleybot.sim.twin.urdf import Shape, trolley_urdf
 
 LUGGAGE_COLOURS = (
     (0.10, 0.10, 0.12, 1.0),
