@@ -32,6 +32,9 @@ IMPORT_INSTALLED = """
 import importlib, importlib.metadata, json, sys
 import trolleybot, trolleybot.perception, trolleybot.planning, trolleybot.control
 import trolleybot.behaviour, trolleybot.sim, trolleybot.sim.twin.twin, trolleybot.settings, trolleybot.cli
+import trolleybot.behaviour.executive, trolleybot.behaviour.tasks.observe, trolleybot.sim.missions.mission, trolleybot.sim.suites.runner, trolleybot.sim.dataset.render
+from trolleybot.control.mpc import load_control
+load_control()
 import trolleybot.perception.evaluate, trolleybot.perception.umcp.model
 from trolleybot.config import config_path
 from trolleybot.settings import load_robot, load_scene
@@ -220,3 +223,14 @@ def test_a_plain_install_imports_and_launches_the_same_from_the_repository_root(
     text = "".join(lines) + out
     assert any("twin ready" in x for x in lines), text[-3000:]
     assert "restart" not in text.lower(), text[-3000:]
+
+
+def test_every_source_folder_is_a_listed_package():
+    """A new subfolder left out of pyproject's package list would be missing from a wheel."""
+    import tomllib
+
+    tool = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = {Path(d) for d in tool["package-dir"].values()}
+    assert set(tool["packages"]) == set(tool["package-dir"])
+    folders = {p.parent.relative_to(REPO) for area in ("trolleybot", *AREAS) for p in (REPO / area).rglob("__init__.py")}
+    assert folders - listed == set(), f"folders with an __init__.py missing from pyproject.toml: {sorted(map(str, folders - listed))}"
