@@ -14,18 +14,22 @@ pytestmark = [pytest.mark.slow, pytest.mark.sim]
 
 
 def test_the_ci_subset_of_every_suite_docks_within_the_bars(tmp_path):
-    picked = []
+    """Each CI scenario docks and holds without a collision, within its own suite's error bars
+    (paper_grid's: 2 cm / 2 cm / 1 deg; the fault and occlusion suites set a success bar only)."""
+    picked, bars = [], {}
     for name in suite_names():
         suite = load_suite(name)
         picked += [s for s in expand(suite) if s.name in suite.ci]
+        bars[name] = suite.bars
     assert len(picked) <= 12
     results = run_suite(picked, tmp_path, workers=2, progress=False)  # one pool for all suites
     assert list(results) == [s.name for s in picked]
     for sc in picked:
         r = results[sc.name]
         assert r["success"], (sc.name, r["reason"])
-        e = r["dock_error"]
-        assert abs(e["lateral_m"]) <= 0.02 and abs(e["longitudinal_m"]) <= 0.02 and abs(e["yaw_deg"]) <= 1.0, (sc.name, e)
+        e, b = r["dock_error"], bars[sc.suite]
+        for key, bar in (("lateral_m", b.lateral_m_p95), ("longitudinal_m", b.longitudinal_m_p95), ("yaw_deg", b.yaw_deg_p95)):
+            assert bar is None or abs(e[key]) <= bar, (sc.name, key, e)
         assert r["collisions"] == [] and r["time_to_dock_s"] > 0
         assert (tmp_path / "runs" / sc.name / "mission.json").is_file()
     # the person on the line of sight hides the whole trolley: the first turn finds nothing, and
