@@ -96,12 +96,20 @@ def write_report(out: Path, suite: str, description: str, results: list[dict], b
         **summary,
         "sim_time_s_total": float(np.sum(sim)) if sim else 0.0,
         "wall_time_s_total": float(np.sum(wall)) if wall else 0.0,
+        # what made the results (each result carries its own; a resume refuses a mismatch)
+        "provenance": next((r["provenance"] for r in results if r.get("provenance")), None),
         "results": results,
     }
     write_json(out / "suite.json", report)
     _plot(out / "suite.png", suite, results)
     (out / "suite.md").write_text(_markdown(report, description, cost_note))
     return report
+
+
+def _provenance_line(p: dict | None) -> str:
+    if not p:
+        return "Provenance: not recorded."
+    return f"Provenance: commit {p.get('commit') or 'unknown'}, code {p['code_sha256'][:12]}, configs {p['config_sha256'][:12]}, model {p['model_sha256'][:12]}."
 
 
 def _fmt(v, scale: float = 1.0, digits: int = 2) -> str:
@@ -115,6 +123,8 @@ def _markdown(r: dict, description: str, cost_note: str) -> str:
         description.strip(),
         "",
         f"Command: `{r['command']}` on {r['machine'].get('cpu', 'this machine')}.",
+        "",
+        _provenance_line(r.get("provenance")),
         "",
         f"**{r['successes']} / {r['runs']} runs succeeded ({100 * r['success_rate']:.1f} %).** "
         f"Sim time {r['sim_time_s_total']:.0f} s, worker wall time {r['wall_time_s_total']:.0f} s in all. {cost_note}".rstrip(),

@@ -22,6 +22,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from trolleybot.report import write_json
+from trolleybot.sim.suites.provenance import Provenance, check_resume, current, scenario_hash
 from trolleybot.sim.suites.scenarios import Scenario
 
 RESULT = "result.json"
@@ -71,9 +72,10 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
     }
 
 
-def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1) -> dict:
+def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1, provenance: dict | None = None) -> dict:
     """Run one scenario into ``out`` (its mission report, trajectory, snapshots) and return its
-    result; an exception becomes a failed result with the error as its reason."""
+    result, with ``provenance`` (what made it) and the scenario's own hash; an exception becomes
+    a failed result with the error as its reason."""
     from trolleybot.sim.missions.mission import run_mission  # in the worker: keeps the parent light
 
     out.mkdir(parents=True, exist_ok=True)
@@ -99,20 +101,27 @@ def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: in
             "wall_time_s": time.perf_counter() - t0,
             "frame_ms_median": None,
         }
+    result["provenance"], result["scenario_sha256"] = provenance, scenario_hash(sc)
     write_json(out / RESULT, result)  # last: its presence marks the scenario done
     return result
 
 
-def load_results(out: Path, scenarios: list[Scenario]) -> dict[str, dict]:
-    """Results already in ``out/runs`` for these scenarios, by name (unreadable ones are redone)."""
+def load_results(out: Path, scenarios: list[Scenario], now: Provenance | None = None) -> dict[str, dict]:
+    """Results already in ``out/runs`` for these scenarios, by name (unreadable ones are redone).
+
+    With ``now``, a result made by other code, configs, model or scenario definition raises
+    ``ProvenanceMismatch``: a resume must not mix them into one report."""
     done = {}
     for sc in scenarios:
         p = out / "runs" / sc.name / RESULT
         if p.is_file():
             try:
-                done[sc.name] = json.loads(p.read_text())
+                result = json.loads(p.read_text())
             except (OSError, json.JSONDecodeError):
                 continue
+            if now is not None:
+                check_resume(p, result, now, scenario_hash(sc))
+            done[sc.name] = result
     return done
 
 
@@ -133,19 +142,21 @@ def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Pat
 
     Each worker is a fresh process (spawned: PyBullet and onnxruntime do not survive a fork)
     with ``cpu_count // workers`` onnxruntime threads. Returns all results by name, in the
-    scenarios' order.
+    scenarios' order. Results on disk from other code, configs or model raise
+    ``ProvenanceMismatch`` unless ``fresh``.
     """
     out = Path(out)
     if fresh and (out / "runs").exists():
         shutil.rmtree(out / "runs")
-    results = load_results(out, scenarios)
+    now = current(model)
+    results = load_results(out, scenarios, now)
     todo = [sc for sc in scenarios if sc.name not in results]
     threads = max(1, (os.cpu_count() or 1) // max(1, workers))
     bar = tqdm(total=len(scenarios), initial=len(results), desc=scenarios[0].suite if scenarios else "scenarios", unit="run", disable=not progress)
     if todo:
         ctx = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=ctx, initializer=_exit_with_parent, initargs=(os.getpid(),)) as pool:
-            pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads): sc for sc in todo}
+            pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads, now.as_dict()): sc for sc in todo}
             while pending:
                 finished, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for f in finished:

@@ -14,6 +14,7 @@ import pytest
 from trolleybot.cli import main
 from trolleybot.config import ConfigError
 from trolleybot.frames import Pose2
+from trolleybot.sim.suites.provenance import ProvenanceMismatch, current, scenario_hash
 from trolleybot.sim.suites.report import reason_key, summarise, write_report
 from trolleybot.sim.suites.runner import RESULT, _reason, load_results, run_suite, select
 from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, suite_names
@@ -179,12 +180,16 @@ def test_the_report_files_and_keys(tmp_path):
     assert (tmp_path / "suite.png").stat().st_size > 10_000
 
 
+def _on_disk(tmp_path, sc, provenance: dict) -> None:
+    d = tmp_path / "runs" / sc.name
+    d.mkdir(parents=True, exist_ok=True)
+    (d / RESULT).write_text(json.dumps({**_result(sc.name, True, (0.001, 0.002, 0.1)), "provenance": provenance, "scenario_sha256": scenario_hash(sc)}))
+
+
 def test_a_suite_resumes_from_the_results_on_disk(tmp_path):
     scenarios = select(expand(load_suite("paper_grid")), limit=3)
     for sc in scenarios[:2]:
-        d = tmp_path / "runs" / sc.name
-        d.mkdir(parents=True)
-        (d / RESULT).write_text(json.dumps(_result(sc.name, True, (0.001, 0.002, 0.1))))
+        _on_disk(tmp_path, sc, current().as_dict())
     (tmp_path / "runs" / scenarios[2].name).mkdir()
     (tmp_path / "runs" / scenarios[2].name / RESULT).write_text("{not json")  # a run cut short while writing
     assert set(load_results(tmp_path, scenarios)) == {scenarios[0].name, scenarios[1].name}
@@ -194,6 +199,26 @@ def test_a_suite_resumes_from_the_results_on_disk(tmp_path):
     code = main(["scenarios", "run", "paper_grid", "--only", scenarios[0].name, scenarios[1].name, "--out", str(tmp_path)])
     assert code == 0
     assert json.loads((tmp_path / "suite.json").read_text())["successes"] == 2
+    assert json.loads((tmp_path / "suite.json").read_text())["provenance"]["code_sha256"] == current().code_sha256
+
+
+@pytest.mark.parametrize("changed", ["config_sha256", "code_sha256", "model_sha256", "scenario", "none recorded"])
+def test_a_resume_across_changed_code_config_model_or_scenario_refuses(tmp_path, changed, capsys):
+    scenarios = select(expand(load_suite("paper_grid")), limit=1)
+    prov = current().as_dict()
+    if changed in prov:
+        prov[changed] = "0" * 64
+    _on_disk(tmp_path, scenarios[0], prov)
+    path = tmp_path / "runs" / scenarios[0].name / RESULT
+    if changed == "scenario":
+        path.write_text(json.dumps({**json.loads(path.read_text()), "scenario_sha256": "0" * 64}))
+    if changed == "none recorded":
+        path.write_text(json.dumps(_result(scenarios[0].name, True, (0.001, 0.002, 0.1))))
+    with pytest.raises(ProvenanceMismatch, match="--fresh"):
+        run_suite(scenarios, tmp_path, workers=1, progress=False)
+    assert main(["scenarios", "run", "paper_grid", "--only", scenarios[0].name, "--out", str(tmp_path)]) == 2
+    assert "--fresh" in capsys.readouterr().err
+    assert path.is_file()  # nothing discarded without --fresh
 
 
 _POOL_THEN_WAIT = """

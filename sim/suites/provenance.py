@@ -1,0 +1,107 @@
+"""What made a suite's results: the code, the configs, the model and the scenario itself.
+
+Each ``result.json`` carries a provenance; a resume compares it with the running one and refuses
+results made by other code, other configs or another model, so a report never mixes runs of two
+versions of the product without saying so (``--fresh`` discards them).
+
+The code and config hashes are over the files themselves (the package's ``.py`` files and the
+shipped YAML), so an uncommitted edit counts; the commit is recorded beside them for readers.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+import trolleybot
+
+KEYS = ("code_sha256", "config_sha256", "model_sha256")  # what must match for a resume
+
+
+class ProvenanceMismatch(ValueError):
+    """Results in the output folder were made by other code, configs or model."""
+
+
+def _tree_hash(root: Path, pattern: str) -> str:
+    h = hashlib.sha256()
+    for p in sorted(root.rglob(pattern)):
+        if "__pycache__" in p.parts:
+            continue
+        h.update(str(p.relative_to(root)).encode())
+        h.update(b"\0")
+        h.update(p.read_bytes())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def _file_hash(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _commit(root: Path) -> str | None:
+    """The checkout's commit (with ``+dirty`` for uncommitted changes), or None outside git."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head + ("+dirty" if dirty else "")
+
+
+@dataclass(frozen=True)
+class Provenance:
+    """The code, configs and model of a run (sha256 hex digests), and the commit if known."""
+
+    code_sha256: str
+    config_sha256: str
+    model_sha256: str
+    commit: str | None
+    version: str
+
+    def as_dict(self) -> dict:
+        return {"code_sha256": self.code_sha256, "config_sha256": self.config_sha256, "model_sha256": self.model_sha256, "commit": self.commit, "version": self.version}
+
+
+def current(model: Path | None = None) -> Provenance:
+    """The provenance of a run started now with ``model`` (default: the shipped one)."""
+    from importlib import metadata, resources
+
+    from trolleybot.perception.detector import default_model
+
+    package = Path(trolleybot.__file__).resolve().parent
+    areas = [Path(str(resources.files(f"trolleybot.{a}"))) for a in ("perception", "planning", "control", "behaviour", "sim")]
+    code = hashlib.sha256("".join(_tree_hash(p, "*.py") for p in [package, *areas]).encode()).hexdigest()
+    config = _tree_hash(Path(str(resources.files("trolleybot.config_files"))), "*.yaml")
+    try:
+        version = metadata.version("trolleybot")
+    except metadata.PackageNotFoundError:
+        version = "unknown"
+    return Provenance(code, config, _file_hash(Path(model) if model else default_model()), _commit(package.parent), version)
+
+
+def scenario_hash(scenario) -> str:
+    """A digest of a scenario's own definition (its scene, seed, faults, limits)."""
+    return hashlib.sha256(repr(scenario).encode()).hexdigest()
+
+
+def check_resume(path: Path, result: dict, now: Provenance, scenario_sha256: str) -> None:
+    """Raise ``ProvenanceMismatch`` unless ``result`` (read from ``path``) was made by the same
+    code, configs, model and scenario definition as a run started now."""
+    then = result.get("provenance")
+    if not isinstance(then, dict):
+        raise ProvenanceMismatch(f"{path} records no provenance (made before results carried one): run with --fresh to discard the earlier results, or choose another --out")
+    diff = [k for k in KEYS if then.get(k) != getattr(now, k)]
+    if result.get("scenario_sha256") != scenario_sha256:
+        diff.append("scenario definition")
+    if diff:
+        what = ", ".join(k.replace("_sha256", "") for k in diff)
+        raise ProvenanceMismatch(
+            f"{path} was made by other {what} (its commit {then.get('commit') or 'unknown'}, now {now.commit or 'unknown'}): "
+            "run with --fresh to discard the earlier results, or choose another --out"
+        )
