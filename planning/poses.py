@@ -8,6 +8,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import trolley_offset_when_held
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
@@ -56,3 +58,25 @@ def release_pose(slot: Pose2, robot: RobotConfig, trolley: TrolleyConfig, cfg: P
     """Where the robot stands to leave a held trolley at ``slot``."""
     return robot_pose_behind(slot, robot, trolley, cfg.dock_gap_m)
 
+
+
+def slot_holding(pose: Pose2, scene: SceneConfig, trolley: TrolleyConfig, cfg: PlanningConfig) -> int | None:
+    """The index of the corral slot a trolley at ``pose`` (map) stands in, or None.
+
+    It stands in a slot when its whole footprint is inside the corral and its centre is within
+    half a slot pitch of that slot's centre (the slots tile the corral: lanes ``width +
+    gap`` apart, rows ``length + gap`` apart). Its heading does not matter: a trolley left
+    askew in its slot is still collected."""
+    c = scene.corral
+    corral = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
+    hl, hw = trolley.length_m / 2, trolley.width_m / 2
+    corners = pose.transform_points(np.array([[hl, hw], [hl, -hw], [-hl, hw], [-hl, -hw]]))
+    q = corral.inverse().transform_points(corners)
+    if not (np.all(q[:, 0] >= 0.0) and np.all(q[:, 0] <= c.depth_m) and np.all(np.abs(q[:, 1]) <= c.width_m / 2)):
+        return None
+    pitch_x, pitch_y = trolley.length_m + cfg.corral_slot_gap_m, trolley.width_m + cfg.corral_slot_gap_m
+    for k, slot in enumerate(corral_slots(scene, trolley, cfg)):
+        d = slot.inverse().compose(pose)
+        if abs(d.x) <= pitch_x / 2 and abs(d.y) <= pitch_y / 2:
+            return k
+    return None

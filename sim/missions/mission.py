@@ -28,7 +28,7 @@ from trolleybot.perception.detector import Detector, ImageError, default_model
 from trolleybot.perception.perceive import annotate, to_json
 from trolleybot.perception.pipeline import Percept, Perception
 from trolleybot.planning.planner import seed_planners
-from trolleybot.planning.poses import dock_pose
+from trolleybot.planning.poses import dock_pose, slot_holding
 from trolleybot.report import report_header, write_json
 from trolleybot.settings import SceneConfig, load_mission, load_planning, load_scene
 from trolleybot.sim.missions.bag import MissionBag
@@ -84,9 +84,10 @@ class _TrolleyRecord:
     index: int
     found_t: float
     docked_t: float | None = None
-    delivered_t: float | None = None
+    released_t: float | None = None  # the robot's own ``released`` event
     dock_error: dict | None = None
     dock_attempts: int = 0
+    held: bool | None = None  # at the robot's ``held`` event, the gripper truly held this trolley
 
 
 @dataclass
@@ -209,8 +210,10 @@ def run_mission(
                         current.dock_attempts += 1
                         if ev.event == "docked":
                             current.docked_t, current.dock_error = ev.t, err
+                    if ev.event == "held" and current is not None:
+                        current.held = twin.truth().held_trolley == current.index
                     if ev.event == "released" and current is not None:
-                        current.delivered_t = ev.t
+                        current.released_t = ev.t
                         current = None
                     stopped = stopped or ev.event == stop_event
                 seen_events = len(seen.events)
@@ -227,16 +230,21 @@ def run_mission(
         trolleys = []
         for i, t in enumerate(truth.trolleys):
             r = records.get(i)
+            # delivered: released by the robot and truly standing in a corral slot at the end
+            slot = slot_holding(t.pose, scene, twin.trolley_cfg, plan_cfg) if r and r.released_t is not None else None
             trolleys.append(
                 {
                     "index": i,
                     "variant": t.variant,
                     "state": t.state,
-                    "success": bool(r and r.delivered_t is not None),
+                    "success": slot is not None,
+                    "released": bool(r and r.released_t is not None),
+                    "slot": slot,
+                    "held": r.held if r else None,
                     "dock_error": r.dock_error if r else None,
                     "dock_attempts": r.dock_attempts if r else 0,
                     "time_to_dock_s": (r.docked_t - r.found_t) if r and r.docked_t is not None else None,
-                    "time_to_deliver_s": (r.delivered_t - r.found_t) if r and r.delivered_t is not None else None,
+                    "time_to_deliver_s": (r.released_t - r.found_t) if slot is not None else None,
                     "final_pose": {"x_m": t.pose.x, "y_m": t.pose.y, "yaw_deg": math.degrees(t.pose.yaw)},
                 }
             )

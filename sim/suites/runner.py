@@ -34,6 +34,9 @@ def _reason(report: dict) -> str:
         c = report["collisions"][0]
         article = "an" if c["kind"][0] in "aeiou" else "a"
         return f"collision with {article} {c['kind']}: at t={c['t']:.1f} s"
+    docked = [t for t in report.get("trolleys", []) if t["dock_error"] is not None]
+    if report["outcome"] == "stopped" and docked and docked[-1].get("held") is not True:
+        return f"the gripper holds another trolley than the one docked to (trolley {docked[-1]['index']})"
     gave_up = next((ev for ev in reversed(report["events"]) if "given up" in ev["detail"]), None)
     why = f"trolley given up after {gave_up['event']}: {gave_up['detail'].split('given up: ', 1)[-1]}" if gave_up else ""
     if report.get("abort_reason"):
@@ -51,7 +54,8 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
     held = report["outcome"] == "stopped"
     docked = [t for t in report["trolleys"] if t["dock_error"] is not None]
     dock = docked[-1] if docked else None
-    success = held and not report["collisions"]
+    # the robot's own "held" is not enough: the gripper must hold the trolley it docked to
+    success = held and not report["collisions"] and dock is not None and dock.get("held") is True
     return {
         "suite": sc.suite,
         "name": sc.name,

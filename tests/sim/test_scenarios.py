@@ -14,9 +14,11 @@ import pytest
 from trolleybot.cli import main
 from trolleybot.config import ConfigError
 from trolleybot.frames import Pose2
+from trolleybot.planning.poses import corral_slots, slot_holding
+from trolleybot.settings import load_planning, load_scene, load_trolley
 from trolleybot.sim.suites.provenance import ProvenanceMismatch, current, scenario_hash
 from trolleybot.sim.suites.report import reason_key, summarise, write_report
-from trolleybot.sim.suites.runner import RESULT, _reason, load_results, run_suite, select
+from trolleybot.sim.suites.runner import RESULT, _reason, load_results, result_from_report, run_suite, select
 from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, suite_names
 
 SUITES = ["clutter", "faults", "occlusion", "paper_grid"]
@@ -153,6 +155,35 @@ def test_summary_figures_against_hand_computed_values():
     assert [f["name"] for f in s["failures"]] == ["e", "f"] and s["unexplained_failures"] == 0
     assert s["bars"] == {"success_rate": True, "lateral_m_p95": True, "yaw_deg_p95": False}
     assert s["executive_step_ms"] == {"p95_median_over_runs": 4.0, "p95_max_over_runs": 5.0, "max": 90.0}
+
+
+def _mission_report(held: bool | None) -> dict:
+    err = {"lateral_m": 0.001, "longitudinal_m": 0.002, "yaw_deg": 0.1}
+    trolley = {"index": 0, "dock_error": err, "dock_attempts": 1, "time_to_dock_s": 30.0, "held": held}
+    return {"outcome": "stopped", "collisions": [], "abort_reason": "", "events": [], "trolleys": [trolley], "sim_time_s": 50.0, "wall_time_s": 40.0, "perception": {"frame_ms_median": 20.0}}
+
+
+def test_a_run_succeeds_only_when_the_gripper_holds_the_trolley_it_docked_to():
+    sc = select(expand(load_suite("paper_grid")), limit=1)[0]
+    assert result_from_report(sc, _mission_report(True))["success"]
+    r = result_from_report(sc, _mission_report(False))  # the robot said held; the gripper holds another one
+    assert not r["success"] and r["reason"] == "the gripper holds another trolley than the one docked to (trolley 0)"
+    assert not result_from_report(sc, _mission_report(None))["success"]
+
+
+def test_a_trolley_counts_as_delivered_only_standing_in_a_corral_slot():
+    scene, trolley, planning = load_scene("default"), load_trolley(), load_planning()
+    slots = corral_slots(scene, trolley, planning)
+    assert [slot_holding(s, scene, trolley, planning) for s in slots] == list(range(len(slots)))
+    first = slots[0]
+    askew = first.compose(Pose2(0.0, 0.0, math.radians(4.0)))
+    assert slot_holding(askew, scene, trolley, planning) == 0  # askew but inside: still collected
+    c = scene.corral
+    corral = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
+    outside = corral.compose(Pose2(-1.0, 0.0, 0.0))  # released in front of the corral's opening
+    assert slot_holding(outside, scene, trolley, planning) is None
+    across_the_rail = corral.compose(Pose2(corral.inverse().compose(first).x, c.width_m / 2, 0.0))  # on the side rail: half outside
+    assert slot_holding(across_the_rail, scene, trolley, planning) is None
 
 
 def test_failure_reasons_from_mission_reports():
