@@ -71,13 +71,14 @@ def _cmd_mission(args: argparse.Namespace) -> int:
 def _cmd_scenarios_run(args: argparse.Namespace) -> int:
     from trolleybot.sim.suites.runner import run_suite_file
 
-    r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, Path(args.model) if args.model else None, args.only, args.ci, args.limit, args.fresh)
+    r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, Path(args.model) if args.model else None, args.only, args.ci, args.limit, args.fresh, repeats=args.repeats)
     p95 = (
         f"p95 {r['lateral_m_p95'] * 100:.2f} cm lateral, {r['longitudinal_m_p95'] * 100:.2f} cm longitudinal, {r['yaw_deg_p95']:.2f} deg"
         if r["lateral_m_p95"] is not None
         else "no successful dock"
     )
-    print(f"suite {r['suite']}: {r['successes']}/{r['runs']} succeeded ({100 * r['success_rate']:.1f} %); {p95}")
+    ci = r["success_rate_ci95"]
+    print(f"suite {r['suite']}: {r['successes']}/{r['runs']} succeeded ({100 * r['success_rate']:.1f} %, 95 % interval {100 * ci[0]:.1f}-{100 * ci[1]:.1f} %); {p95}")
     for k, n in r["failures_by_reason"].items():
         print(f"  {n} x {k}")
     if "bars" in r:
@@ -533,6 +534,7 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--ci", action="store_true", help="run only the suite's CI subset")
     scr.add_argument("--limit", type=int, default=None, help="run only the first N selected scenarios")
     scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
+    scr.add_argument("--repeats", type=int, default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
     scl = sc_sub.add_parser("list", help="the shipped suites and their scenario counts")
     scl.set_defaults(func=_cmd_scenarios_list)

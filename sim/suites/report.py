@@ -46,6 +46,7 @@ def summarise(suite: str, results: list[dict], bars: dict[str, float] | None = N
         "runs": len(results),
         "successes": len(ok),
         "success_rate": len(ok) / len(results) if results else 0.0,
+        "success_rate_ci95": wilson_interval(len(ok), len(results)),
         "lateral_m_p95": lat["p95"],
         "longitudinal_m_p95": lon["p95"],
         "yaw_deg_p95": yaw["p95"],
@@ -53,6 +54,7 @@ def summarise(suite: str, results: list[dict], bars: dict[str, float] | None = N
         "longitudinal_m": lon,
         "yaw_deg": yaw,
         "time_to_dock_s": {"mean": float(np.mean(ttd)) if ttd else None, "p95": float(np.percentile(ttd, 95)) if ttd else None},
+        "repeat_spread": _spread(results),
         # per run: the executive's step time (ms), 95th percentile and worst (plans included)
         "executive_step_ms": _step_summary(results),
         "failures": failures,
@@ -62,6 +64,33 @@ def summarise(suite: str, results: list[dict], bars: dict[str, float] | None = N
     if bars:
         summary["bars"] = check_bars(summary, bars)
     return summary
+
+
+def wilson_interval(successes: int, runs: int, z: float = 1.959964) -> tuple[float, float] | None:
+    """The 95 % Wilson score interval of a success rate (None without runs): unlike the normal
+    approximation it stays inside [0, 1] and is honest at 0 or ``runs`` successes."""
+    if runs <= 0:
+        return None
+    p = successes / runs
+    den = 1 + z * z / runs
+    mid = (p + z * z / (2 * runs)) / den
+    half = z * math.sqrt(p * (1 - p) / runs + z * z / (4 * runs * runs)) / den
+    return (max(0.0, mid - half), min(1.0, mid + half))
+
+
+def _spread(results: list[dict]) -> dict:
+    """Per scenario run more than once (``--repeats``): the standard deviation of its final
+    errors over the repeats, and the median of those over the scenarios."""
+    by_base: dict[str, list[dict]] = {}
+    for r in results:
+        if r["success"] and r["dock_error"]:
+            by_base.setdefault(r.get("repeat_of") or r["name"], []).append(r["dock_error"])
+    out = {}
+    for key in ("lateral_m", "longitudinal_m", "yaw_deg"):
+        sd = [float(np.std([e[key] for e in errs], ddof=1)) for errs in by_base.values() if len(errs) > 1]
+        out[f"{key}_sd_median"] = float(np.median(sd)) if sd else None
+    out["scenarios_repeated"] = sum(len(v) > 1 for v in by_base.values())
+    return out
 
 
 def _step_summary(results: list[dict]) -> dict:
@@ -112,6 +141,10 @@ def _provenance_line(p: dict | None) -> str:
     return f"Provenance: commit {p.get('commit') or 'unknown'}, code {p['code_sha256'][:12]}, configs {p['config_sha256'][:12]}, model {p['model_sha256'][:12]}."
 
 
+def _interval(ci) -> str:
+    return f"; 95 % interval {100 * ci[0]:.1f}-{100 * ci[1]:.1f} %" if ci else ""
+
+
 def _fmt(v, scale: float = 1.0, digits: int = 2) -> str:
     return "-" if v is None else f"{v * scale:.{digits}f}"
 
@@ -126,7 +159,7 @@ def _markdown(r: dict, description: str, cost_note: str) -> str:
         "",
         _provenance_line(r.get("provenance")),
         "",
-        f"**{r['successes']} / {r['runs']} runs succeeded ({100 * r['success_rate']:.1f} %).** "
+        f"**{r['successes']} / {r['runs']} runs succeeded ({100 * r['success_rate']:.1f} %{_interval(r.get('success_rate_ci95'))}).** "
         f"Sim time {r['sim_time_s_total']:.0f} s, worker wall time {r['wall_time_s_total']:.0f} s in all. {cost_note}".rstrip(),
         "",
         "| final docking error (successful runs) | mean | p95 | max |",

@@ -8,6 +8,7 @@ run ends, so a suite interrupted anywhere resumes with the scenarios that have n
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import multiprocessing
 import os
@@ -61,6 +62,7 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
         "name": sc.name,
         "seed": sc.seed,
         "grid": list(sc.grid) if sc.grid is not None else None,
+        "repeat_of": sc.repeat_of,
         "success": success,
         "reason": "" if success else _reason(report),
         "trolley": dock["index"] if dock else None,
@@ -94,6 +96,7 @@ def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: in
             "name": sc.name,
             "seed": sc.seed,
             "grid": list(sc.grid) if sc.grid is not None else None,
+        "repeat_of": sc.repeat_of,
             "success": False,
             "reason": f"error: {type(e).__name__}: {e}",
             "trolley": None,
@@ -180,6 +183,22 @@ def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Pat
     return {sc.name: results[sc.name] for sc in scenarios}
 
 
+REPEAT_SEED_STEP = 1000  # repeat k runs with seed + k * 1000: far from the suites' own seeds
+
+
+def repeated(scenarios: list[Scenario], repeats: int) -> list[Scenario]:
+    """Each scenario ``repeats`` times with other seeds: the first as it is, then
+    ``<name>_r<k>`` with seed ``seed + k * REPEAT_SEED_STEP`` (the walkers, noise and sampling
+    differ; the scene does not), each naming the one it repeats."""
+    if repeats < 1:
+        raise ValueError(f"--repeats must be 1 or more, got {repeats}")
+    out = []
+    for sc in scenarios:
+        out.append(sc)
+        out += [dataclasses.replace(sc, name=f"{sc.name}_r{k}", seed=sc.seed + k * REPEAT_SEED_STEP, repeat_of=sc.name) for k in range(1, repeats)]
+    return out
+
+
 def select(scenarios: list[Scenario], only: list[str] | None = None, ci: tuple[str, ...] | None = None, limit: int | None = None) -> list[Scenario]:
     """The scenarios to run: those named in ``only`` or ``ci`` (when given), then the first ``limit``."""
     picked = scenarios
@@ -203,6 +222,7 @@ def run_suite_file(
     limit: int | None = None,
     fresh: bool = False,
     progress: bool = True,
+    repeats: int = 1,
 ) -> dict:
     """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
 
@@ -217,9 +237,10 @@ def run_suite_file(
     picked = select(scenarios, only, suite.ci if ci else None, limit)
     if not picked:
         raise ValueError(f"suite '{suite.name}': nothing selected to run")
+    picked = repeated(picked, repeats)
     out = Path(out) if out is not None else Path("out/scenarios") / suite.name
     t0 = time.perf_counter()
     results = run_suite(picked, out, workers, model, fresh, progress)
-    full = len(picked) == len(scenarios)
-    note = f"This run: {len(picked)} of {len(scenarios)} scenarios, {workers} workers, {time.perf_counter() - t0:.0f} s wall."
+    full = len(picked) == len(scenarios) * repeats
+    note = f"This run: {len(picked) // repeats} of {len(scenarios)} scenarios x {repeats} seeds, {workers} workers, {time.perf_counter() - t0:.0f} s wall."
     return write_report(out, suite.name, suite.description, list(results.values()), suite.bars.as_dict() if full else None, note)

@@ -131,6 +131,7 @@ class Scenario:
     seed: int
     max_sim_s: float
     grid: tuple[float, float, float] | None = None
+    repeat_of: str | None = None  # a repeat with another seed (``--repeats``): the scenario it repeats
 
 
 def suite_names() -> list[str]:

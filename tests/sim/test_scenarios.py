@@ -17,8 +17,8 @@ from trolleybot.frames import Pose2
 from trolleybot.planning.poses import corral_slots, slot_holding
 from trolleybot.settings import load_planning, load_scene, load_trolley
 from trolleybot.sim.suites.provenance import ProvenanceMismatch, current, scenario_hash
-from trolleybot.sim.suites.report import reason_key, summarise, write_report
-from trolleybot.sim.suites.runner import RESULT, _reason, load_results, result_from_report, run_suite, select
+from trolleybot.sim.suites.report import reason_key, summarise, wilson_interval, write_report
+from trolleybot.sim.suites.runner import RESULT, _reason, load_results, repeated, result_from_report, run_suite, select
 from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, suite_names
 
 SUITES = ["clutter", "faults", "occlusion", "paper_grid"]
@@ -184,6 +184,24 @@ def test_a_trolley_counts_as_delivered_only_standing_in_a_corral_slot():
     assert slot_holding(outside, scene, trolley, planning) is None
     across_the_rail = corral.compose(Pose2(corral.inverse().compose(first).x, c.width_m / 2, 0.0))  # on the side rail: half outside
     assert slot_holding(across_the_rail, scene, trolley, planning) is None
+
+
+def test_repeats_run_each_scenario_with_other_seeds_and_the_report_gives_an_interval_and_a_spread():
+    base = select(expand(load_suite("paper_grid")), limit=2)
+    reps = repeated(base, 3)
+    assert [s.name for s in reps] == [base[0].name, f"{base[0].name}_r1", f"{base[0].name}_r2", base[1].name, f"{base[1].name}_r1", f"{base[1].name}_r2"]
+    assert [s.seed for s in reps[:3]] == [base[0].seed, base[0].seed + 1000, base[0].seed + 2000] and reps[1].scene == base[0].scene
+    assert repeated(base, 1) == base
+    with pytest.raises(ValueError, match="repeats"):
+        repeated(base, 0)
+    results = [{**_result(s.name, True, (0.001 * k, 0.002, 0.1 * k)), "repeat_of": s.repeat_of} for k, s in enumerate(reps)]
+    results[-1] = {**_result(reps[-1].name, False, reason="no trolley found"), "repeat_of": reps[-1].repeat_of}
+    s = summarise("paper_grid", results)
+    lo, hi = s["success_rate_ci95"]
+    assert s["success_rate"] == 5 / 6 and lo < 5 / 6 < hi and lo >= 0.0 and hi <= 1.0
+    assert s["repeat_spread"]["scenarios_repeated"] == 2
+    assert s["repeat_spread"]["yaw_deg_sd_median"] > 0
+    assert wilson_interval(10, 10)[1] == pytest.approx(1.0) and wilson_interval(10, 10)[0] < 1.0 and wilson_interval(0, 0) is None
 
 
 def test_failure_reasons_from_mission_reports():
