@@ -89,6 +89,17 @@ def _cmd_scenarios_run(args: argparse.Namespace) -> int:
     return 0 if ok else 1
 
 
+def _cmd_scenarios_generate(args: argparse.Namespace) -> int:
+    from trolleybot.sim.suites.generate import write_generated
+
+    out = Path(args.out)
+    if out.is_dir():
+        raise ValueError(f"--out {out} is a folder; give the suite file to write, e.g. {out / f'generated_s{args.seed}.yaml'}")
+    path = write_generated(args.seed, args.count, out)
+    print(f"wrote {path}: {args.count} scenes from seed {args.seed}; run them with: trolleybot scenarios run {path}")
+    return 0
+
+
 def _cmd_scenarios_list(args: argparse.Namespace) -> int:
     from trolleybot.sim.suites.scenarios import expand, load_suite, suite_names
 
@@ -536,6 +547,11 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
     scr.add_argument("--repeats", type=int, default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
+    scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")
+    scg.add_argument("--seed", type=int, required=True, help="the draw's seed")
+    scg.add_argument("--count", type=int, default=40, help="scenes (default: 40)")
+    scg.add_argument("--out", required=True, help="the suite file to write (YAML)")
+    scg.set_defaults(func=_cmd_scenarios_generate)
     scl = sc_sub.add_parser("list", help="the shipped suites and their scenario counts")
     scl.set_defaults(func=_cmd_scenarios_list)
 
