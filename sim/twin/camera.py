@@ -12,6 +12,7 @@ from pybullet_utils.bullet_client import BulletClient
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.settings import CameraConfig, DepthNoiseConfig
 from trolleybot.sim.twin.bullet import quiet_stdout
+from trolleybot.sim.twin.realism import StereoDepthConfig, stereo_depth
 
 # OpenGL's camera looks down -z with y up; the optical frame looks down +z with y down.
 optical2gl = np.diag([1.0, -1.0, -1.0, 1.0])
@@ -96,13 +97,21 @@ def load_egl(client: BulletClient) -> int | None:
     return plugin if plugin >= 0 else None
 
 
-def add_depth_noise(depth: np.ndarray, cfg: DepthNoiseConfig, rng: np.random.Generator) -> np.ndarray:
+def add_depth_noise(depth: np.ndarray, cfg: DepthNoiseConfig, rng: np.random.Generator, stereo: StereoDepthConfig | None = None, fx_px: float = 0.0) -> np.ndarray:
     """Apply the depth sensor model to a noise-free ``(H, W)`` depth map (m).
 
     Range-dependent Gaussian noise, dropouts on depth edges (stereo matching fails where a
-    surface ends) and at random, NaN outside ``[min_range_m, max_range_m]``.
+    surface ends) and at random, NaN outside ``[min_range_m, max_range_m]``. With ``stereo``
+    (the ``d435i`` realism profile), the noise, edges and holes are a stereo pair's instead
+    (``realism.stereo_depth``, camera focal length ``fx_px``).
     """
     z = np.minimum(depth.astype(np.float64), 1e6)  # inf (nothing hit) -> far beyond range
+    if stereo is not None:
+        noisy = stereo_depth(depth, fx_px, stereo, cfg.edge_threshold_m, cfg.edge_dropout_prob, rng)
+        drop = rng.random(z.shape) < cfg.random_dropout_prob
+        drop |= (z < cfg.min_range_m) | (z > cfg.max_range_m)
+        noisy[drop] = np.nan
+        return noisy.astype(np.float32)
     sigma = cfg.sigma_base_m + cfg.sigma_quadratic_per_m * z**2
     noisy = z + rng.standard_normal(z.shape) * sigma
     step = np.zeros_like(z)
@@ -120,9 +129,10 @@ def add_depth_noise(depth: np.ndarray, cfg: DepthNoiseConfig, rng: np.random.Gen
 class SimCamera:
     """Renders the RGB-D camera of the twin through PyBullet."""
 
-    def __init__(self, client: BulletClient, cfg: CameraConfig):
+    def __init__(self, client: BulletClient, cfg: CameraConfig, stereo: StereoDepthConfig | None = None):
         self.client = client
         self.cfg = cfg
+        self.stereo = stereo  # the d435i profile's depth model; None: camera.yaml's
         self.egl_plugin: int | None = None
         if cfg.renderer in ("auto", "egl"):
             self.egl_plugin = load_egl(client)
@@ -178,5 +188,5 @@ class SimCamera:
         depth_true = (far * near / (far - (far - near) * d)).astype(np.float32)
         depth_true[d >= 1.0] = np.inf
         seg = np.asarray(seg, dtype=np.int32).reshape(camera.height, camera.width)
-        depth = add_depth_noise(depth_true, self.cfg.depth, rng) if depth_noise else depth_true
+        depth = add_depth_noise(depth_true, self.cfg.depth, rng, self.stereo, float(camera.K[0, 0])) if depth_noise else depth_true
         return RgbdImage(rgb, depth, stamp), RenderTruth(seg, depth_true, world2optical)

@@ -44,6 +44,7 @@ from trolleybot.sim.twin.bullet import base_frame, com_frame, link_frame, load_u
 from trolleybot.sim.twin.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.twin.hall import HallBodies, build_hall
 from trolleybot.sim.twin.people import SimPerson
+from trolleybot.sim.twin.realism import RealismProfile, load_realism, mount_error
 from trolleybot.sim.twin.robot import JointStates, JointTargets, SimRobot
 from trolleybot.sim.twin.trolley import SimTrolley, TrolleyTruth
 from trolleybot.sim.twin.trolley_build import TrolleyBuild
@@ -163,6 +164,9 @@ class Twin:
     camera_model
         Camera used for rendering; the robot's camera from ``camera`` and ``robot.camera_mount``
         when None (dataset rendering passes a jittered one).
+    realism
+        ``"ideal"`` (default) or ``"d435i"``, or a profile (``realism.py``): the depth model and a
+        per-run camera mounting error drawn from the reset's seed.
     """
 
     def __init__(
@@ -172,7 +176,9 @@ class Twin:
         trolley: TrolleyConfig | None = None,
         mission: MissionConfig | None = None,
         camera_model: PinholeCamera | None = None,
+        realism: str | RealismProfile = "ideal",
     ):
+        self.realism = load_realism(realism) if isinstance(realism, str) else realism
         self.robot_cfg = robot or load_robot()
         self.camera_cfg = camera or load_camera()
         self.trolley_cfg = trolley or load_trolley()
@@ -192,7 +198,8 @@ class Twin:
         with quiet_stdout():
             self.client = BulletClient(connection_mode=pybullet.DIRECT)
         self._workdir = new_workdir()
-        self.camera = SimCamera(self.client, self.camera_cfg)
+        self.camera = SimCamera(self.client, self.camera_cfg, self.realism.stereo if self.realism.depth == "stereo" else None)
+        self._mount: np.ndarray | None = None  # the run's camera mounting error (true optical in nominal), or None
         self.lighting = Lighting()
         self._ep: _Episode | None = None
 
@@ -232,6 +239,8 @@ class Twin:
                 self.trolley_cfg.variant(t.variant)
             except KeyError as e:
                 raise TwinError(f"scene {scene.name!r}: trolleys[{i}].variant: {e.args[0]}") from None
+        m = self.realism.mount_error
+        self._mount = mount_error(m, seed) if (m.position_m > 0 or m.angle_deg > 0) else None
         c = self.client
         c.resetSimulation()
         c.setGravity(0, 0, -9.81)
@@ -321,8 +330,10 @@ class Twin:
         return image
 
     def _optical2world(self, camera: PinholeCamera) -> np.ndarray:
-        """``(4, 4)`` pose of ``camera``'s optical frame on the robot's true pose."""
-        return base_frame(self.client, self._episode().robot.body) @ camera.optical2base
+        """``(4, 4)`` pose of ``camera``'s optical frame on the robot's true pose, with the run's
+        mounting error (the robot's camera model does not know it)."""
+        nominal = base_frame(self.client, self._episode().robot.body) @ camera.optical2base
+        return nominal if self._mount is None else nominal @ self._mount
 
     def _update_grasp(self, ep: _Episode) -> None:
         m = self.robot_cfg.manipulator

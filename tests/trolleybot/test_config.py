@@ -33,6 +33,7 @@ from trolleybot.settings import (
     load_trolley,
     scene_names,
 )
+from trolleybot.sim.twin.realism import RealismConfig
 
 CLASSES = {
     "robot.yaml": RobotConfig,
@@ -42,6 +43,7 @@ CLASSES = {
     "scenes/default.yaml": SceneConfig,
     "executive.yaml": ExecutiveConfig,
     "control.yaml": ControlConfig,
+    "realism.yaml": RealismConfig,
 }
 
 Mutation = Callable[[dict], Any]
@@ -429,6 +431,21 @@ def test_mpc_bounds_beyond_the_drive_limits_are_refused_at_load(tmp_path):
     assert_names(info.value, path, "mpc.omega_max_rad_s", 2.0)
     assert "drive limit of 1.5" in str(info.value)
     assert load_control().mpc.v_max_m_s <= load_robot().limits.v_max_m_s
+
+
+def test_every_shipped_config_file_has_its_dataclass_here():
+    shipped = sorted(p.name for p in Path(config_path("robot.yaml")).parent.glob("*.yaml"))
+    others = {"planning.yaml", "trolley_families.yaml"}  # loaded and checked by tests of their own areas
+    assert sorted(set(shipped) - others) == sorted(k for k in CLASSES if "/" not in k)
+
+
+@pytest.mark.parametrize("name", ["realism.yaml", "control.yaml"])
+def test_the_new_files_load_and_refuse_a_bad_value(tmp_path, name):
+    load(CLASSES[name], config_path(name))
+    key = ("d435i", "stereo", "baseline_m") if name == "realism.yaml" else ("mpc", "dt_s")
+    path = write_modified(tmp_path, name, setitem(key, -1.0))
+    err = load_bad(path, CLASSES[name])
+    assert_names(err, path, ".".join(key), -1.0)
 
 
 def test_from_mapping_names_the_mapping():

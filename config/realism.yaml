@@ -1,0 +1,14 @@
+# How kind the twin is (sim/twin/realism.py). `ideal`: depth noise independent per pixel and the
+# camera exactly where the robot believes it is (control-only work). `d435i`: what an active
+# stereo camera on a real robot gives.
+ideal:
+  depth: independent            # camera.yaml's depth model: Gaussian per pixel, edge and random dropouts
+  stereo: {baseline_m: 0.050, subpixel_px: 0.08, correlation_px: 8.0, correlated_fraction: 0.7, flying_pixel_prob: 0.5, shadows: true}  # unused by `independent`
+  mount_error: {position_m: 0.0, angle_deg: 0.0}
+d435i:
+  depth: stereo
+  # D435/D435i: 50 mm baseline; Intel's depth-quality tests put the subpixel RMS near 0.08 px,
+  # so at fx 615 px the depth error is z^2 * 0.08 / (615 * 0.05) = 2.6 mm at 1 m, 94 mm at 6 m.
+  # The matcher correlates over windows: most of the error is shared by neighbours 8 px apart.
+  stereo: {baseline_m: 0.050, subpixel_px: 0.08, correlation_px: 8.0, correlated_fraction: 0.7, flying_pixel_prob: 0.5, shadows: true}
+  mount_error: {position_m: 0.01, angle_deg: 0.5}   # per run, unknown to the robot

@@ -1,0 +1,150 @@
+"""How kind the twin is: realism profiles (``config/realism.yaml``), ``ideal`` or ``d435i``.
+
+``ideal`` is the twin as it was built for control work: depth noise independent per pixel, the
+camera exactly where the robot believes it is. ``d435i`` gives what an active stereo camera on a
+real robot gives:
+
+- depth from disparity: the matcher's subpixel error ``subpixel_px`` becomes a depth error
+  ``z**2 * subpixel_px / (fx * baseline_m)`` (Intel's D400 depth-error formula), spatially
+  correlated over ``correlation_px`` (stereo matching works on windows, so neighbouring pixels
+  err together and a plane fit cannot average it away), with flying pixels between foreground
+  and background at depth edges and holes where the second imager cannot see (the occlusion
+  band left of a near object, ``fx * baseline * (1/z_near - 1/z_far)`` pixels wide);
+- a camera mounting error per run, unknown to the robot (its camera model stays the nominal one).
+
+Figures: the D435/D435i has a 50 mm stereo baseline and a subpixel RMS of about 0.08 px in
+Intel's depth-quality tests; at fx = 615 px that is about 2.6 mm at 1 m and 94 mm at 6 m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from trolleybot.config import ConfigError, config_path, load, quantity
+
+PROFILES = ("ideal", "d435i")
+
+
+@dataclass(frozen=True)
+class StereoDepthConfig:
+    """Depth from a rectified stereo pair whose reference imager is the depth frame."""
+
+    baseline_m: float = quantity("m", gt=0)
+    subpixel_px: float = quantity("px", ge=0)  # RMS disparity error of the matcher
+    correlation_px: float = quantity("px", ge=1)  # the correlated part's scale (matching window)
+    correlated_fraction: float = quantity("1", ge=0, le=1)  # of the disparity error's variance
+    flying_pixel_prob: float = quantity("1", ge=0, le=1)  # an edge pixel that is not dropped reads between fg and bg
+    shadows: bool  # holes where the second imager is occluded
+
+
+@dataclass(frozen=True)
+class MountErrorConfig:
+    """The camera's true mounting against the nominal one: uniform within these, per run."""
+
+    position_m: float = quantity("m", ge=0)  # each axis
+    angle_deg: float = quantity("deg", ge=0)  # roll, pitch and yaw each
+
+
+@dataclass(frozen=True)
+class RealismProfile:
+    """One profile: the depth model and the mounting error."""
+
+    depth: Literal["independent", "stereo"]
+    stereo: StereoDepthConfig
+    mount_error: MountErrorConfig
+
+
+@dataclass(frozen=True)
+class RealismConfig:
+    """``config/realism.yaml``."""
+
+    ideal: RealismProfile
+    d435i: RealismProfile
+
+
+def load_realism(profile: str, path: str | Path | None = None) -> RealismProfile:
+    """Profile ``profile`` (``ideal`` or ``d435i``) of ``config/realism.yaml`` (or ``path``)."""
+    if profile not in PROFILES:
+        raise ConfigError(f"no such realism profile; profiles: {list(PROFILES)}", key="realism", value=profile)
+    return getattr(load(RealismConfig, path or config_path("realism.yaml")), profile)
+
+
+def mount_error(cfg: MountErrorConfig, seed: int) -> np.ndarray:
+    """``(4, 4)`` true optical frame in the nominal one for the run of ``seed``: a translation and
+    a rotation drawn uniformly within ``cfg`` (a generator of its own: the run's other draws are
+    the same with or without it)."""
+    rng = np.random.default_rng([seed, 0x6D6F756E])  # "moun"
+    dx = rng.uniform(-cfg.position_m, cfg.position_m, 3)
+    roll, pitch, yaw = np.radians(rng.uniform(-cfg.angle_deg, cfg.angle_deg, 3))
+    cr, sr, cp, sp, cy, sy = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    t = np.eye(4)
+    t[:3, :3] = rz @ ry @ rx
+    t[:3, 3] = dx
+    return t
+
+
+def correlated_field(shape: tuple[int, int], scale_px: float, rng: np.random.Generator) -> np.ndarray:
+    """A zero-mean, unit-variance noise field ``(H, W)`` correlated over about ``scale_px``:
+    white noise on a grid ``scale_px`` apart, interpolated bilinearly, then normalised."""
+    h, w = shape
+    gh, gw = int(math.ceil(h / scale_px)) + 2, int(math.ceil(w / scale_px)) + 2
+    grid = rng.standard_normal((gh, gw))
+    y = (np.arange(h) + 0.5) / scale_px
+    x = (np.arange(w) + 0.5) / scale_px
+    y0, x0 = np.floor(y).astype(int), np.floor(x).astype(int)
+    fy, fx = (y - y0)[:, None], (x - x0)[None, :]
+    a, b = grid[y0][:, x0], grid[y0][:, x0 + 1]
+    c, d = grid[y0 + 1][:, x0], grid[y0 + 1][:, x0 + 1]
+    field = (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d)
+    # bilinear interpolation of unit white noise has a variance below one between the nodes
+    var = ((1 - fy) ** 2 + fy**2) * ((1 - fx) ** 2 + fx**2)
+    return field / np.sqrt(var)
+
+
+def occlusion_shadow(z: np.ndarray, fx_px: float, baseline_m: float) -> np.ndarray:
+    """Mask ``(H, W)`` of pixels the second imager (``baseline_m`` to the right of the depth
+    frame's imager) cannot see: pixel ``i`` of a row maps to column ``i - d_i`` in the second
+    image (disparity ``d = fx * B / z``); a pixel ``j > i`` that lands at or left of it there is
+    nearer and hides it."""
+    h, w = z.shape
+    d = fx_px * baseline_m / np.maximum(z, 1e-6)
+    col = np.arange(w)[None, :] - d  # where each pixel lands in the second image
+    # min over j > i of col[j]: a suffix minimum, shifted by one
+    suffix = np.minimum.accumulate(col[:, ::-1], axis=1)[:, ::-1]
+    right = np.concatenate((suffix[:, 1:], np.full((h, 1), np.inf)), axis=1)
+    return right <= col - 0.5  # half a pixel: a plane seen at a slant is not its own shadow
+
+
+def stereo_depth(z_true: np.ndarray, fx_px: float, cfg: StereoDepthConfig, edge_threshold_m: float, edge_dropout_prob: float, rng: np.random.Generator) -> np.ndarray:
+    """Depth ``(H, W)`` (m, float64; NaN where the matcher gives nothing) from the true depth
+    ``z_true`` (inf where nothing was hit): disparity error, flying pixels and dropouts at edges,
+    occlusion holes. Range limits and random dropouts are the caller's (``add_depth_noise``)."""
+    z = np.minimum(z_true.astype(np.float64), 1e6)
+    fb = fx_px * cfg.baseline_m
+    d = fb / z
+    a = cfg.correlated_fraction
+    noise = math.sqrt(a) * correlated_field(z.shape, cfg.correlation_px, rng) + math.sqrt(1 - a) * rng.standard_normal(z.shape)
+    noisy = fb / np.maximum(d + cfg.subpixel_px * noise, 1e-6)
+    # edges: the matcher's window straddles two depths
+    lo, hi = z.copy(), z.copy()
+    for axis in (0, 1):
+        for shift in (1, -1):
+            nb = np.roll(z, shift, axis=axis)
+            lo, hi = np.minimum(lo, nb), np.maximum(hi, nb)
+    edge = (hi - lo) > edge_threshold_m
+    edge[0, :] = edge[-1, :] = edge[:, 0] = edge[:, -1] = False
+    drop = edge & (rng.random(z.shape) < edge_dropout_prob)
+    fly = edge & ~drop & (rng.random(z.shape) < cfg.flying_pixel_prob) & (hi < 1e5)
+    noisy[fly] = (lo + rng.random(z.shape) * (hi - lo))[fly]
+    if cfg.shadows:
+        drop |= occlusion_shadow(z, fx_px, cfg.baseline_m)
+    noisy[drop] = np.nan
+    return noisy
