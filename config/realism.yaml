@@ -5,6 +5,8 @@ ideal:
   depth: independent            # camera.yaml's depth model: Gaussian per pixel, edge and random dropouts
   stereo: {baseline_m: 0.050, subpixel_px: 0.08, correlation_px: 8.0, correlated_fraction: 0.7, flying_pixel_prob: 0.5, shadows: true}  # unused by `independent`
   mount_error: {position_m: 0.0, angle_deg: 0.0}
+  perception_latency_s: 0.0
+  command_latency_steps: 0
 d435i:
   depth: stereo
   # D435/D435i: 50 mm baseline; Intel's depth-quality tests put the subpixel RMS near 0.08 px,
@@ -12,3 +14,7 @@ d435i:
   # The matcher correlates over windows: most of the error is shared by neighbours 8 px apart.
   stereo: {baseline_m: 0.050, subpixel_px: 0.08, correlation_px: 8.0, correlated_fraction: 0.7, flying_pixel_prob: 0.5, shadows: true}
   mount_error: {position_m: 0.01, angle_deg: 0.5}   # per run, unknown to the robot
+  # the whole-frame pipeline takes 27 ms median on 2 loaded cores (bench perceive), the rear-plane
+  # fit and depth obstacles more, DDS a few ms: a percept arrives up to a frame (0.1 s at 10 Hz) late
+  perception_latency_s: 0.1
+  command_latency_steps: 1      # the motor controller applies a command one control period later

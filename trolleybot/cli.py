@@ -54,7 +54,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def _cmd_mission(args: argparse.Namespace) -> int:
     from trolleybot.sim.missions.mission import run_mission
 
-    report = run_mission(Path(args.out), args.scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet)
+    report = run_mission(Path(args.out), args.scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet, realism=args.realism)
     for t in report["trolleys"]:
         e = t["dock_error"]
         err = f"dock {e['lateral_m'] * 100:+.1f} cm lateral, {e['longitudinal_m'] * 100:+.1f} cm longitudinal, {e['yaw_deg']:+.2f} deg" if e else "not docked"
@@ -71,7 +71,8 @@ def _cmd_mission(args: argparse.Namespace) -> int:
 def _cmd_scenarios_run(args: argparse.Namespace) -> int:
     from trolleybot.sim.suites.runner import run_suite_file
 
-    r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, Path(args.model) if args.model else None, args.only, args.ci, args.limit, args.fresh, repeats=args.repeats)
+    model = Path(args.model) if args.model else None
+    r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, model, args.only, args.ci, args.limit, args.fresh, repeats=args.repeats, realism=args.realism)
     p95 = (
         f"p95 {r['lateral_m_p95'] * 100:.2f} cm lateral, {r['longitudinal_m_p95'] * 100:.2f} cm longitudinal, {r['yaw_deg_p95']:.2f} deg"
         if r["lateral_m_p95"] is not None
@@ -423,6 +424,7 @@ def build_parser() -> argparse.ArgumentParser:
     mission.add_argument("--model", default=None, help="ONNX model with its card beside it (default: the shipped models/umcp.onnx)")
     mission.add_argument("--max-sim-s", type=float, default=900.0, help="abort after this much sim time (default: 900)")
     mission.add_argument("--quiet", action="store_true", help="no live progress line")
+    mission.add_argument("--realism", default="ideal", choices=["ideal", "d435i"], help="how kind the twin is (config/realism.yaml; default: ideal)")
     mission.set_defaults(func=_cmd_mission)
 
     demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
@@ -545,6 +547,7 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--ci", action="store_true", help="run only the suite's CI subset")
     scr.add_argument("--limit", type=int, default=None, help="run only the first N selected scenarios")
     scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
+    scr.add_argument("--realism", default="ideal", choices=["ideal", "d435i"], help="how kind the twin is (config/realism.yaml; default: ideal)")
     scr.add_argument("--repeats", type=int, default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
     scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")

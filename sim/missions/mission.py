@@ -32,6 +32,7 @@ from trolleybot.planning.poses import dock_pose, slot_holding
 from trolleybot.report import report_header, write_json
 from trolleybot.settings import SceneConfig, load_mission, load_planning, load_scene
 from trolleybot.sim.missions.bag import MissionBag
+from trolleybot.sim.missions.delay import CommandQueue, PerceptQueue
 from trolleybot.sim.missions.topdown import plot_run
 from trolleybot.sim.twin.robot import JointTargets
 from trolleybot.sim.twin.twin import Command, Twin
@@ -111,6 +112,7 @@ def run_mission(
     stop_event: str | None = None,
     bag: bool = True,
     threads: int = 2,
+    realism: str = "ideal",
 ) -> dict:
     """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``.
 
@@ -118,6 +120,9 @@ def run_mission(
     docking, say); the outcome is then ``stopped``. ``bag`` records the run as a ROS 2 bag
     (MCAP) in ``out/bag`` (see ``bag.py`` for its topics). ``threads``: onnxruntime's intra-op
     threads (parallel runs share the cores). ``executive``: default ``config/executive.yaml``.
+    ``realism``: the twin's profile (``config/realism.yaml``); with ``d435i`` the depth is a
+    stereo camera's, the camera's mounting is off by a per-run error, and percepts and commands
+    arrive late by the profile's latencies (percepts carried to the present on odometry).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -128,8 +133,10 @@ def run_mission(
     detector = Detector(model, threads=threads)
     timing = load_mission().timing
     seed_planners(seed)
-    with Twin() as twin:
+    with Twin(realism=realism) as twin:
         obs = twin.reset(seed, scene)
+        in_flight = PerceptQueue(twin.realism.perception_latency_s)
+        to_motors = CommandQueue(twin.realism.command_latency_steps, Command(0.0, 0.0))
         if faults.odometry_scale != (1.0, 1.0):
             twin.set_odometry_scale(*faults.odometry_scale)
         start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
@@ -157,14 +164,16 @@ def run_mission(
                         dropped += 1
                     else:
                         try:
-                            percept = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network(obs.t))
+                            fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network(obs.t))
                             frames += 1
-                            if "inference" in percept.timings_ms:
-                                net_ms.append(percept.timings_ms["total"])
-                            last_percept = percept
+                            if "inference" in fresh.timings_ms:
+                                net_ms.append(fresh.timings_ms["total"])
+                            last_percept = fresh
+                            in_flight.push(fresh, obs.odom)
                         except ImageError as e:  # a bad frame is skipped and counted, never acted on
                             rejected += 1
                             print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
+                percept = in_flight.pop(obs.t, obs.odom)
                 j = obs.joints
                 robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
                 t_step = time.perf_counter()
@@ -180,7 +189,7 @@ def run_mission(
                     if percept is not None:
                         recorder.trolleys(robot.t, list(seen.tracks_odom))
                 twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
-                obs = twin.step(Command(cmd.v, cmd.omega, joints))
+                obs = twin.step(to_motors.pass_on(Command(cmd.v, cmd.omega, joints)))
                 truth = twin.truth()
                 if recorder is not None:
                     recorder.ground_truth(obs.t, truth.robot)
@@ -256,6 +265,7 @@ def run_mission(
             "scene": scene.name,
             "seed": seed,
             "renderer": twin.renderer,
+            "realism": realism,
             "model": str(model or default_model()),
             "outcome": "stopped" if stopped and not final.done else final.state.value,
             "abort_reason": final.abort_reason,

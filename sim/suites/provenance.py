@@ -17,7 +17,7 @@ from pathlib import Path
 
 import trolleybot
 
-KEYS = ("code_sha256", "config_sha256", "model_sha256")  # what must match for a resume
+KEYS = ("code_sha256", "config_sha256", "model_sha256", "realism")  # what must match for a resume
 
 
 class ProvenanceMismatch(ValueError):
@@ -63,13 +63,22 @@ class Provenance:
     model_sha256: str
     commit: str | None
     version: str
+    realism: str = "ideal"  # the twin's profile
 
     def as_dict(self) -> dict:
-        return {"code_sha256": self.code_sha256, "config_sha256": self.config_sha256, "model_sha256": self.model_sha256, "commit": self.commit, "version": self.version}
+        return {
+            "code_sha256": self.code_sha256,
+            "config_sha256": self.config_sha256,
+            "model_sha256": self.model_sha256,
+            "realism": self.realism,
+            "commit": self.commit,
+            "version": self.version,
+        }
 
 
-def current(model: Path | None = None) -> Provenance:
-    """The provenance of a run started now with ``model`` (default: the shipped one)."""
+def current(model: Path | None = None, realism: str = "ideal") -> Provenance:
+    """The provenance of a run started now with ``model`` (default: the shipped one) in a twin of
+    the ``realism`` profile."""
     from importlib import metadata, resources
 
     from trolleybot.perception.detector import default_model
@@ -82,7 +91,7 @@ def current(model: Path | None = None) -> Provenance:
         version = metadata.version("trolleybot")
     except metadata.PackageNotFoundError:
         version = "unknown"
-    return Provenance(code, config, _file_hash(Path(model) if model else default_model()), _commit(package.parent), version)
+    return Provenance(code, config, _file_hash(Path(model) if model else default_model()), _commit(package.parent), version, realism)
 
 
 def scenario_hash(scenario) -> str:
@@ -100,7 +109,7 @@ def check_resume(path: Path, result: dict, now: Provenance, scenario_sha256: str
     if result.get("scenario_sha256") != scenario_sha256:
         diff.append("scenario definition")
     if diff:
-        what = ", ".join(k.replace("_sha256", "") for k in diff)
+        what = ", ".join(k.replace("_sha256", "") + (" profile" if k == "realism" else "") for k in diff)
         raise ProvenanceMismatch(
             f"{path} was made by other {what} (its commit {then.get('commit') or 'unknown'}, now {now.commit or 'unknown'}): "
             "run with --fresh to discard the earlier results, or choose another --out"

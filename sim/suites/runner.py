@@ -78,7 +78,7 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
     }
 
 
-def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1, provenance: dict | None = None) -> dict:
+def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1, provenance: dict | None = None, realism: str = "ideal") -> dict:
     """Run one scenario into ``out`` (its mission report, trajectory, snapshots) and return its
     result, with ``provenance`` (what made it) and the scenario's own hash; an exception becomes
     a failed result with the error as its reason."""
@@ -87,7 +87,7 @@ def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: in
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     try:
-        report = run_mission(out, scene=sc.scene, seed=sc.seed, model=model, max_sim_s=sc.max_sim_s, faults=sc.faults, progress=False, stop_event="held", bag=False, threads=threads)
+        report = run_mission(out, scene=sc.scene, seed=sc.seed, model=model, max_sim_s=sc.max_sim_s, faults=sc.faults, progress=False, stop_event="held", bag=False, threads=threads, realism=realism)
         result = result_from_report(sc, report)
     except Exception as e:  # noqa: BLE001 - one broken scenario must not end the suite
         (out / "error.txt").write_text(traceback.format_exc())
@@ -144,7 +144,7 @@ def _exit_with_parent(parent_pid: int, poll_s: float = 1.0) -> None:
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
-def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True) -> dict[str, dict]:
+def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True, realism: str = "ideal") -> dict[str, dict]:
     """Run every scenario that has no result in ``out`` yet, ``workers`` at a time.
 
     Each worker is a fresh process (spawned: PyBullet and onnxruntime do not survive a fork)
@@ -155,7 +155,7 @@ def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Pat
     out = Path(out)
     if fresh and (out / "runs").exists():
         shutil.rmtree(out / "runs")
-    now = current(model)
+    now = current(model, realism)
     results = load_results(out, scenarios, now)
     todo = [sc for sc in scenarios if sc.name not in results]
     threads = max(1, (os.cpu_count() or 1) // max(1, workers))
@@ -163,7 +163,7 @@ def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Pat
     if todo:
         ctx = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=ctx, initializer=_exit_with_parent, initargs=(os.getpid(),)) as pool:
-            pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads, now.as_dict()): sc for sc in todo}
+            pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads, now.as_dict(), realism): sc for sc in todo}
             while pending:
                 finished, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for f in finished:
@@ -223,6 +223,7 @@ def run_suite_file(
     fresh: bool = False,
     progress: bool = True,
     repeats: int = 1,
+    realism: str = "ideal",
 ) -> dict:
     """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
 
@@ -240,7 +241,7 @@ def run_suite_file(
     picked = repeated(picked, repeats)
     out = Path(out) if out is not None else Path("out/scenarios") / suite.name
     t0 = time.perf_counter()
-    results = run_suite(picked, out, workers, model, fresh, progress)
+    results = run_suite(picked, out, workers, model, fresh, progress, realism)
     full = len(picked) == len(scenarios) * repeats
     note = f"This run: {len(picked) // repeats} of {len(scenarios)} scenarios x {repeats} seeds, {workers} workers, {time.perf_counter() - t0:.0f} s wall."
     return write_report(out, suite.name, suite.description, list(results.values()), suite.bars.as_dict() if full else None, note)

@@ -52,11 +52,13 @@ class MountErrorConfig:
 
 @dataclass(frozen=True)
 class RealismProfile:
-    """One profile: the depth model and the mounting error."""
+    """One profile: the depth model, the mounting error and the latencies."""
 
     depth: Literal["independent", "stereo"]
     stereo: StereoDepthConfig
     mount_error: MountErrorConfig
+    perception_latency_s: float = quantity("s", ge=0, le=1)  # frame to percept at the executive (in-process mission)
+    command_latency_steps: int = quantity("", ge=0, le=10)  # control periods from command to motors
 
 
 @dataclass(frozen=True)
