@@ -51,11 +51,30 @@ class MountErrorConfig:
 
 
 @dataclass(frozen=True)
+class ColourConfig:
+    """The colour stream's sensor effects (zero everywhere: a perfect camera)."""
+
+    noise_dn: float = quantity("DN", ge=0)  # Gaussian read and shot noise, standard deviation in 8-bit steps
+    exposure_s: float = quantity("s", ge=0, le=0.1)  # shutter time: turning smears the image by omega * exposure * fx px
+    gain_range: tuple[float, float] = quantity("1", gt=0)  # auto-exposure's gain per run, uniform
+    white_balance: float = quantity("1", ge=0, lt=1)  # each channel's gain off by up to this fraction per run
+
+    def __post_init__(self) -> None:
+        if self.gain_range[0] > self.gain_range[1]:
+            raise ConfigError("the first bound must not exceed the second", key="gain_range", value=list(self.gain_range))
+
+    @property
+    def active(self) -> bool:
+        return self.noise_dn > 0 or self.exposure_s > 0 or self.gain_range != (1.0, 1.0) or self.white_balance > 0
+
+
+@dataclass(frozen=True)
 class RealismProfile:
-    """One profile: the depth model, the mounting error and the latencies."""
+    """One profile: the depth model, the colour effects, the mounting error and the latencies."""
 
     depth: Literal["independent", "stereo"]
     stereo: StereoDepthConfig
+    colour: ColourConfig
     mount_error: MountErrorConfig
     perception_latency_s: float = quantity("s", ge=0, le=1)  # frame to percept at the executive (in-process mission)
     command_latency_steps: int = quantity("", ge=0, le=10)  # control periods from command to motors
@@ -150,3 +169,29 @@ def stereo_depth(z_true: np.ndarray, fx_px: float, cfg: StereoDepthConfig, edge_
         drop |= occlusion_shadow(z, fx_px, cfg.baseline_m)
     noisy[drop] = np.nan
     return noisy
+
+
+def run_colour_gains(cfg: ColourConfig, seed: int) -> np.ndarray:
+    """Per-channel gains ``(3,)`` of a run: the exposure gain times a white-balance error, drawn
+    from a generator of its own (the run's other draws are the same with or without them)."""
+    rng = np.random.default_rng([seed, 0x636F6C6F])  # "colo"
+    gain = rng.uniform(*cfg.gain_range)
+    return gain * (1.0 + rng.uniform(-cfg.white_balance, cfg.white_balance, 3))
+
+
+def colour_effects(rgb: np.ndarray, cfg: ColourConfig, gains: np.ndarray, omega_rad_s: float, fx_px: float, rng: np.random.Generator) -> np.ndarray:
+    """The colour image ``(H, W, 3)`` uint8 as the sensor gives it: smeared sideways by the turn
+    during the exposure (a box filter ``|omega| * exposure * fx`` px long), scaled by the run's
+    channel gains, with Gaussian noise, clipped to 8 bits."""
+    img = rgb.astype(np.float32)
+    length = abs(omega_rad_s) * cfg.exposure_s * fx_px
+    if length >= 1.0:
+        n = int(round(length))
+        kernel = np.ones(n, np.float32) / n
+        pad = np.pad(img, ((0, 0), (n // 2, n - 1 - n // 2), (0, 0)), mode="edge")
+        c = np.cumsum(np.concatenate((np.zeros_like(pad[:, :1]), pad), axis=1), axis=1)
+        img = (c[:, n:] - c[:, :-n]) * kernel[0]
+    img = img * gains[None, None, :]
+    if cfg.noise_dn > 0:
+        img = img + rng.standard_normal(img.shape).astype(np.float32) * cfg.noise_dn
+    return np.clip(np.rint(img), 0, 255).astype(np.uint8)

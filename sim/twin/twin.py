@@ -13,6 +13,7 @@ people, hall and URDFs it drives have modules of their own.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 from collections.abc import Sequence
@@ -44,7 +45,7 @@ from trolleybot.sim.twin.bullet import base_frame, com_frame, link_frame, load_u
 from trolleybot.sim.twin.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.twin.hall import HallBodies, build_hall
 from trolleybot.sim.twin.people import SimPerson
-from trolleybot.sim.twin.realism import RealismProfile, load_realism, mount_error
+from trolleybot.sim.twin.realism import RealismProfile, colour_effects, load_realism, mount_error, run_colour_gains
 from trolleybot.sim.twin.robot import JointStates, JointTargets, SimRobot
 from trolleybot.sim.twin.trolley import SimTrolley, TrolleyTruth
 from trolleybot.sim.twin.trolley_build import TrolleyBuild
@@ -200,6 +201,7 @@ class Twin:
         self._workdir = new_workdir()
         self.camera = SimCamera(self.client, self.camera_cfg, self.realism.stereo if self.realism.depth == "stereo" else None)
         self._mount: np.ndarray | None = None  # the run's camera mounting error (true optical in nominal), or None
+        self._colour_gains: np.ndarray | None = None  # the run's exposure and white-balance gains, or None
         self.lighting = Lighting()
         self._ep: _Episode | None = None
 
@@ -241,6 +243,7 @@ class Twin:
                 raise TwinError(f"scene {scene.name!r}: trolleys[{i}].variant: {e.args[0]}") from None
         m = self.realism.mount_error
         self._mount = mount_error(m, seed) if (m.position_m > 0 or m.angle_deg > 0) else None
+        self._colour_gains = run_colour_gains(self.realism.colour, seed) if self.realism.colour.active else None
         c = self.client
         c.resetSimulation()
         c.setGravity(0, 0, -9.81)
@@ -325,6 +328,9 @@ class Twin:
         ep = self._episode()
         camera = camera or self.camera_model
         image, truth = self.camera.render(camera, self._optical2world(camera), ep.t, ep.rng, self.lighting)
+        if self._colour_gains is not None:
+            omega = float(self.client.getBaseVelocity(ep.robot.body)[1][2])
+            image = dataclasses.replace(image, rgb=colour_effects(image.rgb, self.realism.colour, self._colour_gains, omega, float(camera.K[0, 0]), ep.rng))
         ep.last_render, ep.last_camera = truth, camera
         ep.last_render_trolleys = tuple(t.truth() for t in ep.trolleys)
         return image

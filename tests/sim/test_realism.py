@@ -85,3 +85,22 @@ def test_the_mounting_error_moves_the_rendered_view_but_not_the_robots_camera_mo
         assert np.abs(a.image.rgb.astype(int) - b.image.rgb.astype(int)).mean() > 1.0  # the view moved
         seen = np.isfinite(b.image.depth)
         assert 0.3 < seen.mean() < 1.0  # stereo holes and range limits, but mostly seen
+
+
+def test_colour_effects_smear_a_turn_scale_by_the_runs_gains_and_add_noise():
+    from trolleybot.sim.twin.realism import colour_effects, run_colour_gains
+
+    cfg = D435I.colour
+    img = np.zeros((40, 120, 3), np.uint8)
+    img[:, 60:] = 200  # a vertical edge
+    still = colour_effects(img, cfg, np.ones(3), 0.0, FX, np.random.default_rng(0))
+    turning = colour_effects(img, cfg, np.ones(3), 0.6, FX, np.random.default_rng(0))
+    ramp = lambda im: int(((im[20, :, 0] > 30) & (im[20, :, 0] < 170)).sum())  # noqa: E731 - pixels on the edge's slope
+    assert ramp(still) <= 1 and ramp(turning) >= round(0.6 * cfg.exposure_s * FX) - 1  # 3.7 px at 0.6 rad/s
+    flat = np.full((100, 100, 3), 100, np.uint8)
+    noisy = colour_effects(flat, cfg, np.ones(3), 0.0, FX, np.random.default_rng(1)).astype(float)
+    assert abs(noisy.std() - cfg.noise_dn) < 0.3 and abs(noisy.mean() - 100) < 0.2
+    for seed in range(10):
+        g = run_colour_gains(cfg, seed)
+        assert np.all(g >= cfg.gain_range[0] * (1 - cfg.white_balance) - 1e-9) and np.all(g <= cfg.gain_range[1] * (1 + cfg.white_balance) + 1e-9)
+    assert not load_realism("ideal").colour.active and cfg.active
