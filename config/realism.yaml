@@ -6,6 +6,7 @@ ideal:
   stereo: {baseline_m: 0.050, subpixel_px: 0.08, correlation_px: 8.0, correlated_fraction: 0.7, flying_pixel_prob: 0.5, shadows: true}  # unused by `independent`
   colour: {noise_dn: 0.0, exposure_s: 0.0, gain_range: [1.0, 1.0], white_balance: 0.0}
   mount_error: {position_m: 0.0, angle_deg: 0.0}
+  floor_friction: [1.0, 1.0]
   perception_latency_s: 0.0
   command_latency_steps: 0
 d435i:
@@ -18,6 +19,9 @@ d435i:
   # 3.7 px at fx 615), auto-exposure and white balance off by up to 15 % and 5 % per run
   colour: {noise_dn: 2.5, exposure_s: 0.010, gain_range: [0.85, 1.15], white_balance: 0.05}
   mount_error: {position_m: 0.01, angle_deg: 0.5}   # per run, unknown to the robot
+  # sealed concrete to polished terrazzo and dusty tiles: the drive wheels' rubber grips less
+  # (the hall's 1.0 times the wheel's own coefficient), so hard starts and turns slip
+  floor_friction: [0.5, 1.0]
   # the whole-frame pipeline takes 27 ms median on 2 loaded cores (bench perceive), the rear-plane
   # fit and depth obstacles more, DDS a few ms: a percept arrives up to a frame (0.1 s at 10 Hz) late
   perception_latency_s: 0.1

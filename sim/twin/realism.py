@@ -76,6 +76,7 @@ class RealismProfile:
     stereo: StereoDepthConfig
     colour: ColourConfig
     mount_error: MountErrorConfig
+    floor_friction: tuple[float, float] = quantity("1", gt=0, le=2)  # the floor's friction coefficient per run, uniform (1.0: the hall's)
     perception_latency_s: float = quantity("s", ge=0, le=1)  # frame to percept at the executive (in-process mission)
     command_latency_steps: int = quantity("", ge=0, le=10)  # control periods from command to motors
 
@@ -169,6 +170,15 @@ def stereo_depth(z_true: np.ndarray, fx_px: float, cfg: StereoDepthConfig, edge_
         drop |= occlusion_shadow(z, fx_px, cfg.baseline_m)
     noisy[drop] = np.nan
     return noisy
+
+
+def run_floor_friction(profile: RealismProfile, seed: int) -> float | None:
+    """The floor's friction for the run of ``seed`` (a generator of its own), or None when the
+    profile keeps the hall's."""
+    lo, hi = profile.floor_friction
+    if lo == hi == 1.0:
+        return None
+    return float(np.random.default_rng([seed, 0x666C6F6F]).uniform(lo, hi))  # "floo"
 
 
 def run_colour_gains(cfg: ColourConfig, seed: int) -> np.ndarray:

@@ -45,7 +45,7 @@ from trolleybot.sim.twin.bullet import base_frame, com_frame, link_frame, load_u
 from trolleybot.sim.twin.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.twin.hall import HallBodies, build_hall
 from trolleybot.sim.twin.people import SimPerson
-from trolleybot.sim.twin.realism import RealismProfile, colour_effects, load_realism, mount_error, run_colour_gains
+from trolleybot.sim.twin.realism import RealismProfile, colour_effects, load_realism, mount_error, run_colour_gains, run_floor_friction
 from trolleybot.sim.twin.robot import JointStates, JointTargets, SimRobot
 from trolleybot.sim.twin.trolley import SimTrolley, TrolleyTruth
 from trolleybot.sim.twin.trolley_build import TrolleyBuild
@@ -251,6 +251,9 @@ class Twin:
         rng = np.random.default_rng(seed)
         workdir = Path(self._workdir.name)
         hall = build_hall(c, scene, workdir)
+        friction = run_floor_friction(self.realism, seed)
+        if friction is not None:
+            c.changeDynamics(hall.floor, -1, lateralFriction=friction)
         start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
         robot_body = load_urdf_text(c, robot_urdf(self.robot_cfg), workdir, "robot", start.to_transform())
         robot = SimRobot(c, robot_body, self.robot_cfg, np.random.default_rng(rng.integers(2**63)))

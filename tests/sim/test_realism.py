@@ -104,3 +104,23 @@ def test_colour_effects_smear_a_turn_scale_by_the_runs_gains_and_add_noise():
         g = run_colour_gains(cfg, seed)
         assert np.all(g >= cfg.gain_range[0] * (1 - cfg.white_balance) - 1e-9) and np.all(g <= cfg.gain_range[1] * (1 + cfg.white_balance) + 1e-9)
     assert not load_realism("ideal").colour.active and cfg.active
+
+
+@pytest.mark.sim
+def test_a_slippery_floor_makes_the_wheels_slip_and_odometry_overshoot():
+    import dataclasses
+
+    from trolleybot.sim.twin.twin import Command, Twin
+
+    def overshoot(friction: float) -> float:
+        profile = dataclasses.replace(load_realism("ideal"), floor_friction=(friction, friction))
+        with Twin(realism=profile) as twin:
+            twin.reset(0, "one_trolley")
+            start = twin.truth().robot
+            for k in range(60):  # a hard start and stop: 0.8 m/s commanded at once
+                obs = twin.step(Command(0.8 if k < 30 else 0.0, 0.0))
+            true = start.inverse().compose(twin.truth().robot).x
+            return obs.odom.x - true
+
+    dry, wet = overshoot(1.0), overshoot(0.05)
+    assert abs(dry) < 0.01 and wet > abs(dry) + 0.01, (dry, wet)
