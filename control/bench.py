@@ -23,7 +23,7 @@ from trolleybot.control.controller import MotionController
 from trolleybot.control.mpc import load_control
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
-from trolleybot.planning.planner import Planner
+from trolleybot.planning.planner import Planner, PlannerTimedOut
 from trolleybot.planning.poses import (
     corral_entry,
     corral_slots,
@@ -44,7 +44,10 @@ from trolleybot.settings import (
 
 
 def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
-    """Planning times (ms) for approach and transport plans, per state space and planner."""
+    """Planning times (ms) for approach and transport plans, per state space and planner.
+
+    A plan that finds no path in the planner's time limit (a loaded machine) is a result, counted
+    in ``approach_timeouts`` / ``transport_timeouts``; its time is not in the statistics."""
     scene = load_scene(scene_name)
     robot, trolley, cfg = load_robot(), load_trolley(), load_planning()
     start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
@@ -54,19 +57,32 @@ def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
     for space, planner_name in (("reeds_shepp", "rrt_connect"), ("se2", "rrt_connect"), ("reeds_shepp", "bit_star"), ("se2", "bit_star")):
         c = dataclasses.replace(cfg, state_space=space, planner=planner_name)
         approach, transport, lengths = [], [], []
+        timeouts = {"approach": 0, "transport": 0}
         for _ in range(repeats):
             for i, p in enumerate(poses):
                 others = [trolley_obstacle(q, trolley) for j, q in enumerate(poses) if j != i]
                 planner = Planner(WorldMap(scene, others), c)
-                path = planner.plan(start, staging_pose(p, robot, trolley, c), robot_footprint(robot))
-                approach.append(path.planning_time_s)
-                lengths.append(path.length_m)
+                try:
+                    path = planner.plan(start, staging_pose(p, robot, trolley, c), robot_footprint(robot))
+                    approach.append(path.planning_time_s)
+                    lengths.append(path.length_m)
+                except PlannerTimedOut:
+                    timeouts["approach"] += 1
                 slot = slots[i % len(slots)]
                 # into the corral: a straight drive along its lane, from outside its opening
                 finish = slot.inverse().compose(corral_entry(scene)).x * -1 + 0.5
-                path = planner.plan(dock_pose(p, robot, trolley, c), release_pose(slot, robot, trolley, c), transport_footprint(robot, trolley, c.dock_gap_m), straight_finish_m=finish)
-                transport.append(path.planning_time_s)
-        out[f"{space}/{planner_name}"] = {"approach_ms": stats(approach, scale=1000), "transport_ms": stats(transport, scale=1000), "approach_length_m_median": float(np.median(lengths))}
+                try:
+                    path = planner.plan(dock_pose(p, robot, trolley, c), release_pose(slot, robot, trolley, c), transport_footprint(robot, trolley, c.dock_gap_m), straight_finish_m=finish)
+                    transport.append(path.planning_time_s)
+                except PlannerTimedOut:
+                    timeouts["transport"] += 1
+        out[f"{space}/{planner_name}"] = {
+            "approach_ms": stats(approach, scale=1000),
+            "transport_ms": stats(transport, scale=1000),
+            "approach_length_m_median": float(np.median(lengths)) if lengths else None,
+            "approach_timeouts": timeouts["approach"],
+            "transport_timeouts": timeouts["transport"],
+        }
     return out
 
 

@@ -13,6 +13,7 @@ import json
 import multiprocessing
 import os
 import shutil
+import sys
 import threading
 import time
 import traceback
@@ -113,8 +114,40 @@ def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: in
     return result
 
 
+RESULT_FIELDS = {  # what the report reads of a result, and its type
+    "name": str,
+    "success": bool,
+    "reason": str,
+    "dock_error": (dict, type(None)),
+    "dock_attempts": int,
+    "time_to_dock_s": (int, float, type(None)),
+    "collisions": list,
+    "sim_time_s": (int, float, type(None)),
+    "wall_time_s": (int, float),
+}
+ERROR_FIELDS = ("lateral_m", "longitudinal_m", "yaw_deg")
+
+
+def result_problem(result, name: str) -> str:
+    """Why ``result`` (read from disk) is not a result of scenario ``name``, or "" when it is."""
+    if not isinstance(result, dict):
+        return f"not a JSON object but a {type(result).__name__}"
+    for key, kind in RESULT_FIELDS.items():
+        if key not in result:
+            return f"no '{key}'"
+        if not isinstance(result[key], kind) or (kind is int and isinstance(result[key], bool)):
+            return f"'{key}' is {result[key]!r}"
+    if result["name"] != name:
+        return f"it is the result of '{result['name']}'"
+    e = result["dock_error"]
+    if e is not None and not all(isinstance(e.get(k), (int, float)) and not isinstance(e.get(k), bool) for k in ERROR_FIELDS):
+        return f"'dock_error' lacks {', '.join(ERROR_FIELDS)}"
+    return ""
+
+
 def load_results(out: Path, scenarios: list[Scenario], now: Provenance | None = None) -> dict[str, dict]:
-    """Results already in ``out/runs`` for these scenarios, by name (unreadable ones are redone).
+    """Results already in ``out/runs`` for these scenarios, by name. Unreadable ones, and ones
+    that are not a result (fields missing or of another type), are redone with a warning.
 
     With ``now``, a result made by other code, configs, model or scenario definition raises
     ``ProvenanceMismatch``: a resume must not mix them into one report."""
@@ -124,7 +157,12 @@ def load_results(out: Path, scenarios: list[Scenario], now: Provenance | None = 
         if p.is_file():
             try:
                 result = json.loads(p.read_text())
-            except (OSError, json.JSONDecodeError):
+            except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+                print(f"warning: {p} is not readable JSON ({type(e).__name__}): the scenario runs again", file=sys.stderr)
+                continue
+            why = result_problem(result, sc.name)
+            if why:
+                print(f"warning: {p} is not a result ({why}): the scenario runs again", file=sys.stderr)
                 continue
             if now is not None:
                 check_resume(p, result, now, scenario_hash(sc))

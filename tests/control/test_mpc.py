@@ -83,3 +83,17 @@ def test_wheel_speeds_of_a_twist():
     assert left == pytest.approx((0.4 - 0.17) / 0.08) and right == pytest.approx((0.4 + 0.17) / 0.08)
     with pytest.raises(ValueError, match="finite"):
         wheel_speeds(float("nan"), 0.0, 0.34, 0.08)
+
+
+def test_bench_plan_counts_a_timed_out_plan_instead_of_stopping(monkeypatch):
+    from trolleybot.control import bench
+    from trolleybot.planning.planner import Planner, PlannerTimedOut
+
+    def timed_out(self, *args, **kwargs):
+        raise PlannerTimedOut("no path within 1.0 s")
+
+    monkeypatch.setattr(Planner, "plan", timed_out)
+    out = bench.bench_plan(repeats=1)
+    for figures in out.values():
+        assert figures["approach_timeouts"] > 0 and figures["transport_timeouts"] == figures["approach_timeouts"]
+        assert figures["approach_ms"]["n"] == 0 and figures["approach_ms"]["median"] is None and figures["approach_length_m_median"] is None

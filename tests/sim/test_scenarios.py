@@ -18,7 +18,7 @@ from trolleybot.planning.poses import corral_slots, slot_holding
 from trolleybot.settings import load_planning, load_scene, load_trolley
 from trolleybot.sim.suites.provenance import ProvenanceMismatch, current, scenario_hash
 from trolleybot.sim.suites.report import reason_key, summarise, wilson_interval, write_report
-from trolleybot.sim.suites.runner import RESULT, _reason, load_results, repeated, result_from_report, run_suite, select
+from trolleybot.sim.suites.runner import RESULT, _reason, load_results, repeated, result_from_report, result_problem, run_suite, select
 from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, suite_names
 
 SUITES = ["clutter", "faults", "occlusion", "paper_grid"]
@@ -249,6 +249,26 @@ def test_a_suite_resumes_from_the_results_on_disk(tmp_path):
     assert code == 0
     assert json.loads((tmp_path / "suite.json").read_text())["successes"] == 2
     assert json.loads((tmp_path / "suite.json").read_text())["provenance"]["code_sha256"] == current().code_sha256
+
+
+@pytest.mark.parametrize(
+    "bad",
+    ['{"name": "x"}', "[1, 2]", '{"success": "yes"}', "\udcff", '{"not": "a result"}'],
+    ids=["fields-missing", "a-list", "wrong-type", "not-utf8", "other-keys"],
+)
+def test_a_result_file_that_is_not_a_result_is_redone_with_a_warning(tmp_path, bad, capsys):
+    scenarios = select(expand(load_suite("paper_grid")), limit=2)
+    _on_disk(tmp_path, scenarios[0], current().as_dict())
+    d = tmp_path / "runs" / scenarios[1].name
+    d.mkdir(parents=True)
+    (d / RESULT).write_bytes(bad.encode("utf-8", "surrogateescape"))
+    done = load_results(tmp_path, scenarios, current())
+    assert set(done) == {scenarios[0].name}
+    assert "runs again" in capsys.readouterr().err
+    good = json.loads((tmp_path / "runs" / scenarios[0].name / RESULT).read_text())
+    assert result_problem(good, scenarios[0].name) == ""
+    assert "result of" in result_problem(good, "another")
+    assert "dock_error" in result_problem({**good, "dock_error": {"lateral_m": 0.0}}, scenarios[0].name)
 
 
 @pytest.mark.parametrize("changed", ["config_sha256", "code_sha256", "model_sha256", "scenario", "none recorded"])
