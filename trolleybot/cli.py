@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -38,6 +39,36 @@ examples:
   trolleybot scenarios run paper_grid --workers 2   docking accuracy over the paper's grid
 """
 
+
+
+def _whole(low: int, high: int | None = None):
+    """An argparse type: a whole number within ``[low, high]``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+        if value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"must be {f'from {low} to {high}' if high is not None else f'{low} or more'}, got {value}")
+        return value
+
+    return parse
+
+
+def _number(low: float, strict: bool = True):
+    """An argparse type: a finite number above ``low`` (or from ``low`` when not ``strict``)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+        if not math.isfinite(value) or value < low or (strict and value == low):
+            raise argparse.ArgumentTypeError(f"must be a finite number {'above' if strict else 'of at least'} {low:g}, got {text}")
+        return value
+
+    return parse
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     from trolleybot.sim.missions.demo import run_demo
@@ -419,17 +450,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     mission = sub.add_parser("mission", help="collect every trolley of a scene in the twin, UMCP perception in the loop; write mission.json, a trajectory plot and camera snapshots")
     mission.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default, embedded in the package)")
-    mission.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    mission.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
     mission.add_argument("--out", default="out/mission", help="report folder (default: out/mission)")
     mission.add_argument("--model", default=None, help="ONNX model with its card beside it (default: the shipped models/umcp.onnx)")
-    mission.add_argument("--max-sim-s", type=float, default=900.0, help="abort after this much sim time (default: 900)")
+    mission.add_argument("--max-sim-s", type=_number(0.0), default=900.0, help="abort after this much sim time (default: 900)")
     mission.add_argument("--quiet", action="store_true", help="no live progress line")
     mission.add_argument("--realism", default="ideal", choices=["ideal", "d435i"], help="how kind the twin is (config/realism.yaml; default: ideal)")
     mission.set_defaults(func=_cmd_mission)
 
     demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
     demo.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default)")
-    demo.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    demo.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     demo.set_defaults(func=_cmd_demo)
 
@@ -437,10 +468,10 @@ def build_parser() -> argparse.ArgumentParser:
     dataset_sub = dataset.add_subparsers(dest="dataset", metavar="ACTION", required=True)
     render = dataset_sub.add_parser("render", help="render labelled images (COCO keypoints); resumable, deterministic per seed")
     render.add_argument("--out", required=True, help="dataset folder (e.g. data/trolleys)")
-    render.add_argument("--count", type=int, required=True, help="number of images")
-    render.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    render.add_argument("--workers", type=int, default=2, help="worker processes (default: 2)")
-    render.add_argument("--block-size", type=int, default=50, help="images per staged scene (default: 50)")
+    render.add_argument("--count", type=_whole(1), required=True, help="number of images")
+    render.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
+    render.add_argument("--workers", type=_whole(1), default=2, help="worker processes (default: 2)")
+    render.add_argument("--block-size", type=_whole(1), default=50, help="images per staged scene (default: 50)")
     render.add_argument("--quiet", action="store_true", help="no progress bar")
     render.set_defaults(func=_cmd_dataset_render)
     check = dataset_sub.add_parser("check", help="integrity check and a statistics report (Markdown + PNG histograms)")
@@ -452,13 +483,13 @@ def build_parser() -> argparse.ArgumentParser:
     pack.add_argument("--out", required=True, help="new folder for the pack")
     pack.add_argument("--input", default="384x288", help="WIDTHxHEIGHT the frames are scaled to (default: 384x288)")
     pack.add_argument("--limit", nargs="*", default=None, help="SPLIT=N: keep the first N images of a split (default: all)")
-    pack.add_argument("--quality", type=int, default=85, help="JPEG quality (default: 85)")
+    pack.add_argument("--quality", type=_whole(1, 100), default=85, help="JPEG quality (default: 85)")
     pack.set_defaults(func=_cmd_dataset_pack)
     show = dataset_sub.add_parser("show", help="contact sheet PNG with boxes, keypoints and yaw arrows")
     show.add_argument("dir", help="dataset folder")
-    show.add_argument("--n", type=int, default=16, help="images on the sheet (default: 16)")
+    show.add_argument("--n", type=_whole(1), default=16, help="images on the sheet (default: 16)")
     show.add_argument("--split", default="train", choices=["train", "val", "test", "unseen_family"])
-    show.add_argument("--seed", type=int, default=0, help="which images (default: 0)")
+    show.add_argument("--seed", type=_whole(0), default=0, help="which images (default: 0)")
     show.add_argument("--family", default=None, help="only images with a trolley of this build family (default: every family in turn)")
     show.add_argument("--out", default=None, help="PNG path (default: DIR/contact_sheet_SPLIT.png)")
     show.set_defaults(func=_cmd_dataset_show)
@@ -468,9 +499,9 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--out", default="runs/umcp", help="run folder: checkpoints, log.csv, curves.png (default: runs/umcp)")
     tr.add_argument("--variant", default="umcp", help="registered variant: umcp, baseline, ofem, umcp-camera-yaw (default: umcp)")
     tr.add_argument("--input", default="384x288", help="network input WIDTHxHEIGHT, multiples of 32 (default: 384x288)")
-    tr.add_argument("--batch", type=int, default=16)
-    tr.add_argument("--stage1-epochs", type=int, default=6, help="most epochs of stage 1, detection + keypoints (default: 6)")
-    tr.add_argument("--stage2-epochs", type=int, default=3, help="most epochs of stage 2, yaw (default: 3)")
+    tr.add_argument("--batch", type=_whole(1), default=16)
+    tr.add_argument("--stage1-epochs", type=_whole(1), default=6, help="most epochs of stage 1, detection + keypoints (default: 6)")
+    tr.add_argument("--stage2-epochs", type=_whole(1), default=3, help="most epochs of stage 2, yaw (default: 3)")
     tr.add_argument("--stages", default="1,2", help="stages to run (default: 1,2)")
     tr.add_argument("--init", default=None, help="stage-1 checkpoint to start stage 2 from (ablations)")
     tr.add_argument(
@@ -479,14 +510,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="start from these weights with a fresh schedule: a weights file (models/umcp_weights.pt), an exported .onnx or a checkpoint",
     )
     tr.add_argument("--device", default="auto", choices=["auto", "cpu", "cuda"], help="training device; auto: CUDA where there is one (default: auto)")
-    tr.add_argument("--workers", type=int, default=0, help="processes building augmented batches; 0: one thread beside the step (default: 0)")
+    tr.add_argument("--workers", type=_whole(0), default=0, help="processes building augmented batches; 0: one thread beside the step (default: 0)")
     tr.add_argument("--optimizer", default="adamw", choices=["adamw", "sgd"], help="stage-1 optimiser (default: adamw)")
     tr.add_argument("--schedule", default="cosine", choices=["cosine", "onecycle"], help="stage-1 learning-rate schedule (default: cosine)")
-    tr.add_argument("--augment", type=float, default=1.0, help="photometric augmentation strength, 0 for none (default: 1)")
-    tr.add_argument("--patience", type=int, default=3, help="epochs without a better validation fitness before a stage stops (default: 3)")
-    tr.add_argument("--time-budget-min", type=float, default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
+    tr.add_argument("--augment", type=_number(0.0, strict=False), default=1.0, help="photometric augmentation strength, 0 for none (default: 1)")
+    tr.add_argument("--patience", type=_whole(1), default=3, help="epochs without a better validation fitness before a stage stops (default: 3)")
+    tr.add_argument("--time-budget-min", type=_number(0.0), default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
     tr.add_argument("--export", default=None, help="export the trained model to this ONNX file at the end")
-    tr.add_argument("--lr", type=float, default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")
+    tr.add_argument("--lr", type=_number(0.0), default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")
     tr.add_argument(
         "--precision",
         default="auto",
@@ -494,8 +525,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="bf16 autocast or fp32; auto: bf16 only where the CPU has it in hardware (AVX512-BF16, AMX), it is several times slower emulated (default: auto)",
     )
     tr.add_argument("--ablation", action="store_true", help="stage 2 also trains the other variants' orientation branches (ablation)")
-    tr.add_argument("--limit-train", type=int, default=None, help="use only the first N training images")
-    tr.add_argument("--seed", type=int, default=0)
+    tr.add_argument("--limit-train", type=_whole(1), default=None, help="use only the first N training images")
+    tr.add_argument("--seed", type=_whole(0), default=0)
     tr.add_argument("--resume", action="store_true", help="continue from OUT/last.pt")
     tr.add_argument("--quiet", action="store_true", help="no progress bar")
     tr.set_defaults(func=_cmd_train)
@@ -523,8 +554,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--out", default="out/evaluate", help="report folder (default: out/evaluate)")
     ev.add_argument("--ablation", nargs="*", default=[], help="more ONNX models for the ablation table")
     ev.add_argument("--split", default="test", choices=["train", "val", "test"])
-    ev.add_argument("--threads", type=int, default=2, help="onnxruntime threads (default: 2)")
-    ev.add_argument("--limit", type=int, default=None, help="only the first N images")
+    ev.add_argument("--threads", type=_whole(1), default=2, help="onnxruntime threads (default: 2)")
+    ev.add_argument("--limit", type=_whole(1), default=None, help="only the first N images")
     ev.add_argument("--card", default=None, help="also write the model card here (e.g. models/umcp.md)")
     ev.add_argument("--run", default=None, help="training run folder for the card (e.g. runs/umcp)")
     ev.set_defaults(func=_cmd_evaluate)
@@ -540,19 +571,19 @@ def build_parser() -> argparse.ArgumentParser:
     sc_sub = sc.add_subparsers(dest="scenarios", metavar="ACTION", required=True)
     scr = sc_sub.add_parser("run", help="run a suite's scenarios in parallel workers (resumable); report as JSON, Markdown and PNG")
     scr.add_argument("file", help="a shipped suite's name (paper_grid, occlusion, clutter, faults) or a suite YAML file")
-    scr.add_argument("--workers", type=int, default=2, help="parallel worker processes (default: 2)")
+    scr.add_argument("--workers", type=_whole(1), default=2, help="parallel worker processes (default: 2)")
     scr.add_argument("--out", default=None, help="output folder (default: out/scenarios/<suite>)")
     scr.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
     scr.add_argument("--only", nargs="+", default=None, metavar="NAME", help="run only these scenarios")
     scr.add_argument("--ci", action="store_true", help="run only the suite's CI subset")
-    scr.add_argument("--limit", type=int, default=None, help="run only the first N selected scenarios")
+    scr.add_argument("--limit", type=_whole(1), default=None, help="run only the first N selected scenarios")
     scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
     scr.add_argument("--realism", default="ideal", choices=["ideal", "d435i"], help="how kind the twin is (config/realism.yaml; default: ideal)")
-    scr.add_argument("--repeats", type=int, default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
+    scr.add_argument("--repeats", type=_whole(1), default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
     scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")
-    scg.add_argument("--seed", type=int, required=True, help="the draw's seed")
-    scg.add_argument("--count", type=int, default=40, help="scenes (default: 40)")
+    scg.add_argument("--seed", type=_whole(0), required=True, help="the draw's seed")
+    scg.add_argument("--count", type=_whole(1), default=40, help="scenes (default: 40)")
     scg.add_argument("--out", required=True, help="the suite file to write (YAML)")
     scg.set_defaults(func=_cmd_scenarios_generate)
     scl = sc_sub.add_parser("list", help="the shipped suites and their scenario counts")
@@ -571,48 +602,48 @@ def build_parser() -> argparse.ArgumentParser:
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
     bpl = bench_sub.add_parser("plan", help="OMPL planning times (approach, transport) and MPC solve times at N=20/40")
     bpl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
-    bpl.add_argument("--repeats", type=int, default=10, help="plans per trolley and state space (default: 10)")
+    bpl.add_argument("--repeats", type=_whole(1), default=10, help="plans per trolley and state space (default: 10)")
     bpl.set_defaults(func=_cmd_bench_plan)
     bd = bench_sub.add_parser("dock", help="docking in the twin from a grid of staging offsets (needs --oracle)")
     bd.add_argument("--oracle", action="store_true", help="target the true trolley pose (control alone, camera off)")
     bd.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
-    bd.add_argument("--seed", type=int, default=0)
+    bd.add_argument("--seed", type=_whole(0), default=0)
     bd.set_defaults(func=_cmd_bench_dock)
     bl = bench_sub.add_parser("localise", help="the paper's localisation grid in the twin: MAE / RMSE per method")
     bl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
     bl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
-    bl.add_argument("--seed", type=int, default=0)
+    bl.add_argument("--seed", type=_whole(0), default=0)
     bl.set_defaults(func=_cmd_bench_localise)
     bp = bench_sub.add_parser("perceive", help="per-frame perception latency (preprocess, inference, decode, geometry)")
     bp.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
     bp.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
-    bp.add_argument("--frames", type=int, default=60)
-    bp.add_argument("--seed", type=int, default=0)
-    bp.add_argument("--threads", type=int, default=2, help="onnxruntime intra-op threads (default: 2)")
+    bp.add_argument("--frames", type=_whole(1), default=60)
+    bp.add_argument("--seed", type=_whole(0), default=0)
+    bp.add_argument("--threads", type=_whole(1), default=2, help="onnxruntime intra-op threads (default: 2)")
     bp.add_argument("--no-spinning", action="store_true", help="session.intra_op.allow_spinning = 0: idle threads sleep instead of spinning")
     bp.add_argument("--sweep", action="store_true", help="also time 1 and 2 threads with spinning on and off, in turn")
     bp.set_defaults(func=_cmd_bench_perceive)
     btr = bench_sub.add_parser("train", help="UMCP stage-1 training steps: fp32 against bf16 autocast on this CPU")
     btr.add_argument("--out", default="out/bench", help="output folder for train.json (default: out/bench)")
     btr.add_argument("--input", default="384x288", help="network input WIDTHxHEIGHT (default: 384x288)")
-    btr.add_argument("--batch", type=int, default=16)
-    btr.add_argument("--steps", type=int, default=4, help="steps per precision, the first a warm-up (default: 4)")
+    btr.add_argument("--batch", type=_whole(1), default=16)
+    btr.add_argument("--steps", type=_whole(1), default=4, help="steps per precision, the first a warm-up (default: 4)")
     btr.set_defaults(func=_cmd_bench_train)
     brc = bench_sub.add_parser("recipes", help="accuracy per CPU-hour: registered training recipes for equal time each, scored side by side")
     brc.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
     brc.add_argument("--out", default="out/recipes", help="output folder: one run per recipe, recipes.{json,md} (default: out/recipes)")
-    brc.add_argument("--minutes", type=float, default=15.0, help="wall minutes of training per recipe (default: 15)")
+    brc.add_argument("--minutes", type=_number(0.0), default=15.0, help="wall minutes of training per recipe (default: 15)")
     brc.add_argument("--recipes", nargs="+", default=None, help="recipe names (default: all registered)")
-    brc.add_argument("--threads", type=int, default=2)
-    brc.add_argument("--seed", type=int, default=0)
+    brc.add_argument("--threads", type=_whole(1), default=2)
+    brc.add_argument("--seed", type=_whole(0), default=0)
     brc.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
     brc.set_defaults(func=_cmd_bench_recipes)
     sim = bench_sub.add_parser("sim", help="twin: render ms per frame, physics us per step, real-time factor")
     sim.add_argument("--out", default="out/bench", help="output folder for sim.json (default: out/bench)")
-    sim.add_argument("--frames", type=int, default=30, help="frames to time per renderer (default: 30)")
-    sim.add_argument("--sim-seconds", type=float, default=20.0, help="sim time for the real-time factor (default: 20)")
+    sim.add_argument("--frames", type=_whole(1), default=30, help="frames to time per renderer (default: 30)")
+    sim.add_argument("--sim-seconds", type=_number(0.0), default=20.0, help="sim time for the real-time factor (default: 20)")
     sim.add_argument("--scene", default="default", help="scene (default: default)")
-    sim.add_argument("--seed", type=int, default=0)
+    sim.add_argument("--seed", type=_whole(0), default=0)
     sim.set_defaults(func=_cmd_bench_sim)
     return parser
 
