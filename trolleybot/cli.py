@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -70,6 +71,34 @@ def _number(low: float, strict: bool = True):
 
     return parse
 
+
+def _writable_from(path: Path) -> Path | None:
+    """The nearest existing folder at or above ``path`` if we may create things in it, else None."""
+    for anc in (path, *path.parents):
+        if anc.exists():
+            return anc if anc.is_dir() and os.access(anc, os.W_OK | os.X_OK) else None
+    return None
+
+
+def _out_folder(text: str) -> str:
+    """An argparse type: a folder to write into (it may not exist yet; it must not be a file)."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a file; a folder is expected")
+    if _writable_from(path) is None:
+        raise argparse.ArgumentTypeError(f"{text} cannot be written: no permission, or a file stands where a folder is needed")
+    return text
+
+
+def _out_file(text: str) -> str:
+    """An argparse type: a file to write (its folder may not exist yet; it must not be a folder)."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder; a file name is expected")
+    if _writable_from(path.parent) is None:
+        raise argparse.ArgumentTypeError(f"{text} cannot be written: no permission, or a file stands where a folder is needed")
+    return text
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from trolleybot.sim.missions.demo import run_demo
 
@@ -124,10 +153,7 @@ def _cmd_scenarios_run(args: argparse.Namespace) -> int:
 def _cmd_scenarios_generate(args: argparse.Namespace) -> int:
     from trolleybot.sim.suites.generate import write_generated
 
-    out = Path(args.out)
-    if out.is_dir():
-        raise ValueError(f"--out {out} is a folder; give the suite file to write, e.g. {out / f'generated_s{args.seed}.yaml'}")
-    path = write_generated(args.seed, args.count, out)
+    path = write_generated(args.seed, args.count, Path(args.out))
     print(f"wrote {path}: {args.count} scenes from seed {args.seed}; run them with: trolleybot scenarios run {path}")
     return 0
 
@@ -451,7 +477,7 @@ def build_parser() -> argparse.ArgumentParser:
     mission = sub.add_parser("mission", help="collect every trolley of a scene in the twin, UMCP perception in the loop; write mission.json, a trajectory plot and camera snapshots")
     mission.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default, embedded in the package)")
     mission.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
-    mission.add_argument("--out", default="out/mission", help="report folder (default: out/mission)")
+    mission.add_argument("--out", type=_out_folder, default="out/mission", help="report folder (default: out/mission)")
     mission.add_argument("--model", default=None, help="ONNX model with its card beside it (default: the shipped models/umcp.onnx)")
     mission.add_argument("--max-sim-s", type=_number(0.0), default=900.0, help="abort after this much sim time (default: 900)")
     mission.add_argument("--quiet", action="store_true", help="no live progress line")
@@ -461,13 +487,13 @@ def build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
     demo.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default)")
     demo.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
-    demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    demo.add_argument("--out", type=_out_folder, default="out/demo", help="output folder (default: out/demo)")
     demo.set_defaults(func=_cmd_demo)
 
     dataset = sub.add_parser("dataset", help="render and inspect the synthetic trolley dataset")
     dataset_sub = dataset.add_subparsers(dest="dataset", metavar="ACTION", required=True)
     render = dataset_sub.add_parser("render", help="render labelled images (COCO keypoints); resumable, deterministic per seed")
-    render.add_argument("--out", required=True, help="dataset folder (e.g. data/trolleys)")
+    render.add_argument("--out", type=_out_folder, required=True, help="dataset folder (e.g. data/trolleys)")
     render.add_argument("--count", type=_whole(1), required=True, help="number of images")
     render.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
     render.add_argument("--workers", type=_whole(1), default=2, help="worker processes (default: 2)")
@@ -476,11 +502,11 @@ def build_parser() -> argparse.ArgumentParser:
     render.set_defaults(func=_cmd_dataset_render)
     check = dataset_sub.add_parser("check", help="integrity check and a statistics report (Markdown + PNG histograms)")
     check.add_argument("dir", help="dataset folder")
-    check.add_argument("--out", default=None, help="report folder (default: DIR/report)")
+    check.add_argument("--out", type=_out_folder, default=None, help="report folder (default: DIR/report)")
     check.set_defaults(func=_cmd_dataset_check)
     pack = dataset_sub.add_parser("pack", help="a copy that travels: frames scaled to the network input, the first N images per split")
     pack.add_argument("dir", help="dataset folder")
-    pack.add_argument("--out", required=True, help="new folder for the pack")
+    pack.add_argument("--out", type=_out_folder, required=True, help="new folder for the pack")
     pack.add_argument("--input", default="384x288", help="WIDTHxHEIGHT the frames are scaled to (default: 384x288)")
     pack.add_argument("--limit", nargs="*", default=None, help="SPLIT=N: keep the first N images of a split (default: all)")
     pack.add_argument("--quality", type=_whole(1, 100), default=85, help="JPEG quality (default: 85)")
@@ -491,12 +517,12 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--split", default="train", choices=["train", "val", "test", "unseen_family"])
     show.add_argument("--seed", type=_whole(0), default=0, help="which images (default: 0)")
     show.add_argument("--family", default=None, help="only images with a trolley of this build family (default: every family in turn)")
-    show.add_argument("--out", default=None, help="PNG path (default: DIR/contact_sheet_SPLIT.png)")
+    show.add_argument("--out", type=_out_file, default=None, help="PNG path (default: DIR/contact_sheet_SPLIT.png)")
     show.set_defaults(func=_cmd_dataset_show)
 
     tr = sub.add_parser("train", help="train the UMCP network (two stages, checkpoints every epoch, --resume)")
     tr.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
-    tr.add_argument("--out", default="runs/umcp", help="run folder: checkpoints, log.csv, curves.png (default: runs/umcp)")
+    tr.add_argument("--out", type=_out_folder, default="runs/umcp", help="run folder: checkpoints, log.csv, curves.png (default: runs/umcp)")
     tr.add_argument("--variant", default="umcp", help="registered variant: umcp, baseline, ofem, umcp-camera-yaw (default: umcp)")
     tr.add_argument("--input", default="384x288", help="network input WIDTHxHEIGHT, multiples of 32 (default: 384x288)")
     tr.add_argument("--batch", type=_whole(1), default=16)
@@ -535,7 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
     wt_sub = wt.add_subparsers(dest="weights_cmd", required=True)
     wfo = wt_sub.add_parser("from-onnx", help="recover torch weights from an exported model (folded batch norms come back exact)")
     wfo.add_argument("model", help="exported .onnx model")
-    wfo.add_argument("--out", required=True, help="weights file to write")
+    wfo.add_argument("--out", type=_out_file, required=True, help="weights file to write")
     wfo.add_argument("--legs", default=None, help="JSON list of the training legs that made the model")
     wfo.set_defaults(func=_cmd_weights)
     wsh = wt_sub.add_parser("show", help="print a weights file's variant, input and training legs")
@@ -544,14 +570,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     ex = sub.add_parser("export", help="export a checkpoint to static-shape ONNX (opset 17) with metadata")
     ex.add_argument("checkpoint", help="training checkpoint, e.g. runs/umcp/best.pt")
-    ex.add_argument("--out", default="models/umcp.onnx", help="ONNX path (default: models/umcp.onnx)")
+    ex.add_argument("--out", type=_out_file, default="models/umcp.onnx", help="ONNX path (default: models/umcp.onnx)")
     ex.add_argument("--input", default=None, help="input WIDTHxHEIGHT (default: the training input)")
     ex.set_defaults(func=_cmd_export)
 
     ev = sub.add_parser("evaluate", help="the paper's tables for an ONNX model on a dataset split (Markdown + JSON)")
     ev.add_argument("--data", required=True, help="dataset folder")
     ev.add_argument("--model", default="models/umcp.onnx", help="ONNX model (default: models/umcp.onnx)")
-    ev.add_argument("--out", default="out/evaluate", help="report folder (default: out/evaluate)")
+    ev.add_argument("--out", type=_out_folder, default="out/evaluate", help="report folder (default: out/evaluate)")
     ev.add_argument("--ablation", nargs="*", default=[], help="more ONNX models for the ablation table")
     ev.add_argument("--split", default="test", choices=["train", "val", "test"])
     ev.add_argument("--threads", type=_whole(1), default=2, help="onnxruntime threads (default: 2)")
@@ -564,7 +590,7 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("image", help="RGB image file (PNG or JPEG), the robot camera's size")
     pc.add_argument("--depth", default=None, help="depth: .npy float metres or 16-bit PNG millimetres")
     pc.add_argument("--model", default=None, help="ONNX model (default: the shipped models/umcp.onnx)")
-    pc.add_argument("--out", default="out/perceive", help="folder for the annotated PNG (default: out/perceive)")
+    pc.add_argument("--out", type=_out_folder, default="out/perceive", help="folder for the annotated PNG (default: out/perceive)")
     pc.set_defaults(func=_cmd_perceive)
 
     sc = sub.add_parser("scenarios", help="scenario suites of docking accuracy (config/scenarios)")
@@ -572,7 +598,7 @@ def build_parser() -> argparse.ArgumentParser:
     scr = sc_sub.add_parser("run", help="run a suite's scenarios in parallel workers (resumable); report as JSON, Markdown and PNG")
     scr.add_argument("file", help="a shipped suite's name (paper_grid, occlusion, clutter, faults) or a suite YAML file")
     scr.add_argument("--workers", type=_whole(1), default=2, help="parallel worker processes (default: 2)")
-    scr.add_argument("--out", default=None, help="output folder (default: out/scenarios/<suite>)")
+    scr.add_argument("--out", type=_out_folder, default=None, help="output folder (default: out/scenarios/<suite>)")
     scr.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
     scr.add_argument("--only", nargs="+", default=None, metavar="NAME", help="run only these scenarios")
     scr.add_argument("--ci", action="store_true", help="run only the suite's CI subset")
@@ -584,7 +610,7 @@ def build_parser() -> argparse.ArgumentParser:
     scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")
     scg.add_argument("--seed", type=_whole(0), required=True, help="the draw's seed")
     scg.add_argument("--count", type=_whole(1), default=40, help="scenes (default: 40)")
-    scg.add_argument("--out", required=True, help="the suite file to write (YAML)")
+    scg.add_argument("--out", type=_out_file, required=True, help="the suite file to write (YAML)")
     scg.set_defaults(func=_cmd_scenarios_generate)
     scl = sc_sub.add_parser("list", help="the shipped suites and their scenario counts")
     scl.set_defaults(func=_cmd_scenarios_list)
@@ -601,21 +627,21 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
     bench_sub = bench.add_subparsers(dest="bench", metavar="BENCH", required=True)
     bpl = bench_sub.add_parser("plan", help="OMPL planning times (approach, transport) and MPC solve times at N=20/40")
-    bpl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bpl.add_argument("--out", type=_out_folder, default="out/bench", help="output folder (default: out/bench)")
     bpl.add_argument("--repeats", type=_whole(1), default=10, help="plans per trolley and state space (default: 10)")
     bpl.set_defaults(func=_cmd_bench_plan)
     bd = bench_sub.add_parser("dock", help="docking in the twin from a grid of staging offsets (needs --oracle)")
     bd.add_argument("--oracle", action="store_true", help="target the true trolley pose (control alone, camera off)")
-    bd.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bd.add_argument("--out", type=_out_folder, default="out/bench", help="output folder (default: out/bench)")
     bd.add_argument("--seed", type=_whole(0), default=0)
     bd.set_defaults(func=_cmd_bench_dock)
     bl = bench_sub.add_parser("localise", help="the paper's localisation grid in the twin: MAE / RMSE per method")
-    bl.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bl.add_argument("--out", type=_out_folder, default="out/bench", help="output folder (default: out/bench)")
     bl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
     bl.add_argument("--seed", type=_whole(0), default=0)
     bl.set_defaults(func=_cmd_bench_localise)
     bp = bench_sub.add_parser("perceive", help="per-frame perception latency (preprocess, inference, decode, geometry)")
-    bp.add_argument("--out", default="out/bench", help="output folder (default: out/bench)")
+    bp.add_argument("--out", type=_out_folder, default="out/bench", help="output folder (default: out/bench)")
     bp.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
     bp.add_argument("--frames", type=_whole(1), default=60)
     bp.add_argument("--seed", type=_whole(0), default=0)
@@ -624,14 +650,14 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--sweep", action="store_true", help="also time 1 and 2 threads with spinning on and off, in turn")
     bp.set_defaults(func=_cmd_bench_perceive)
     btr = bench_sub.add_parser("train", help="UMCP stage-1 training steps: fp32 against bf16 autocast on this CPU")
-    btr.add_argument("--out", default="out/bench", help="output folder for train.json (default: out/bench)")
+    btr.add_argument("--out", type=_out_folder, default="out/bench", help="output folder for train.json (default: out/bench)")
     btr.add_argument("--input", default="384x288", help="network input WIDTHxHEIGHT (default: 384x288)")
     btr.add_argument("--batch", type=_whole(1), default=16)
     btr.add_argument("--steps", type=_whole(1), default=4, help="steps per precision, the first a warm-up (default: 4)")
     btr.set_defaults(func=_cmd_bench_train)
     brc = bench_sub.add_parser("recipes", help="accuracy per CPU-hour: registered training recipes for equal time each, scored side by side")
     brc.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
-    brc.add_argument("--out", default="out/recipes", help="output folder: one run per recipe, recipes.{json,md} (default: out/recipes)")
+    brc.add_argument("--out", type=_out_folder, default="out/recipes", help="output folder: one run per recipe, recipes.{json,md} (default: out/recipes)")
     brc.add_argument("--minutes", type=_number(0.0), default=15.0, help="wall minutes of training per recipe (default: 15)")
     brc.add_argument("--recipes", nargs="+", default=None, help="recipe names (default: all registered)")
     brc.add_argument("--threads", type=_whole(1), default=2)
@@ -639,7 +665,7 @@ def build_parser() -> argparse.ArgumentParser:
     brc.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
     brc.set_defaults(func=_cmd_bench_recipes)
     sim = bench_sub.add_parser("sim", help="twin: render ms per frame, physics us per step, real-time factor")
-    sim.add_argument("--out", default="out/bench", help="output folder for sim.json (default: out/bench)")
+    sim.add_argument("--out", type=_out_folder, default="out/bench", help="output folder for sim.json (default: out/bench)")
     sim.add_argument("--frames", type=_whole(1), default=30, help="frames to time per renderer (default: 30)")
     sim.add_argument("--sim-seconds", type=_number(0.0), default=20.0, help="sim time for the real-time factor (default: 20)")
     sim.add_argument("--scene", default="default", help="scene (default: default)")
@@ -660,6 +686,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except (ValueError, FileNotFoundError) as e:
         print(f"trolleybot: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # a place that cannot be written or read: name it, no traceback
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"trolleybot: {where}{e.strerror or e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("trolleybot: interrupted", file=sys.stderr)

@@ -52,7 +52,9 @@ def test_generate_writes_a_suite_file_that_runs_like_any_other(tmp_path, capsys)
     suite = load_suite(out)
     assert suite.name == "generated_s3" and len(expand(suite)) == 6 and suite.bars.success_rate == 0.95
     assert "trolleybot scenarios run" in capsys.readouterr().out
-    assert main(["scenarios", "generate", "--seed", "3", "--count", "0", "--out", str(out)]) == 2
-    assert main(["scenarios", "generate", "--seed", "3", "--out", str(tmp_path)]) == 2
-    assert "is a folder" in capsys.readouterr().err
+    for bad in (["--count", "0", "--out", str(out)], ["--out", str(tmp_path)]):
+        with pytest.raises(SystemExit) as info:
+            main(["scenarios", "generate", "--seed", "3", *bad])
+        assert info.value.code == 2
+    assert "is a folder; a file name is expected" in capsys.readouterr().err
     assert not math.isnan(suite.max_sim_s)

@@ -32,3 +32,18 @@ def test_a_number_out_of_its_range_is_refused_at_parse_time(argv, message, capsy
         main(argv)
     assert info.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_an_out_that_cannot_be_written_is_refused_at_parse_time(tmp_path, capsys):
+    a_file = tmp_path / "taken"
+    a_file.write_text("keep me")
+    for argv, message in (
+        (["mission", "--out", str(a_file)], "is a file; a folder is expected"),
+        (["dataset", "render", "--out", str(a_file / "data"), "--count", "5"], "cannot be written"),
+        (["scenarios", "run", "faults", "--out", str(a_file)], "is a file; a folder is expected"),
+        (["dataset", "show", str(tmp_path), "--out", str(tmp_path)], "is a folder; a file name is expected"),
+    ):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 2 and message in capsys.readouterr().err
+    assert a_file.read_text() == "keep me"
