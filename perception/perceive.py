@@ -26,6 +26,11 @@ from trolleybot.report import report_header, write_json
 from trolleybot.settings import KEYPOINT_NAMES, load_camera, load_robot
 
 
+def camera_from_file(path: Path) -> PinholeCamera:
+    """The camera of ``path`` (a file in ``config/camera.yaml``'s format) on the robot's mount."""
+    return PinholeCamera.from_config(load_camera(path), load_robot().camera_mount)
+
+
 def default_camera() -> PinholeCamera:
     """The robot's camera from config (intrinsics and mount)."""
     return PinholeCamera.from_config(load_camera(), load_robot().camera_mount)
@@ -63,7 +68,13 @@ def read_depth(path: Path) -> np.ndarray:
 
 
 def perceive(image: np.ndarray, detector: Detector, camera: PinholeCamera, depth: np.ndarray | None = None) -> tuple[list[Detection], list[TrolleyPose | None], list[RearPlaneResult | None]]:
-    """Detections, their keypoint poses (None where the geometry gave none) and rear-plane results."""
+    """Detections, their keypoint poses (None where the geometry gave none) and rear-plane results.
+
+    The image must be of the camera's size: the geometry reads pixels through its intrinsics, and
+    an image of another size (or resized) would put trolleys where they are not."""
+    h, w = image.shape[:2]
+    if (w, h) != (camera.width, camera.height):
+        raise ImageError(f"the image is {w}x{h} but the camera model is {camera.width}x{camera.height}: give the camera of this image (perceive --camera FILE, a camera.yaml for it)")
     if depth is not None:
         check_depth(depth, camera)
         if image.shape[:2] != depth.shape:

@@ -369,6 +369,7 @@ def _cmd_perceive(args: argparse.Namespace) -> int:
     from trolleybot.perception.detector import Detector
     from trolleybot.perception.perceive import (
         annotate,
+        camera_from_file,
         default_camera,
         perceive,
         read_depth,
@@ -379,7 +380,8 @@ def _cmd_perceive(args: argparse.Namespace) -> int:
     image = read_image(Path(args.image))
     depth = read_depth(Path(args.depth)) if args.depth else None
     detector = Detector(args.model)
-    records = to_json(*perceive(image, detector, default_camera(), depth))
+    camera = camera_from_file(Path(args.camera)) if args.camera else default_camera()
+    records = to_json(*perceive(image, detector, camera, depth))
     print(json.dumps({"image": args.image, "trolleys": records}, indent=2))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -591,6 +593,7 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("--depth", default=None, help="depth: .npy float metres or 16-bit PNG millimetres")
     pc.add_argument("--model", default=None, help="ONNX model (default: the shipped models/umcp.onnx)")
     pc.add_argument("--out", type=_out_folder, default="out/perceive", help="folder for the annotated PNG (default: out/perceive)")
+    pc.add_argument("--camera", default=None, help="the camera of the image: a file in config/camera.yaml's format (default: the robot's 640x480 camera)")
     pc.set_defaults(func=_cmd_perceive)
 
     sc = sub.add_parser("scenarios", help="scenario suites of docking accuracy (config/scenarios)")

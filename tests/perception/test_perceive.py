@@ -72,6 +72,25 @@ def test_perceive_cli_prints_json_and_writes_a_png(frame, tmp_path, capsys):
     assert (tmp_path / "out" / "frame_perceived.png").is_file()
 
 
+def test_an_image_of_another_size_needs_its_camera_and_then_localises_the_same(frame, tmp_path, capsys):
+    import yaml
+
+    from trolleybot.config import config_path
+
+    image, truth = frame
+    big = cv2.resize(cv2.cvtColor(image.rgb, cv2.COLOR_RGB2BGR), (1280, 960), interpolation=cv2.INTER_LINEAR)
+    path = tmp_path / "big.png"
+    cv2.imwrite(str(path), big)
+    assert main(["perceive", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert "the image is 1280x960 but the camera model is 640x480" in capsys.readouterr().err
+    cam = yaml.safe_load(config_path("camera.yaml").read_text())
+    cam.update(width_px=1280, height_px=960, fx_px=2 * cam["fx_px"], fy_px=2 * cam["fy_px"], cx_px=2 * cam["cx_px"], cy_px=2 * cam["cy_px"])
+    (tmp_path / "big_camera.yaml").write_text(yaml.safe_dump(cam))
+    assert main(["perceive", str(path), "--camera", str(tmp_path / "big_camera.yaml"), "--out", str(tmp_path / "out")]) == 0
+    p = json.loads(capsys.readouterr().out)["trolleys"][0]["pose_base_link"]
+    assert math.hypot(p["x_m"] - truth.x, p["y_m"] - truth.y) < 0.3  # the same trolley, where it is
+
+
 @pytest.mark.parametrize(
     "bad, match",
     [
