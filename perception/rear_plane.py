@@ -45,6 +45,10 @@ class RearPlaneConfig:
     max_yaw_change_full_width_deg: float = 60.0
     full_width_fraction: float = 0.9  # inliers spanning at least this much of the panel width fix the lateral position
     passes: int = 3  # fits, each on the region predicted from the previous fit's pose
+    # the depth must agree with the image about how far the trolley is: a fitted range this far
+    # from the keypoint pose's (the larger of the two bounds) is depth of something else
+    max_range_gap_m: float = 0.6
+    max_range_gap_fraction: float = 0.5
     converged_m: float = 0.005  # stop iterating once a pass moves the pose less than this
     seed: int = 0
 
@@ -134,6 +138,7 @@ def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np
 
 
 FACING_AWAY = "the rear panel does not face the camera"
+NO_DEPTH = "no valid depth in the detection's box"
 
 
 def refine_rear_plane(
@@ -153,6 +158,11 @@ def refine_rear_plane(
     """
     check_depth(depth, camera)
     trolley = trolley or default_trolley()
+    x0, y0, x1, y1 = (int(v) for v in np.round(detection.box))
+    in_box = depth[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)]
+    if not np.isfinite(in_box).any():
+        return RearPlaneResult(pose, False, NO_DEPTH, 0.0, 0)
+    keypoint_pose = pose
     result = _refine_once(depth, detection, pose, pose, camera, trolley, cfg)
     if result.plane_pose is not None:
         # a plane far from the keypoint yaw, seen on a region predicted with that (wrong) yaw,
@@ -179,6 +189,11 @@ def refine_rear_plane(
         result = again
         if moved < cfg.converged_m:
             break
+    if result.used:
+        cam_xy = camera.optical2base[:2, 3]
+        seen, expected = float(np.hypot(*(result.pose.xy - cam_xy))), float(np.hypot(*(keypoint_pose.xy - cam_xy)))
+        if abs(seen - expected) > max(cfg.max_range_gap_m, cfg.max_range_gap_fraction * expected):
+            return RearPlaneResult(keypoint_pose, False, f"depth puts the trolley {seen:.2f} m away but the image {expected:.2f} m", result.inlier_ratio, result.points)
     return result
 
 

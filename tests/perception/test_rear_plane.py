@@ -92,6 +92,20 @@ def test_keeps_the_keypoint_pose_when_the_depth_is_useless(twin):
     assert not far.used and "beyond" in far.reason
 
 
+def test_depth_that_disagrees_with_the_image_is_refused_and_no_depth_is_named(twin):
+    image, det, truth = _view(twin, 1.0, 0.0, 0.0)
+    flipped = _pose(truth, dyaw_deg=180.0)  # the network's yaw half a turn off, as in the reported case
+    wall = np.full_like(image.depth, 3.0)  # depth of a flat wall 3 m away: not what the image shows
+    for start in (_pose(truth), flipped):
+        r = refine_rear_plane(wall, det, start, twin.camera_model)
+        assert not r.used and r.pose == start, r.reason
+    r = refine_rear_plane(wall, det, flipped, twin.camera_model)
+    assert "depth puts the trolley" in r.reason or "does not face" in r.reason or "yaw" in r.reason
+    nothing = refine_rear_plane(np.full_like(image.depth, np.nan), det, flipped, twin.camera_model)
+    assert nothing.reason == "no valid depth in the detection's box"  # not "does not face the camera"
+    assert refine_rear_plane(image.depth, det, _pose(truth, dx=0.1), twin.camera_model).used  # real depth still fits
+
+
 def test_a_half_turn_yaw_error_is_settled_by_the_panel(twin):
     # the network's yaw can be 180 deg off; the panel fits only one way round
     image, det, truth = _view(twin, 1.0, 0.05, 10.0)
