@@ -58,14 +58,49 @@ class UmcpOnnx:
         meta = self.session.get_modelmeta().custom_metadata_map
         if meta.get("trolleybot.model") != "umcp":
             raise ModelError(f"{self.path}: not a trolleybot UMCP model (metadata {sorted(meta)})")
-        names = json.loads(meta["trolleybot.keypoint_names"])
+        self.metadata = meta
+        names = self._meta_json("trolleybot.keypoint_names", list)
         if names != list(KEYPOINT_NAMES):
             raise ModelError(f"{self.path}: keypoints {names} differ from this build's {list(KEYPOINT_NAMES)}")
-        self.metadata = meta
-        self.input_hw: tuple[int, int] = tuple(json.loads(meta["trolleybot.input_hw"]))  # type: ignore[assignment]
-        self.variant = meta["trolleybot.variant"]
-        self.yaw_target = meta["trolleybot.yaw_target"]
+        hw = self._meta_json("trolleybot.input_hw", list)
+        if len(hw) != 2 or not all(isinstance(v, int) and not isinstance(v, bool) and 32 <= v <= 4096 and v % 32 == 0 for v in hw):
+            raise ModelError(f"{self.path}: metadata trolleybot.input_hw is {hw}: expected [height, width], multiples of 32 from 32 to 4096")
+        self.input_hw: tuple[int, int] = (hw[0], hw[1])
+        self.variant = self._meta_str("trolleybot.variant")
+        self.yaw_target = self._meta_str("trolleybot.yaw_target")
+        self._check_graph()
         self.providers = self.session.get_providers()
+
+    def _meta_str(self, key: str) -> str:
+        value = self.metadata.get(key)
+        if not value:
+            raise ModelError(f"{self.path}: metadata {key} is missing")
+        return value
+
+    def _meta_json(self, key: str, kind: type):
+        text = self._meta_str(key)
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError:
+            raise ModelError(f"{self.path}: metadata {key} is not JSON: {text[:60]!r}") from None
+        if not isinstance(value, kind):
+            raise ModelError(f"{self.path}: metadata {key} is {value!r}, not a {kind.__name__}")
+        return value
+
+    def _check_graph(self) -> None:
+        """The graph's input and outputs are what decoding expects: one ``images`` input of
+        ``(1, 3, h, w)`` float at the metadata's input size, and every output by name."""
+        inputs = self.session.get_inputs()
+        if len(inputs) != 1 or inputs[0].name != "images" or inputs[0].type != "tensor(float)":
+            raise ModelError(f"{self.path}: expected one float input named 'images', the graph has {[(i.name, i.type) for i in inputs]}")
+        shape = inputs[0].shape
+        h, w = self.input_hw
+        fixed = [d if isinstance(d, int) else None for d in shape]
+        if len(shape) != 4 or fixed[1] not in (3, None) or fixed[2] not in (h, None) or fixed[3] not in (w, None):
+            raise ModelError(f"{self.path}: the graph's input is {shape} but the metadata says input_hw {[h, w]}: expected [1, 3, {h}, {w}]")
+        missing = sorted(set(OUTPUT_NAMES) - {o.name for o in self.session.get_outputs()})
+        if missing:
+            raise ModelError(f"{self.path}: the graph lacks the outputs {missing}")
 
     def preprocess(self, rgb: np.ndarray) -> tuple[np.ndarray, Letterbox]:
         """``rgb (H, W, 3) uint8`` -> network input ``(1, 3, h, w) float32`` and its letterbox."""
