@@ -365,6 +365,9 @@ class SceneConfig:
         for key, (x, y) in points:
             if not (-hx < x < hx and -hy < y < hy):
                 raise ConfigError(f"outside the hall of size {list(self.hall.size_m)}", key=key, value=[x, y])
+        from trolleybot.scene_layout import check_layout  # noqa: PLC0415 - it reads the robot and trolley sizes from here
+
+        check_layout(self)
 
 
 @dataclass(frozen=True)
