@@ -29,7 +29,7 @@ from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector
 from trolleybot.perception.localise import TrolleyPose, localise, localise_epnp
 from trolleybot.perception.rear_plane import refine_rear_plane
-from trolleybot.report import report_header, write_json
+from trolleybot.report import report_header, write_json, write_text
 
 ROBOT = Pose2(-9.0, -6.0, 0.0)  # a corner of the default hall, looking along the long side
 DIRECTIONS_DEG = tuple(range(0, 91, 15))
@@ -173,7 +173,7 @@ def run_bench_localise(out: Path, views_source: ViewSource, model: Path | None =
     }
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "localise.json", report)
-    (out / "localise.md").write_text(_markdown(report))
+    write_text(out / "localise.md", _markdown(report))
     _plot(out / "localise.png", points)
     return report
 

@@ -35,7 +35,7 @@ from trolleybot.perception.metrics import (
 from trolleybot.perception.onnx_model import UmcpOnnx
 from trolleybot.perception.postprocess import NmsConfig, RawDetections, postprocess
 from trolleybot.perception.yaw_bins import angular_error_deg
-from trolleybot.report import report_header, write_json
+from trolleybot.report import report_header, write_json, write_text
 from trolleybot.settings import load_trolley
 
 GROUPS = {
@@ -242,7 +242,7 @@ def run_evaluate(model_path: Path, data: Path, out: Path, ablation: list[Path] =
     }
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "evaluate.json", report)
-    (out / "evaluate.md").write_text(markdown(report))
+    write_text(out / "evaluate.md", markdown(report))
     return report
 
 

@@ -12,6 +12,7 @@ import math
 import re
 from pathlib import Path
 
+from trolleybot.report import write_text
 from trolleybot.settings import KEYPOINT_NAMES
 
 SHA_LINE = re.compile(r"^sha256:\s*`?([0-9a-f]{64})`?\s*$", re.MULTILINE)
@@ -278,5 +279,5 @@ def write_model_card(card: Path, model: Path, report: dict, run_dir: Path | None
         "",
         "Trained on rendered images only; no real-camera data has been seen. Far trolleys (beyond about 10 m) and slivers at the image border are the weakest cases.",
     ]
-    Path(card).write_text("\n".join(lines) + "\n")
+    write_text(card, "\n".join(lines) + "\n")
     return sha

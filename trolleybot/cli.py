@@ -352,7 +352,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         sha = write_model_card(Path(args.card), Path(args.model), report, Path(args.run) if args.run else None, Path(args.data))
         # the per-group tables the card points to travel with it
         tables = Path(args.card).with_name(f"{Path(args.model).stem}_evaluate.md")
-        tables.write_text((Path(args.out) / "evaluate.md").read_text())
+        from trolleybot.report import write_text
+
+        write_text(tables, (Path(args.out) / "evaluate.md").read_text())
         print(f"wrote {args.card} (sha256 {sha[:12]}...) and {tables}")
     o = report["overall"]
     u = o.get("unseen_family")

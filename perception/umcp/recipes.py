@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from trolleybot.report import report_header, write_json
+from trolleybot.report import report_header, write_json, write_text
 
 
 @dataclass(frozen=True)
@@ -164,7 +164,7 @@ def run_recipes(data: Path, out: Path, minutes: float, recipes: list[Recipe], se
         "recipes": rows,
     }
     write_json(out / "recipes.json", report)
-    (out / "recipes.md").write_text(markdown(report))
+    write_text(out / "recipes.md", markdown(report))
     return report
 
 

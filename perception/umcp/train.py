@@ -35,6 +35,7 @@ from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
 from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
 from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.umcp.weights import calibrate_batch_norms, save_weights, warm_start_weights
+from trolleybot.report import write_text
 
 
 @dataclass(frozen=True)
@@ -262,7 +263,7 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
         "epochs": len(history),
         "legs": best["legs"],
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    write_text(out / "summary.json", json.dumps(summary, indent=2, default=float))
     return summary
 
 

@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from trolleybot.report import write_text
 from trolleybot.settings import KEYPOINT_NAMES  # noqa: E402
 
 SPLITS = ("train", "val", "test")
@@ -182,6 +183,6 @@ def write_report(data_dir: Path, splits: dict[str, dict], out_dir: Path) -> dict
     lines += ["", "## Trolleys per distance", "", "| split | " + " | ".join(label for label, _, _ in DISTANCE_BINS) + " |", "|---|" + "---|" * len(DISTANCE_BINS)]
     lines += [f"| {name} | " + " | ".join(str(st["distance_bins"][label]) for label, _, _ in DISTANCE_BINS) + " |" for name, st in stats.items()]
     lines += ["", "![histograms](stats.png)", ""]
-    (out_dir / "stats.md").write_text("\n".join(lines))
-    (out_dir / "stats.json").write_text(json.dumps(stats, indent=2) + "\n")
+    write_text(out_dir / "stats.md", "\n".join(lines))
+    write_text(out_dir / "stats.json", json.dumps(stats, indent=2) + "\n")
     return stats

@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 
 from trolleybot.config import from_mapping
+from trolleybot.report import write_text
 from trolleybot.settings import load_trolley
 from trolleybot.sim.suites.scenarios import SuiteConfig, expand
 
@@ -170,5 +171,5 @@ def write_generated(seed: int, count: int, out: Path) -> Path:
     out = Path(out)
     suite = generate_suite(seed, count)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(f"# generated: trolleybot scenarios generate --seed {seed} --count {count}\n" + yaml.safe_dump(suite, sort_keys=False))
+    write_text(out, f"# generated: trolleybot scenarios generate --seed {seed} --count {count}\n" + yaml.safe_dump(suite, sort_keys=False))
     return out

@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from trolleybot.report import report_header, stats, write_json  # noqa: E402
+from trolleybot.report import report_header, stats, write_json, write_text  # noqa: E402
 
 
 def _stats(values: list[float]) -> dict:
@@ -131,7 +131,7 @@ def write_report(out: Path, suite: str, description: str, results: list[dict], b
     }
     write_json(out / "suite.json", report)
     _plot(out / "suite.png", suite, results)
-    (out / "suite.md").write_text(_markdown(report, description, cost_note))
+    write_text(out / "suite.md", _markdown(report, description, cost_note))
     return report
 
 
