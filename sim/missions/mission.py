@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import shutil
 import sys
 import time
 from dataclasses import dataclass, field
@@ -126,6 +127,8 @@ def run_mission(
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    _clear_previous_run(out)
+    interrupted = False
     scene = load_scene(scene) if isinstance(scene, str) else scene
     wall0 = time.perf_counter()
     live = progress and sys.stdout.isatty()  # the per-step line only on a terminal; events always
@@ -157,78 +160,83 @@ def run_mission(
         last_percept: Percept | None = None
         stopped = False
         with MissionBag(out / "bag") if bag else contextlib.nullcontext() as recorder:
-            while not mission.done and not stopped and obs.t < max_sim_s:
-                percept = None
-                if obs.image is not None:
-                    if any(d.start_s <= obs.t < d.start_s + d.duration_s for d in faults.dropouts):
-                        dropped += 1
-                    else:
-                        try:
-                            fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network(obs.t))
-                            frames += 1
-                            if "inference" in fresh.timings_ms:
-                                net_ms.append(fresh.timings_ms["total"])
-                            last_percept = fresh
-                            in_flight.push(fresh, obs.odom)
-                        except ImageError as e:  # a bad frame is skipped and counted, never acted on
-                            rejected += 1
-                            print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
-                percept = in_flight.pop(obs.t, obs.odom)
-                j = obs.joints
-                robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
-                t_step = time.perf_counter()
-                cmd = mission.step(robot, percept)
-                step_ms.append((1e3 * (time.perf_counter() - t_step), percept is not None))
-                seen = mission.telemetry()
-                joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
-                if recorder is not None:
-                    recorder.odom(robot.t, robot.odom, robot.twist)
-                    recorder.cmd_vel(robot.t, cmd.v, cmd.omega)
+            try:
+                while not mission.done and not stopped and obs.t < max_sim_s:
+                    percept = None
                     if obs.image is not None:
-                        recorder.image(robot.t, obs.image.rgb)
-                    if percept is not None:
-                        recorder.trolleys(robot.t, list(seen.tracks_odom))
-                twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
-                obs = twin.step(to_motors.pass_on(Command(cmd.v, cmd.omega, joints)))
-                truth = twin.truth()
-                if recorder is not None:
-                    recorder.ground_truth(obs.t, truth.robot)
-                gt_path.append(truth.robot.as_array())
-                odom_path.append(start.compose(obs.odom).as_array())
-                for i, p in enumerate(truth.people):
-                    people_paths[i].append((p.x, p.y))
-                _inject(twin, seen, faults, fs, obs.t)
-                # events of this step: progress line, records, snapshots
-                for ev in seen.events[seen_events:]:
-                    err = truth.robot.inverse().compose(mission.pose_in_map(obs.odom))
-                    localisation_error.append({"t": round(ev.t, 2), "event": ev.event, "position_m": round(math.hypot(err.x, err.y), 3), "yaw_deg": round(math.degrees(err.yaw), 2)})
+                        if any(d.start_s <= obs.t < d.start_s + d.duration_s for d in faults.dropouts):
+                            dropped += 1
+                        else:
+                            try:
+                                fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network(obs.t))
+                                frames += 1
+                                if "inference" in fresh.timings_ms:
+                                    net_ms.append(fresh.timings_ms["total"])
+                                last_percept = fresh
+                                in_flight.push(fresh, obs.odom)
+                            except ImageError as e:  # a bad frame is skipped and counted, never acted on
+                                rejected += 1
+                                print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
+                    percept = in_flight.pop(obs.t, obs.odom)
+                    j = obs.joints
+                    robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
+                    t_step = time.perf_counter()
+                    cmd = mission.step(robot, percept)
+                    step_ms.append((1e3 * (time.perf_counter() - t_step), percept is not None))
+                    seen = mission.telemetry()
+                    joints = JointTargets(*cmd.joints) if cmd.joints is not None else None
                     if recorder is not None:
-                        recorder.event(ev.t, ev.as_dict())
-                    if progress:
-                        line = f"[{ev.t:7.2f} s] {ev.source.value:>9} -> {ev.target.value:<9} {ev.event}: {ev.detail}"
-                        print(("\r" + line[:150].ljust(150)) if live else line, flush=True)
-                    if ev.event == "trolley_found":
-                        current = None
-                        _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
-                    if ev.event in ("refined", "target_lost"):
-                        _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
-                    if ev.event in ("docked", "dock_out_of_tolerance"):
-                        truth = twin.truth()
-                        idx, err = _dock_error(twin, truth, plan_cfg)
-                        current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(seen.events)))
-                        current.dock_attempts += 1
-                        if ev.event == "docked":
-                            current.docked_t, current.dock_error = ev.t, err
-                    if ev.event == "held" and current is not None:
-                        current.held = twin.truth().held_trolley == current.index
-                    if ev.event == "released" and current is not None:
-                        current.released_t = ev.t
-                        current = None
-                    stopped = stopped or ev.event == stop_event
-                seen_events = len(seen.events)
-                if live:
-                    print(f"\r[{obs.t:7.2f} s] {seen.state.value:<9} delivered {seen.delivered}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
-        if not mission.done and not stopped:
+                        recorder.odom(robot.t, robot.odom, robot.twist)
+                        recorder.cmd_vel(robot.t, cmd.v, cmd.omega)
+                        if obs.image is not None:
+                            recorder.image(robot.t, obs.image.rgb)
+                        if percept is not None:
+                            recorder.trolleys(robot.t, list(seen.tracks_odom))
+                    twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
+                    obs = twin.step(to_motors.pass_on(Command(cmd.v, cmd.omega, joints)))
+                    truth = twin.truth()
+                    if recorder is not None:
+                        recorder.ground_truth(obs.t, truth.robot)
+                    gt_path.append(truth.robot.as_array())
+                    odom_path.append(start.compose(obs.odom).as_array())
+                    for i, p in enumerate(truth.people):
+                        people_paths[i].append((p.x, p.y))
+                    _inject(twin, seen, faults, fs, obs.t)
+                    # events of this step: progress line, records, snapshots
+                    for ev in seen.events[seen_events:]:
+                        err = truth.robot.inverse().compose(mission.pose_in_map(obs.odom))
+                        localisation_error.append({"t": round(ev.t, 2), "event": ev.event, "position_m": round(math.hypot(err.x, err.y), 3), "yaw_deg": round(math.degrees(err.yaw), 2)})
+                        if recorder is not None:
+                            recorder.event(ev.t, ev.as_dict())
+                        if progress:
+                            line = f"[{ev.t:7.2f} s] {ev.source.value:>9} -> {ev.target.value:<9} {ev.event}: {ev.detail}"
+                            print(("\r" + line[:150].ljust(150)) if live else line, flush=True)
+                        if ev.event == "trolley_found":
+                            current = None
+                            _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
+                        if ev.event in ("refined", "target_lost"):
+                            _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
+                        if ev.event in ("docked", "dock_out_of_tolerance"):
+                            truth = twin.truth()
+                            idx, err = _dock_error(twin, truth, plan_cfg)
+                            current = records.setdefault(idx, _TrolleyRecord(idx, _found_time(seen.events)))
+                            current.dock_attempts += 1
+                            if ev.event == "docked":
+                                current.docked_t, current.dock_error = ev.t, err
+                        if ev.event == "held" and current is not None:
+                            current.held = twin.truth().held_trolley == current.index
+                        if ev.event == "released" and current is not None:
+                            current.released_t = ev.t
+                            current = None
+                        stopped = stopped or ev.event == stop_event
+                    seen_events = len(seen.events)
+                    if live:
+                        print(f"\r[{obs.t:7.2f} s] {seen.state.value:<9} delivered {seen.delivered}  wall {time.perf_counter() - wall0:6.1f} s", end="", flush=True)
+            except KeyboardInterrupt:  # Ctrl-C: stop the robot, keep what the run has, say so
+                interrupted = True
+        if interrupted:
+            mission.abort(obs.t, "interrupted (Ctrl-C)")
+        elif not mission.done and not stopped:
             mission.abort(obs.t, f"sim time limit {max_sim_s:.0f} s reached")
         for _ in range(10):  # come to rest
             obs = twin.step(Command(0.0, 0.0))
@@ -267,7 +275,7 @@ def run_mission(
             "renderer": twin.renderer,
             "realism": realism,
             "model": str(model or default_model()),
-            "outcome": "stopped" if stopped and not final.done else final.state.value,
+            "outcome": "interrupted" if interrupted else ("stopped" if stopped and not final.done else final.state.value),
             "abort_reason": final.abort_reason,
             "delivered": sum(t["success"] for t in trolleys),
             "trolleys_in_scene": len(trolleys),
@@ -293,7 +301,19 @@ def run_mission(
             "bag": "bag" if bag else None,
         }
     write_json(out / "mission.json", report)
+    if interrupted:
+        raise KeyboardInterrupt  # the report is written; the caller still learns of the interrupt
     return report
+
+
+def _clear_previous_run(out: Path) -> None:
+    """Remove what an earlier mission left in ``out`` (its report, plot, snapshots and bag), so
+    nothing of it stands beside this run's files."""
+    for pattern in ("mission.json", "trajectory.png", "camera_*.png"):
+        for p in out.glob(pattern):
+            p.unlink()
+    if (out / "bag").is_dir():
+        shutil.rmtree(out / "bag")
 
 
 def _step_stats(step_ms: list[tuple[float, bool]]) -> dict:

@@ -40,3 +40,29 @@ def test_config_error_exits_with_a_message(tmp_path, capsys):
     bad.write_text("name: [unclosed\n")
     assert main(["demo", "--scene", str(bad), "--out", str(tmp_path / "out")]) == 2
     assert str(bad) in capsys.readouterr().err
+
+
+@pytest.mark.sim
+def test_a_mission_stopped_with_ctrl_c_leaves_its_own_partial_report_and_nothing_of_the_last_run(tmp_path, monkeypatch):
+    import json as _json
+
+    from trolleybot.behaviour.executive import MissionExecutive
+    from trolleybot.sim.missions.mission import run_mission
+
+    (tmp_path / "mission.json").write_text('{"outcome": "done", "from": "the last run"}')
+    (tmp_path / "camera_found_00.png").write_bytes(b"old")
+    real_step, calls = MissionExecutive.step, []
+
+    def step(self, robot, percept):
+        calls.append(robot.t)
+        if len(calls) == 20:
+            raise KeyboardInterrupt
+        return real_step(self, robot, percept)
+
+    monkeypatch.setattr(MissionExecutive, "step", step)
+    with pytest.raises(KeyboardInterrupt):
+        run_mission(tmp_path, "one_trolley", seed=0, max_sim_s=30, progress=False)
+    report = _json.loads((tmp_path / "mission.json").read_text())
+    assert report["outcome"] == "interrupted" and report["abort_reason"] == "interrupted (Ctrl-C)"
+    assert "from" not in report and not (tmp_path / "camera_found_00.png").exists()
+    assert (tmp_path / "trajectory.png").is_file() and report["sim_time_s"] < 2.0
