@@ -365,9 +365,6 @@ class SceneConfig:
         for key, (x, y) in points:
             if not (-hx < x < hx and -hy < y < hy):
                 raise ConfigError(f"outside the hall of size {list(self.hall.size_m)}", key=key, value=[x, y])
-        from trolleybot.scene_layout import check_layout  # noqa: PLC0415 - it reads the robot and trolley sizes from here
-
-        check_layout(self)
 
 
 @dataclass(frozen=True)
@@ -436,11 +433,18 @@ def load_mission(path: str | Path | None = None) -> MissionConfig:
 
 
 def load_scene(name_or_path: str | Path) -> SceneConfig:
-    """Load a scene by name (``"default"`` -> the packaged ``scenes/default.yaml``) or path."""
+    """Load a scene by name (``"default"`` -> the packaged ``scenes/default.yaml``) or path,
+    checked to be one that can exist (``scene_layout.check_layout``)."""
+    from trolleybot.scene_layout import check_layout  # noqa: PLC0415 - it reads the robot and trolley sizes from here
+
     p = Path(name_or_path)
-    if isinstance(name_or_path, Path) or p.suffix in (".yaml", ".yml") or len(p.parts) > 1:
-        return load(SceneConfig, p)
-    return load(SceneConfig, config_path(f"scenes/{name_or_path}.yaml"))
+    path = p if isinstance(name_or_path, Path) or p.suffix in (".yaml", ".yml") or len(p.parts) > 1 else config_path(f"scenes/{name_or_path}.yaml")
+    scene = load(SceneConfig, path)
+    try:
+        check_layout(scene)  # a scene that cannot exist (scenes built in code, e.g. dataset staging, are the builder's)
+    except ConfigError as e:
+        raise e.in_file(path) from None
+    return scene
 
 
 def scene_names() -> list[str]:

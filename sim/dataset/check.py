@@ -9,6 +9,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import cv2  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -39,10 +40,27 @@ def _load_split(data_dir: Path, split: str) -> dict:
     return coco
 
 
+def image_problem(path: Path, width: int, height: int) -> str:
+    """Why the image file ``path`` is not a whole, readable image of ``width`` x ``height``, or ""."""
+    data = path.read_bytes()
+    if not data:
+        return "empty file"
+    if data[:2] == b"\xff\xd8" and not data.rstrip(b"\x00").endswith(b"\xff\xd9"):
+        return f"truncated JPEG ({len(data)} bytes, no end-of-image marker)"
+    if data[:8] == b"\x89PNG\r\n\x1a\n" and b"IEND" not in data[-16:]:
+        return f"truncated PNG ({len(data)} bytes, no IEND chunk)"
+    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
+    if img is None:
+        return "not a readable image"
+    if img.shape[:2] != (height, width):
+        return f"is {img.shape[1]}x{img.shape[0]} but its record says {width}x{height}"
+    return ""
+
+
 def check_integrity(data_dir: Path) -> dict[str, dict]:
     """Check every split of ``data_dir``; returns the COCO dicts.
 
-    Checks: files exist; image and annotation ids unique across splits; splits disjoint;
+    Checks: files exist and are whole images of their recorded size; image and annotation ids unique across splits; splits disjoint;
     annotations point at images of their split; the category lists the 6 keypoints; each
     labelled-visible keypoint lies inside its box; boxes inside the image; values in range; the
     held-out build family (``dataset.json``) never in train / val / test, and the
@@ -72,8 +90,13 @@ def check_integrity(data_dir: Path) -> dict[str, dict]:
                 problems.append(f"{path}: image id {iid} also in split '{seen_images[iid]}'" if seen_images[iid] != split else f"{path}: image id {iid} repeated")
             seen_images[iid] = split
             sizes[iid] = (img.get("width", 0), img.get("height", 0))
-            if not (data_dir / str(img.get("file_name", ""))).is_file():
+            file = data_dir / str(img.get("file_name", ""))
+            if not file.is_file():
                 problems.append(f"{path}: image {iid}: file {img.get('file_name')!r} does not exist")
+                continue
+            why = image_problem(file, *sizes[iid])
+            if why:
+                problems.append(f"{path}: image {iid}: {img.get('file_name')}: {why}")
         for ann in coco["annotations"]:
             aid = ann.get("id")
             if aid in seen_anns:

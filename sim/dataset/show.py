@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import cv2
 import numpy as np
+
+from trolleybot.perception.coco import load_coco
 
 # BGR per keypoint: handles red/blue, rear wheels yellow/cyan, front wheels magenta/green
 KEYPOINT_COLOURS = ((0, 0, 255), (255, 0, 0), (0, 255, 255), (255, 255, 0), (255, 0, 255), (0, 200, 0))
@@ -75,7 +76,7 @@ def contact_sheet(data_dir: Path, out_path: Path, n: int = 16, split: str = "tra
     ValueError
         When the split has no images, or none with ``family``.
     """
-    coco = json.loads((data_dir / "annotations" / f"{split}.json").read_text())
+    coco = load_coco(data_dir, split)
     by_image: dict[int, list[dict]] = {}
     for ann in coco["annotations"]:
         by_image.setdefault(ann["image_id"], []).append(ann)

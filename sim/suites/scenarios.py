@@ -24,6 +24,7 @@ import numpy as np
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.config import ConfigError, config_path, load, quantity
 from trolleybot.frames import Pose2
+from trolleybot.scene_layout import check_layout
 from trolleybot.settings import (
     BenchConfig,
     CorralConfig,
@@ -153,7 +154,7 @@ def load_suite(name_or_path: str | Path) -> SuiteConfig:
 def _scene(suite: SuiteConfig, name: str, start: Pose2Config, trolleys, people=(), pillars=()) -> SceneConfig:
     h = suite.scene
     try:
-        return SceneConfig(
+        scene = SceneConfig(
             name=f"{suite.name}/{name}",
             hall=h.hall,
             pillars=h.pillars + tuple(pillars),
@@ -163,6 +164,8 @@ def _scene(suite: SuiteConfig, name: str, start: Pose2Config, trolleys, people=(
             people=tuple(people),
             robot_start=start,
         )
+        check_layout(scene)
+        return scene
     except ConfigError as e:
         raise ConfigError(f"scenario '{name}': {e.reason}", key=e.key, value=e.value) from None
 

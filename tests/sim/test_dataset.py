@@ -218,6 +218,48 @@ def test_check_rejects_a_corrupted_label_file(rendered, tmp_path, capsys):
     assert "not valid JSON" in capsys.readouterr().err
 
 
+def test_check_rejects_empty_truncated_and_resized_images(rendered, tmp_path):
+    import shutil
+
+    import cv2
+
+    from trolleybot.sim.dataset.check import DatasetError, check_integrity
+
+    copy = tmp_path / "ds"
+    shutil.copytree(rendered, copy)
+    images = json.loads((copy / "annotations" / "train.json").read_text())["images"]
+    empty, cut, small = (copy / images[k]["file_name"] for k in range(3))
+    empty.write_bytes(b"")
+    cut.write_bytes(cut.read_bytes()[: len(cut.read_bytes()) // 2])
+    cv2.imwrite(str(small), cv2.resize(cv2.imread(str(small)), (320, 240)))
+    with pytest.raises(DatasetError) as info:
+        check_integrity(copy)
+    msg = str(info.value)
+    assert f"{images[0]['file_name']}: empty file" in msg
+    assert f"{images[1]['file_name']}: truncated JPEG" in msg
+    assert f"{images[2]['file_name']}: is 320x240 but its record says 640x480" in msg
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [("[1, 2]", "a COCO file is a JSON object, this one is a list"), ('{"images": [], "annotations": []}', "'categories' must be a list"), ("", "not valid JSON")],
+)
+def test_show_and_evaluate_name_an_annotation_file_that_is_not_coco(tmp_path, content, message, capsys):
+    (tmp_path / "annotations").mkdir()
+    (tmp_path / "annotations" / "test.json").write_text(content)
+    assert main(["dataset", "show", str(tmp_path), "--split", "test"]) == 2
+    assert message in capsys.readouterr().err
+    assert main(["evaluate", "--data", str(tmp_path), "--out", str(tmp_path / "eval")]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_show_and_evaluate_on_an_empty_folder_say_there_is_no_dataset(tmp_path, capsys):
+    assert main(["dataset", "show", str(tmp_path)]) == 2
+    assert "no annotations for split 'train'" in capsys.readouterr().err
+    assert main(["evaluate", "--data", str(tmp_path), "--out", str(tmp_path / "eval")]) == 2
+    assert "no annotations for split 'test'" in capsys.readouterr().err
+
+
 def test_pack_scales_frames_and_labels_to_the_network_input(rendered, tmp_path):
     from trolleybot.sim.dataset.pack import pack_dataset, parse_limits
 

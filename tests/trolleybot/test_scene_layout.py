@@ -6,7 +6,8 @@ import dataclasses
 
 import pytest
 
-from trolleybot.config import ConfigError
+from trolleybot.config import ConfigError, config_path
+from trolleybot.scene_layout import check_layout
 from trolleybot.settings import BenchConfig, PersonConfig, PillarConfig, Pose2Config, TrolleyPlacement, load_scene, scene_names
 from trolleybot.sim.suites.scenarios import expand, load_suite, suite_names
 
@@ -19,7 +20,10 @@ def _t(x: float, y: float, yaw: float = 0.0) -> TrolleyPlacement:
 
 
 def _with(**changes):
-    return dataclasses.replace(BASE, **changes)
+    """The default scene with ``changes``, checked as a scene file is when it loads."""
+    scene = dataclasses.replace(BASE, **changes)
+    check_layout(scene)
+    return scene
 
 
 @pytest.mark.parametrize(
@@ -59,3 +63,15 @@ def test_every_shipped_scene_and_suite_scenario_can_exist():
     for name in scene_names():
         load_scene(name)
     assert sum(len(expand(load_suite(n))) for n in suite_names()) > 100
+
+
+def test_a_scene_file_that_cannot_exist_fails_to_load_naming_the_file(tmp_path):
+    import yaml
+
+    data = yaml.safe_load(config_path("scenes/default.yaml").read_text())
+    data["trolleys"][0]["pose"]["xy_m"] = list(data["pillars"][0]["xy_m"])
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError) as info:
+        load_scene(path)
+    assert str(path) in str(info.value) and "trolley 0 and pillar 0" in str(info.value)
