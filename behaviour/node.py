@@ -37,7 +37,7 @@ from std_srvs.srv import Trigger
 from trolleybot.behaviour.executive import MissionExecutive, RobotState, load_executive
 from trolleybot.frames import Pose2, yaw_from_quaternion
 from trolleybot.node import spin
-from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, percept_from_records
+from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, WireError, percept_from_records
 from trolleybot.perception.pipeline import Percept, percept_moved
 from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
 
@@ -74,6 +74,7 @@ class MissionNode(Node):
         self._mode = ""
         self._odom_history: deque[tuple[float, Pose2]] = deque()  # (t, odom pose), the last 3 s
         self.percepts = self.network_percepts = 0  # taken in by the executive
+        self.malformed = 0  # percept clouds that did not decode into a percept (skipped)
         self._events_sent = 0
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_joints = self.create_publisher(JointState, "manipulator/command", 10)
@@ -143,13 +144,22 @@ class MissionNode(Node):
             self.get_logger().warn(f"{what} cloud ignored: {e}")
             return None
 
+    def _percept(self, t: float, trolleys, obstacles):
+        """The percept of a frame's two clouds; None, logged and counted, when they are not one."""
+        try:
+            return percept_from_records(t, trolleys, obstacles)
+        except WireError as e:
+            self.malformed += 1
+            self.get_logger().warn(f"percept at t={t:.2f} s skipped: {e}")
+            return None
+
     def _on_trolleys(self, msg: PointCloud2) -> None:
         got = self._cloud(msg, TROLLEY_FIELDS, "trolleys")
         if got is None:
             return
         t, records = got
         if self._pending_obstacles is not None and abs(self._pending_obstacles[0] - t) < 1e-6:
-            self._ready = percept_from_records(t, records, self._pending_obstacles[1])
+            self._ready = self._percept(t, records, self._pending_obstacles[1])
             self._pending_obstacles = None
         else:
             self._trolleys = {k: v for k, v in self._trolleys.items() if t - k < 2.0}
@@ -162,10 +172,10 @@ class MissionNode(Node):
         t, records = got
         if self._pending_obstacles is not None:  # the frame before had no network run
             t_prev, prev = self._pending_obstacles
-            self._ready = percept_from_records(t_prev, None, prev)
+            self._ready = self._percept(t_prev, None, prev)
             self._pending_obstacles = None
         if t in self._trolleys:
-            self._ready = percept_from_records(t, self._trolleys.pop(t), records)
+            self._ready = self._percept(t, self._trolleys.pop(t), records)
         else:
             self._pending_obstacles = (t, records)
 
@@ -256,6 +266,7 @@ class MissionNode(Node):
                 KeyValue(key="tracks", value=str(len(seen.tracks_odom))),
                 KeyValue(key="percepts", value=str(self.percepts)),
                 KeyValue(key="network_percepts", value=str(self.network_percepts)),
+                KeyValue(key="malformed_percepts", value=str(self.malformed)),
             ]
             self.pub_diag.publish(DiagnosticArray(status=[status]))
 

@@ -54,8 +54,10 @@ def read_depth(path: Path) -> np.ndarray:
     if path.suffix == ".npy":
         try:
             d = np.load(path, allow_pickle=False)
-        except ValueError as e:
+        except (ValueError, EOFError, OSError) as e:  # not an .npy, cut short, or a pickle
             raise ImageError(f"{path}: not a numpy depth array: {e}") from e
+        if not isinstance(d, np.ndarray):
+            raise ImageError(f"{path}: not a numpy depth array but a {type(d).__name__}")
         if d.dtype.kind != "f":
             raise ImageError(f"{path}: depth .npy must hold float metres, got {d.dtype}")
         return d.astype(np.float32)

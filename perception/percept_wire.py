@@ -16,7 +16,7 @@ import numpy as np
 
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
-from trolleybot.perception.rear_plane import FACING_AWAY, RearPlaneResult
+from trolleybot.perception.rear_plane import FACING_AWAY, NO_DEPTH, RearPlaneResult
 
 METHODS = ("umcp", "epnp", "rear_plane")
 # refusal reasons of ``refine_rear_plane``, told apart by a phrase of each: (phrase, what arrives)
@@ -28,6 +28,8 @@ _REASONS = (
     ("no vertical plane", "no vertical plane among the depth points"),
     ("inlier ratio", "inlier ratio too low"),
     ("keypoint yaw", "plane yaw differs from the keypoint yaw"),
+    ("valid depth in the detection", NO_DEPTH),
+    ("depth puts the trolley", "depth disagrees with the image about the trolley's range"),
 )
 REAR_REASONS = ("",) + tuple(r for _, r in _REASONS) + ("other",)
 
@@ -81,8 +83,38 @@ def obstacles_to_records(percept: Percept) -> np.ndarray:
     return out
 
 
+class WireError(ValueError):
+    """Records that are not a percept (fields missing, values not finite, codes out of range)."""
+
+
+def _checked(records, dtype: np.dtype, what: str) -> np.ndarray:
+    if not isinstance(records, np.ndarray) or records.dtype.names is None or records.ndim != 1:
+        raise WireError(f"{what}: expected a 1-D array of records with fields {list(dtype.names)}, got {getattr(records, 'dtype', type(records).__name__)}")
+    missing = [n for n in dtype.names if n not in records.dtype.names]
+    if missing:
+        raise WireError(f"{what}: records lack the fields {missing}")
+    for name in dtype.names:
+        col = records[name]
+        if col.dtype.kind not in "fiu" or not np.all(np.isfinite(col.astype(np.float64))):
+            raise WireError(f"{what}: field '{name}' holds values that are not finite numbers")
+    return records
+
+
 def percept_from_records(t: float, trolleys: np.ndarray | None, obstacles: np.ndarray | None) -> Percept:
-    """The ``Percept`` of one frame at ``t`` s: ``trolleys`` None means the network did not run."""
+    """The ``Percept`` of one frame at ``t`` s: ``trolleys`` None means the network did not run.
+
+    Raises ``WireError`` (a ``ValueError``) for records that are not a percept: the receiving node
+    logs it, counts it and skips the message."""
+    if not isinstance(t, (int, float)) or not np.isfinite(t):
+        raise WireError(f"percept time {t!r} is not a finite number")
+    if trolleys is not None:
+        trolleys = _checked(trolleys, TROLLEY_FIELDS, "trolleys")
+        for name, table in (("method", METHODS), ("rear_reason", REAR_REASONS)):
+            codes = trolleys[name]
+            if np.any((codes < 0) | (codes >= len(table)) | (codes != np.round(codes))):
+                raise WireError(f"trolleys: field '{name}' holds codes outside 0..{len(table) - 1}")
+    if obstacles is not None:
+        obstacles = _checked(obstacles, OBSTACLE_FIELDS, "obstacles")
     poses, rear = [], []
     for r in trolleys if trolleys is not None else ():
         cov = np.array([[r["cov_xx"], r["cov_xy"], r["cov_xyaw"]], [r["cov_xy"], r["cov_yy"], r["cov_yyaw"]], [r["cov_xyaw"], r["cov_yyaw"], r["cov_yawyaw"]]], float)

@@ -113,7 +113,8 @@ def bodies(scene) -> list[Body]:
 
 
 def check_layout(scene) -> None:
-    """Raise ``ConfigError`` naming the body (and the other one) when ``scene`` cannot exist:
+    """Raise ``ConfigError`` naming the body (and the other one) when ``scene`` cannot exist
+    (furniture may touch furniture: two pillars make one obstacle):
     a trolley variant that trolley.yaml lacks, a hall side over ``MAX_HALL_M``, a body not wholly inside the hall, two bodies overlapping (the
     robot's start also closer than ``ROBOT_MARGIN_M`` to anything), a person's waypoint outside."""
     sx, sy = scene.hall.size_m
@@ -131,9 +132,10 @@ def check_layout(scene) -> None:
         for k, w in enumerate(p.waypoints_m):
             if not (abs(w[0]) + PERSON_RADIUS_M <= hx and abs(w[1]) + PERSON_RADIUS_M <= hy):
                 raise ConfigError(f"person {i}'s waypoint {k} is outside the hall of size {[sx, sy]}", key=f"people[{i}].waypoints_m", value=list(w))
+    static = ("pillars", "benches", "corral")  # furniture may touch furniture: two pillars make one obstacle
     for i, a in enumerate(all_bodies):
         for b in all_bodies[i + 1 :]:
-            if a.key == b.key:
+            if a.key == b.key or (a.key.startswith(static) and b.key.startswith(static)):
                 continue
             margin = ROBOT_MARGIN_M if "robot_start" in (a.key, b.key) else 0.0
             gap = _gap(a, b)

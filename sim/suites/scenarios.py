@@ -38,7 +38,7 @@ from trolleybot.settings import (
     load_robot,
     load_trolley,
 )
-from trolleybot.sim.missions.mission import Faults
+from trolleybot.sim.missions.faults import Faults
 
 
 @dataclass(frozen=True)
