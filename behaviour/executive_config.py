@@ -18,6 +18,8 @@ from trolleybot.planning.profile import ProfileLimits
 from trolleybot.planning.viewpoints import ViewpointConfig
 from trolleybot.planning.world_model import WorldModelConfig
 
+GRASP_STATES = ("open", "closing", "holding", "refused")  # what the grasp switch reports
+
 
 @dataclass(frozen=True)
 class RobotState:

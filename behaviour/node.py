@@ -21,6 +21,7 @@ for a frame without the network, when the next frame's obstacles arrive.
 from __future__ import annotations
 
 import json
+import math
 from collections import deque
 
 import numpy as np
@@ -35,6 +36,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from trolleybot.behaviour.executive import MissionExecutive, RobotState, load_executive
+from trolleybot.behaviour.executive_config import GRASP_STATES
 from trolleybot.frames import Pose2, yaw_from_quaternion
 from trolleybot.node import spin
 from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, WireError, percept_from_records
@@ -74,7 +76,7 @@ class MissionNode(Node):
         self._mode = ""
         self._odom_history: deque[tuple[float, Pose2]] = deque()  # (t, odom pose), the last 3 s
         self.percepts = self.network_percepts = 0  # taken in by the executive
-        self.malformed = 0  # percept clouds that did not decode into a percept (skipped)
+        self.malformed = 0  # messages that could not be used (odometry, joints, grasp state, percepts): skipped
         self._events_sent = 0
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_joints = self.create_publisher(JointState, "manipulator/command", 10)
@@ -128,12 +130,24 @@ class MissionNode(Node):
 
     # -- inputs -----------------------------------------------------------------------------
 
+    def _malformed(self, what: str) -> None:
+        """A message that cannot be used: logged, counted (diagnostics ``malformed``), skipped."""
+        self.malformed += 1
+        self.get_logger().warn(f"{what}: skipped")
+
     def _on_joints(self, msg: JointState) -> None:
         got = dict(zip(msg.name, msg.position, strict=False))
         if all(j in got for j in JOINTS):
-            self.joints = tuple(float(got[j]) for j in JOINTS)
+            values = tuple(float(got[j]) for j in JOINTS)
+            if not all(math.isfinite(v) for v in values):
+                self._malformed(f"joint states with non-finite positions {values}")
+                return
+            self.joints = values
 
     def _on_grasp(self, msg: String) -> None:
+        if msg.data not in GRASP_STATES:
+            self._malformed(f"grasp state {msg.data!r}, not one of {list(GRASP_STATES)}")
+            return
         self.grasp = msg.data
 
     def _cloud(self, msg: PointCloud2, dtype: np.dtype, what: str) -> tuple[float, np.ndarray] | None:
@@ -149,8 +163,7 @@ class MissionNode(Node):
         try:
             return percept_from_records(t, trolleys, obstacles)
         except WireError as e:
-            self.malformed += 1
-            self.get_logger().warn(f"percept at t={t:.2f} s skipped: {e}")
+            self._malformed(f"percept at t={t:.2f} s: {e}")
             return None
 
     def _on_trolleys(self, msg: PointCloud2) -> None:
@@ -181,6 +194,12 @@ class MissionNode(Node):
 
     def _on_odom(self, msg: Odometry) -> None:
         q = msg.pose.pose.orientation
+        p, tw = msg.pose.pose.position, msg.twist.twist
+        values = (p.x, p.y, q.x, q.y, q.z, q.w, tw.linear.x, tw.angular.z)
+        if not all(math.isfinite(v) for v in values) or (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 0.0):
+            self._malformed(f"odometry with a non-finite or zero pose or twist {values}: the robot is told to stand")
+            self._answer(msg, 0.0, 0.0)
+            return
         yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
         t = _t(msg.header.stamp)
         self.odom = (t, Pose2(msg.pose.pose.position.x, msg.pose.pose.position.y, yaw), (msg.twist.twist.linear.x, msg.twist.twist.angular.z))
@@ -266,7 +285,7 @@ class MissionNode(Node):
                 KeyValue(key="tracks", value=str(len(seen.tracks_odom))),
                 KeyValue(key="percepts", value=str(self.percepts)),
                 KeyValue(key="network_percepts", value=str(self.network_percepts)),
-                KeyValue(key="malformed_percepts", value=str(self.malformed)),
+                KeyValue(key="malformed", value=str(self.malformed)),
             ]
             self.pub_diag.publish(DiagnosticArray(status=[status]))
 

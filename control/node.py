@@ -8,6 +8,8 @@ odometry). Zero velocity when there is no path, when the path ends, and on any f
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
@@ -35,6 +37,7 @@ class PathFollowerNode(Node):
         self.limits = control.follow_limits
         self.controller = MotionController(control.mpc)
         self._pending: np.ndarray | None = None
+        self.malformed = 0  # odometry messages that could not be used
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_status = self.create_publisher(String, "path_follower/status", 10)
         self.create_subscription(PathMsg, "path", self._on_path, 10)
@@ -51,6 +54,11 @@ class PathFollowerNode(Node):
         t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         pose = (msg.pose.pose.position.x, msg.pose.pose.position.y, _yaw(msg.pose.pose.orientation))
         v = w = 0.0
+        if not (all(math.isfinite(x) for x in pose) and math.isfinite(msg.twist.twist.linear.x) and math.isfinite(msg.twist.twist.angular.z)):
+            self.malformed += 1
+            self.get_logger().warn(f"odometry with a non-finite pose or twist {pose}: stand still, message skipped")
+            self._answer(msg, 0.0, 0.0)
+            return
         try:
             if self._pending is not None:
                 self.controller.follow(time_parameterise(self._pending, self.limits, self.dt), t)
@@ -66,8 +74,11 @@ class PathFollowerNode(Node):
             self.get_logger().error(f"path tracking failed: {type(e).__name__}: {e}")
             self.controller.stop()
             v = w = 0.0
+        self._answer(msg, v, w)
+
+    def _answer(self, odom: Odometry, v: float, w: float) -> None:
         out = TwistStamped()
-        out.header.stamp, out.header.frame_id = msg.header.stamp, "base_link"
+        out.header.stamp, out.header.frame_id = odom.header.stamp, "base_link"
         out.twist.linear.x, out.twist.angular.z = float(v), float(w)
         self.pub_cmd.publish(out)
 

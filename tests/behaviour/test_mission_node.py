@@ -75,3 +75,38 @@ def test_ros_launch_starts_every_node_and_sigterm_leaves_none_running():
     for pid in pids:
         with pytest.raises(ProcessLookupError):
             os.kill(pid, 0)
+
+
+def test_malformed_robot_messages_are_counted_skipped_and_the_robot_told_to_stand():
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import String
+
+    from trolleybot.behaviour.node import MissionNode
+    from trolleybot.control.node import PathFollowerNode
+
+    os.environ["ROS_DOMAIN_ID"] = str(91 + os.getpid() % 9)
+    rclpy.init()
+    try:
+        mission, follower = MissionNode(), PathFollowerNode()
+        answers = []
+        mission._answer = lambda msg, v, w: answers.append(("mission", v, w))
+        follower._answer = lambda msg, v, w: answers.append(("follower", v, w))
+        odom = Odometry()
+        odom.pose.pose.orientation.w = 1.0
+        odom.pose.pose.position.x = float("nan")
+        mission._on_odom(odom)
+        follower._on_odom(odom)
+        zero = Odometry()
+        zero.pose.pose.orientation.w = 0.0  # an all-zero quaternion is no orientation
+        mission._on_odom(zero)
+        assert answers == [("mission", 0.0, 0.0), ("follower", 0.0, 0.0), ("mission", 0.0, 0.0)]
+        before = mission.joints
+        mission._on_joints(JointState(name=["lift", "reach", "gripper"], position=[float("nan"), 0.1, 0.02]))
+        mission._on_grasp(String(data="exploded"))
+        assert mission.joints == before and mission.grasp == "open"
+        assert mission.malformed == 4 and follower.malformed == 1
+        mission.destroy_node()
+        follower.destroy_node()
+    finally:
+        rclpy.shutdown()
