@@ -112,9 +112,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_mission(args: argparse.Namespace) -> int:
+    from trolleybot.settings import load_mission
     from trolleybot.sim.missions.mission import run_mission
 
-    report = run_mission(Path(args.out), args.scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet, realism=args.realism)
+    scene = args.scene or load_mission().default_scene
+    report = run_mission(Path(args.out), scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet, realism=args.realism)
     for t in report["trolleys"]:
         e = t["dock_error"]
         err = f"dock {e['lateral_m'] * 100:+.1f} cm lateral, {e['longitudinal_m'] * 100:+.1f} cm longitudinal, {e['yaw_deg']:+.2f} deg" if e else "not docked"
@@ -479,7 +481,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     mission = sub.add_parser("mission", help="collect every trolley of a scene in the twin, UMCP perception in the loop; write mission.json, a trajectory plot and camera snapshots")
-    mission.add_argument("--scene", default="default", help="scene name in config/scenes or a YAML path (default: default, embedded in the package)")
+    mission.add_argument("--scene", default=None, help="scene name in config/scenes or a YAML path (default: mission.yaml's default_scene, 'default', embedded in the package)")
     mission.add_argument("--seed", type=_whole(0), default=0, help="random seed (default: 0)")
     mission.add_argument("--out", type=_out_folder, default="out/mission", help="report folder (default: out/mission)")
     mission.add_argument("--model", default=None, help="ONNX model with its card beside it (default: the shipped models/umcp.onnx)")

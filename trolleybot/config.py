@@ -211,6 +211,33 @@ def config_path(name: str) -> Path:
     return path
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses a mapping with a key twice (plain YAML keeps the last,
+    silently: a setting written twice would be the second without a word)."""
+
+
+def _unique_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            repeated = key in seen
+        except TypeError:  # an unhashable key: the constructor below says so
+            break
+        if repeated:
+            raise yaml.constructor.ConstructorError(None, None, f"key {key!r} appears twice", key_node.start_mark)
+        seen.add(key)
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
+def load_yaml(text: str):
+    """YAML text as Python data, refusing repeated keys (``yaml.YAMLError`` when it is not YAML)."""
+    return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+
+
 def load(cls: type[T], path: str | Path) -> T:
     """Read YAML file ``path`` into dataclass ``cls``.
 
@@ -224,7 +251,7 @@ def load(cls: type[T], path: str | Path) -> T:
     if not path.is_file():
         raise ConfigError("file not found", value=str(path), file=str(path))
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = load_yaml(path.read_text(encoding="utf-8"))
     except UnicodeDecodeError as e:
         raise ConfigError(f"not UTF-8 text: {e}", value=None, file=str(path)) from None
     except yaml.YAMLError as e:

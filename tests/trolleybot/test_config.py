@@ -448,6 +448,13 @@ def test_the_new_files_load_and_refuse_a_bad_value(tmp_path, name):
     assert_names(err, path, ".".join(key), -1.0)
 
 
+def test_a_key_written_twice_is_refused(tmp_path):
+    path = tmp_path / "robot.yaml"
+    path.write_text(config_path("robot.yaml").read_text() + "\nlimits: {v_max_m_s: 9.0}\n")
+    with pytest.raises(ConfigError, match="key 'limits' appears twice"):
+        load_robot(path)
+
+
 def test_from_mapping_names_the_mapping():
     with pytest.raises(ValueError) as info:
         from_mapping(CasterConfig, {"radius_m": 0.03})
