@@ -16,7 +16,6 @@ import math
 import time
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from trolleybot.perception.coco import UNSEEN_FAMILY_SPLIT, has_split, read_coco
@@ -25,6 +24,7 @@ from trolleybot.perception.geometry import (
     GeometryError,
     camera_yaw_from_observation,
 )
+from trolleybot.perception.image_file import read_colour
 from trolleybot.perception.metrics import (
     DISTANCE_GROUPS,
     ImageResult,
@@ -87,10 +87,7 @@ def run_model(model: UmcpOnnx, data: Path, records: list[dict], anns: list[list[
     obs_err: list[float] = []
     times: list[float] = []
     for rec, a_list in zip(records, anns, strict=True):
-        bgr = cv2.imread(str(data / rec["file_name"]), cv2.IMREAD_COLOR)
-        if bgr is None:
-            raise ValueError(f"{data / rec['file_name']}: missing or unreadable image")
-        rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+        rgb = read_colour(data / rec["file_name"], (rec["width"], rec["height"]) if "width" in rec and "height" in rec else None)
         t0 = time.perf_counter()
         x, lb = model.preprocess(rgb)
         out = model.run(x)

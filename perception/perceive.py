@@ -16,6 +16,7 @@ import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.perception.detector import Detection, Detector, ImageError
+from trolleybot.perception.image_file import read_colour
 from trolleybot.perception.localise import TrolleyPose, localise
 from trolleybot.perception.rear_plane import (
     RearPlaneResult,
@@ -37,13 +38,9 @@ def default_camera() -> PinholeCamera:
 
 
 def read_image(path: Path) -> np.ndarray:
-    """An RGB uint8 image from a file; ``ImageError`` naming the file when it cannot be read."""
-    if not Path(path).is_file():
-        raise ImageError(f"{path}: no such image file")
-    bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
-    if bgr is None:
-        raise ImageError(f"{path}: not a readable image (corrupt or unsupported format)")
-    return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+    """An RGB uint8 image from a file; ``ImageError`` naming the file when it cannot be read
+    whole (``image_file.read_colour``)."""
+    return read_colour(path)
 
 
 def read_depth(path: Path) -> np.ndarray:

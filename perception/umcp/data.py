@@ -21,6 +21,7 @@ import numpy as np
 import torch
 
 from trolleybot.perception.coco import read_coco
+from trolleybot.perception.image_file import read_colour
 from trolleybot.perception.letterbox import Letterbox, letterbox_image
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
 from trolleybot.settings import FLIP_PAIRS, KEYPOINT_NAMES
@@ -88,12 +89,10 @@ def load_split(data_dir: Path, split: str, input_hw: tuple[int, int], limit: int
         cache.parent.mkdir(exist_ok=True)
         images = np.empty((len(records), input_hw[0], input_hw[1], 3), np.uint8)
         for i, r in enumerate(records):
-            bgr = cv2.imread(str(data_dir / r["file_name"]), cv2.IMREAD_COLOR)
-            if bgr is None:
-                raise ValueError(f"{data_dir / r['file_name']}: missing or not a readable image")
-            if bgr.shape[:2] != (h0, w0):
-                raise ValueError(f"{r['file_name']}: {bgr.shape[1]}x{bgr.shape[0]}, expected {w0}x{h0} like the rest of the split")
-            images[i] = letterbox_image(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), input_hw)[0]
+            rgb = read_colour(data_dir / r["file_name"])
+            if rgb.shape[:2] != (h0, w0):
+                raise ValueError(f"{r['file_name']}: {rgb.shape[1]}x{rgb.shape[0]}, expected {w0}x{h0} like the rest of the split")
+            images[i] = letterbox_image(rgb, input_hw)[0]
         # a name of this process's own: several training processes may build the same cache at once
         tmp = cache.with_suffix(f".{os.getpid()}.tmp.npy")
         np.save(tmp, images)

@@ -13,6 +13,7 @@ import cv2  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from trolleybot.perception.image_file import colour_problem
 from trolleybot.report import write_text
 from trolleybot.settings import KEYPOINT_NAMES  # noqa: E402
 
@@ -43,12 +44,9 @@ def _load_split(data_dir: Path, split: str) -> dict:
 def image_problem(path: Path, width: int, height: int) -> str:
     """Why the image file ``path`` is not a whole, readable image of ``width`` x ``height``, or ""."""
     data = path.read_bytes()
-    if not data:
-        return "empty file"
-    if data[:2] == b"\xff\xd8" and not data.rstrip(b"\x00").endswith(b"\xff\xd9"):
-        return f"truncated JPEG ({len(data)} bytes, no end-of-image marker)"
-    if data[:8] == b"\x89PNG\r\n\x1a\n" and b"IEND" not in data[-16:]:
-        return f"truncated PNG ({len(data)} bytes, no IEND chunk)"
+    why = colour_problem(data)
+    if why:
+        return why
     img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
     if img is None:
         return "not a readable image"

@@ -18,6 +18,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from trolleybot.perception.image_file import read_colour
+
 
 def _scaled_annotation(ann: dict, s: float) -> dict:
     out = dict(ann)
@@ -57,9 +59,7 @@ def pack_dataset(data: Path, out: Path, input_wh: tuple[int, int] = (384, 288), 
             s = input_wh[0] / w
             if not math.isclose(h * s, input_wh[1], rel_tol=1e-6):
                 raise ValueError(f"{data}: image {rec['id']} is {w}x{h}, not of the aspect of {input_wh[0]}x{input_wh[1]}")
-            bgr = cv2.imread(str(data / rec["file_name"]), cv2.IMREAD_COLOR)
-            if bgr is None:
-                raise ValueError(f"{data / rec['file_name']}: missing or unreadable image")
+            bgr = cv2.cvtColor(read_colour(data / rec["file_name"], (w, h)), cv2.COLOR_RGB2BGR)
             small = cv2.resize(bgr, input_wh, interpolation=cv2.INTER_AREA)
             cv2.imwrite(str(out / rec["file_name"]), small, [cv2.IMWRITE_JPEG_QUALITY, quality])
             K = np.array(rec["camera"]["K"], float)

@@ -164,3 +164,14 @@ def test_bench_perceive_records_its_session_options_and_sweeps_them(tmp_path):
     combos = {(s["session_options"]["intra_op_num_threads"], s["session_options"]["session.intra_op.allow_spinning"]) for s in report["sweep"]}
     assert combos == {(1, "1"), (1, "0"), (2, "1"), (2, "0")}
     assert (tmp_path / "perceive.json").is_file()
+
+
+@pytest.mark.parametrize("cut", ["empty", "half"])
+def test_a_truncated_or_empty_image_file_is_refused_not_scored_half_grey(frame, tmp_path, cut, capsys):
+    image, _ = frame
+    path = tmp_path / "frame.jpg"
+    cv2.imwrite(str(path), cv2.cvtColor(image.rgb, cv2.COLOR_RGB2BGR))
+    data = path.read_bytes()
+    path.write_bytes(b"" if cut == "empty" else data[: len(data) // 2])
+    assert main(["perceive", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert ("empty file" if cut == "empty" else "truncated JPEG") in capsys.readouterr().err
