@@ -32,6 +32,10 @@ class PlanningError(RuntimeError):
     """A plan could not be made; the subclass says why."""
 
 
+class InvalidPose(PlanningError):
+    """A start or goal that is no pose (NaN or infinite), from a malformed request."""
+
+
 class StartOccupied(PlanningError):
     pass
 
@@ -111,6 +115,9 @@ class Planner:
         ``turning_radius_m`` overrides the configured Reeds-Shepp radius (wider turns with a
         trolley in the gripper, whose casters must swivel through every turn)."""
         t0 = time.perf_counter()
+        for name, pose in (("start", start), ("goal", goal)):
+            if not all(math.isfinite(v) for v in (pose.x, pose.y, pose.yaw)):
+                raise InvalidPose(f"the {name} pose ({pose.x}, {pose.y}, {pose.yaw}) is not finite")
         escape = None
         if not self.is_free(start, footprint):
             escape = self._escape(start, footprint)

@@ -137,3 +137,12 @@ def test_run_time_obstacles_block_the_map():
     assert not planner.is_free(Pose2(2.0, 0.0, 0.0), fp)
     assert Planner(world, CFG).is_free(Pose2(0.0, 0.0, 0.0), fp)
     assert isinstance(world.obstacles[0], (Disc, Rect))
+
+
+def test_a_pose_that_is_not_finite_is_an_invalid_pose_not_an_occupied_one():
+    from trolleybot.planning.planner import InvalidPose
+
+    planner = Planner(WorldMap(load_scene("default")), CFG)
+    for start, goal in ((Pose2(math.nan, 0.0, 0.0), Pose2(1.0, 1.0, 0.0)), (Pose2(-7.5, 0.0, 0.0), Pose2(1.0, math.inf, 0.0))):
+        with pytest.raises(InvalidPose, match="not finite"):
+            planner.plan(start, goal, robot_footprint(ROBOT))
