@@ -104,6 +104,7 @@ class TwinBridge(LifecycleNode):
         self._joints: JointTargets | None = None
         self._published_t = -1.0
         self._step_ms: list[float] = []
+        self.malformed = 0  # commands that could not be used (non-finite twist or joint targets)
         self.get_logger().info(f"twin ready: scene {p['scene']!r}, seed {p['seed']}, {self.mode}, renderer {self.twin.renderer}")
         return TransitionCallbackReturn.SUCCESS
 
@@ -134,6 +135,7 @@ class TwinBridge(LifecycleNode):
     def _on_cmd(self, msg: TwistStamped) -> None:
         v, w = float(msg.twist.linear.x), float(msg.twist.angular.z)
         if not (math.isfinite(v) and math.isfinite(w)):
+            self.malformed += 1
             self.get_logger().warn(f"cmd_vel with a non-finite twist ({v}, {w}) ignored: stopping")
             v, w = 0.0, 0.0
         self._cmd, self._cmd_wall = (v, w), time.monotonic()
@@ -143,6 +145,7 @@ class TwinBridge(LifecycleNode):
     def _on_joints(self, msg: JointState) -> None:
         got = dict(zip(msg.name, msg.position, strict=False))
         if set(got) != set(JOINTS) or not all(math.isfinite(v) for v in got.values()):
+            self.malformed += 1
             self.get_logger().warn(f"manipulator/command needs finite positions for {list(JOINTS)}, got {got}: ignored")
             return
         self._joints = JointTargets(got["lift"], got["reach"], got["gripper"])
@@ -191,7 +194,11 @@ class TwinBridge(LifecycleNode):
         ms = sorted(self._step_ms)
         self._step_ms = []
         status = DiagnosticStatus(level=DiagnosticStatus.OK, name="twin_bridge: twin", message=f"{self.mode}, renderer {self.twin.renderer}", hardware_id="pybullet")
-        status.values = [KeyValue(key="step_ms_median", value=f"{ms[len(ms) // 2]:.2f}"), KeyValue(key="step_ms_max", value=f"{ms[-1]:.2f}")]
+        status.values = [
+            KeyValue(key="step_ms_median", value=f"{ms[len(ms) // 2]:.2f}"),
+            KeyValue(key="step_ms_max", value=f"{ms[-1]:.2f}"),
+            KeyValue(key="malformed", value=str(self.malformed)),
+        ]
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = head
         self.pub_diag.publish(arr)

@@ -67,3 +67,28 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     assert got["depth"] and got["depth"][0].encoding == "32FC1"
     assert got["info"] and math.isclose(got["info"][0].k[0], 615.0, rel_tol=0.05)
     assert bridge.returncode is not None
+
+
+def test_a_non_finite_command_stops_the_robot_and_is_counted():
+    from geometry_msgs.msg import TwistStamped
+    from sensor_msgs.msg import JointState
+
+    from trolleybot.sim.twin.node import TwinBridge
+
+    os.environ["ROS_DOMAIN_ID"] = str(61 + os.getpid() % 9)
+    rclpy.init()
+    try:
+        node = TwinBridge()  # not configured: no twin (its renderer and rclpy share a process badly); the callbacks alone
+        node.malformed, node._published_t, node._joints = 0, -1.0, None
+        cmd = TwistStamped()
+        cmd.twist.linear.x = 0.3
+        node._on_cmd(cmd)
+        assert node._cmd == (0.3, 0.0)
+        cmd.twist.angular.z = float("nan")
+        node._on_cmd(cmd)
+        joints_before = node._joints
+        node._on_joints(JointState(name=["lift", "reach", "gripper"], position=[0.3, float("inf"), 0.05]))
+        assert node._cmd == (0.0, 0.0) and node._joints == joints_before and node.malformed == 2
+        node.destroy_node()
+    finally:
+        rclpy.shutdown()
