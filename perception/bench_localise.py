@@ -29,7 +29,7 @@ from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector
 from trolleybot.perception.localise import TrolleyPose, localise, localise_epnp
 from trolleybot.perception.rear_plane import refine_rear_plane
-from trolleybot.report import report_header, write_json, write_text
+from trolleybot.report import atomic_path, report_header, write_json, write_text
 
 ROBOT = Pose2(-9.0, -6.0, 0.0)  # a corner of the default hall, looking along the long side
 DIRECTIONS_DEG = tuple(range(0, 91, 15))
@@ -227,5 +227,6 @@ def _plot(path: Path, points: dict) -> None:
     ax.legend(fontsize=8, loc="upper left")
     ax.set_title("mean centre estimate per test point (all headings)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)

@@ -389,10 +389,11 @@ def _cmd_perceive(args: argparse.Namespace) -> int:
     print(json.dumps({"image": args.image, "trolleys": records}, indent=2))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    import cv2
 
     png = out / (Path(args.image).stem + "_perceived.png")
-    cv2.imwrite(str(png), annotate(image, records))
+    from trolleybot.report import write_image
+
+    write_image(png, annotate(image, records))
     print(f"wrote {png}", file=sys.stderr)
     return 0
 

@@ -52,6 +52,32 @@ def command_line() -> str:
     return " ".join([Path(sys.argv[0]).name, *sys.argv[1:]])
 
 
+@contextlib.contextmanager
+def atomic_path(path: str | Path):
+    """A temporary path beside ``path`` (same suffix, so writers that go by it still do) that
+    replaces ``path`` once the ``with`` block has written it; removed if the block fails."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        yield tmp
+        if not tmp.is_file():
+            raise OSError(f"{path}: nothing was written")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def write_image(path: str | Path, bgr, params: list[int] | None = None) -> Path:
+    """Write a BGR image with OpenCV, whole or not at all (see :func:`atomic_path`)."""
+    import cv2  # noqa: PLC0415 - report.py is imported by commands that never draw
+
+    with atomic_path(path) as tmp:
+        if not cv2.imwrite(str(tmp), bgr, params or []):
+            raise OSError(f"{path}: OpenCV could not write the image")
+    return Path(path)
+
+
 def write_text(path: str | Path, text: str) -> Path:
     """Write ``text`` to ``path`` whole or not at all: into a temporary file beside it, then
     renamed over it (a reader never sees half a report; an interrupted write leaves the old one)."""

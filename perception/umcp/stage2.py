@@ -35,6 +35,7 @@ from trolleybot.perception.umcp.model import (
 )
 from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.yaw_bins import gaussian_targets, onehot_targets
+from trolleybot.report import atomic_path
 
 
 @dataclass(frozen=True)
@@ -251,6 +252,7 @@ def _plot(path: Path, history: list[dict], names: list[str]) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=90)
     plt.close(fig)
 

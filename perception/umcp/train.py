@@ -35,7 +35,7 @@ from trolleybot.perception.umcp.loss import LossWeights, UMCPLoss
 from trolleybot.perception.umcp.model import UMCP, VARIANTS, build_model, get_variant
 from trolleybot.perception.umcp.precision import autocast_bf16, resolve_device
 from trolleybot.perception.umcp.weights import calibrate_batch_norms, save_weights, warm_start_weights
-from trolleybot.report import write_text
+from trolleybot.report import atomic_path, write_text
 
 
 @dataclass(frozen=True)
@@ -511,5 +511,6 @@ def _write_log(out: Path, history: list[dict]) -> None:
         ax.set_xlabel("epoch (both stages)")
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "curves.png", dpi=90)
+    with atomic_path(out / "curves.png") as tmp:
+        fig.savefig(tmp, dpi=90)
     plt.close(fig)

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from trolleybot.perception.image_file import colour_problem
-from trolleybot.report import write_text
+from trolleybot.report import atomic_path, write_text
 from trolleybot.settings import KEYPOINT_NAMES  # noqa: E402
 
 SPLITS = ("train", "val", "test")
@@ -189,7 +189,8 @@ def write_report(data_dir: Path, splits: dict[str, dict], out_dir: Path) -> dict
     axes[1, 2].set_title("state")
     fig.suptitle(f"{data_dir}: {len(images)} images, {len(anns)} trolleys")
     fig.tight_layout()
-    fig.savefig(out_dir / "stats.png", dpi=90)
+    with atomic_path(out_dir / "stats.png") as tmp:
+        fig.savefig(tmp, dpi=90)
     plt.close(fig)
     lines = [f"# Dataset {data_dir}", "", "| split | images | trolleys | >80% | 40-80% | <40% | <40% share | idle | occupied | 0/1/2/3 per image |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, s in stats.items():

@@ -9,6 +9,7 @@ import cv2
 import numpy as np
 
 from trolleybot.perception.coco import load_coco
+from trolleybot.report import write_image
 
 # BGR per keypoint: handles red/blue, rear wheels yellow/cyan, front wheels magenta/green
 KEYPOINT_COLOURS = ((0, 0, 255), (255, 0, 0), (0, 255, 255), (255, 255, 0), (255, 0, 255), (0, 200, 0))
@@ -108,5 +109,5 @@ def contact_sheet(data_dir: Path, out_path: Path, n: int = 16, split: str = "tra
     rows = [np.hstack(tiles[i : i + columns]) for i in range(0, len(tiles), columns)]
     sheet = np.vstack(rows)
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    cv2.imwrite(str(out_path), sheet)
+    write_image(out_path, sheet)
     return out_path

@@ -19,7 +19,6 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from trolleybot.behaviour.executive import ExecutiveConfig, MissionExecutive, RobotState, load_executive
@@ -29,7 +28,7 @@ from trolleybot.perception.perceive import annotate, to_json
 from trolleybot.perception.pipeline import Percept, Perception
 from trolleybot.planning.planner import seed_planners
 from trolleybot.planning.poses import dock_pose, slot_holding
-from trolleybot.report import report_header, write_json
+from trolleybot.report import report_header, write_image, write_json
 from trolleybot.settings import SceneConfig, load_mission, load_planning, load_scene
 from trolleybot.sim.missions.bag import MissionBag
 from trolleybot.sim.missions.delay import CommandQueue, PerceptQueue
@@ -306,5 +305,5 @@ def _snapshot(out: Path, name: str, image, percept: Percept | None, snaps: list[
         return
     records = to_json(list(percept.detections), list(percept.poses), [None] * len(percept.poses))
     path = out / f"camera_{name}.png"
-    cv2.imwrite(str(path), annotate(image.rgb, records))
+    write_image(path, annotate(image.rgb, records))
     snaps.append(path.name)

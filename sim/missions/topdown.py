@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 
 from trolleybot.frames import Pose2  # noqa: E402
+from trolleybot.report import atomic_path
 from trolleybot.settings import RobotConfig, SceneConfig, TrolleyConfig  # noqa: E402
 
 
@@ -84,7 +85,8 @@ def plot_topdown(
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp)
     plt.close(fig)
     return path
 

@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from trolleybot.report import report_header, stats, write_json, write_text  # noqa: E402
+from trolleybot.report import atomic_path, report_header, stats, write_json, write_text  # noqa: E402
 
 
 def _stats(values: list[float]) -> dict:
@@ -228,5 +228,6 @@ def _plot(path: Path, suite: str, results: list[dict]) -> None:
         ax.set_title("successes / runs per cell", fontsize=9)
     fig.suptitle(f"trolleybot scenario suite '{suite}': final docking error CDFs" + (" and grid" if grid else ""))
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)

@@ -33,3 +33,18 @@ def test_stats_figures_and_the_empty_case():
     assert stats([]) == {"median": None, "p90": None, "max": None, "n": 0}
     with pytest.raises(ValueError, match="unknown figure"):
         stats([1.0], which=("mode",))
+
+
+def test_an_image_and_a_plot_are_written_whole(tmp_path):
+    import numpy as np
+
+    from trolleybot.report import atomic_path, write_image
+
+    png = write_image(tmp_path / "a.png", np.zeros((4, 5, 3), np.uint8))
+    assert png.read_bytes()[:4] == b"\x89PNG" and sorted(p.name for p in tmp_path.iterdir()) == ["a.png"]
+    with pytest.raises(OSError, match="nothing was written"), atomic_path(tmp_path / "b.png"):
+        pass
+    with pytest.raises(RuntimeError), atomic_path(tmp_path / "a.png") as tmp:
+        tmp.write_bytes(b"half")
+        raise RuntimeError("the plot failed halfway")
+    assert png.read_bytes()[:4] == b"\x89PNG" and sorted(p.name for p in tmp_path.iterdir()) == ["a.png"]
