@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TwistStamped
 from nav_msgs.msg import Odometry
 from nav_msgs.msg import Path as PathMsg
@@ -37,9 +38,10 @@ class PathFollowerNode(Node):
         self.limits = control.follow_limits
         self.controller = MotionController(control.mpc)
         self._pending: np.ndarray | None = None
-        self.malformed = 0  # odometry messages that could not be used
+        self.malformed = 0  # paths and odometry that could not be used (skipped; in its diagnostics)
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_status = self.create_publisher(String, "path_follower/status", 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
         self.create_subscription(PathMsg, "path", self._on_path, 10)
         self.create_subscription(Odometry, "odom", self._on_odom, 10)
 
@@ -47,6 +49,8 @@ class PathFollowerNode(Node):
         poses = np.array([[p.pose.position.x, p.pose.position.y, _yaw(p.pose.orientation)] for p in msg.poses])
         if len(poses) < 2 or not np.isfinite(poses).all():
             self.get_logger().warn(f"path of {len(poses)} poses ignored: it needs 2 or more finite poses")
+            self.malformed += 1
+            self._diagnose()
             return
         self._pending = poses
 
@@ -58,6 +62,7 @@ class PathFollowerNode(Node):
             self.malformed += 1
             self.get_logger().warn(f"odometry with a non-finite pose or twist {pose}: stand still, message skipped")
             self._answer(msg, 0.0, 0.0)
+            self._diagnose()
             return
         try:
             if self._pending is not None:
@@ -75,6 +80,12 @@ class PathFollowerNode(Node):
             self.controller.stop()
             v = w = 0.0
         self._answer(msg, v, w)
+
+    def _diagnose(self) -> None:
+        """Publish how many messages were unusable (paths and odometry skipped)."""
+        status = DiagnosticStatus(level=DiagnosticStatus.WARN, name="path_follower: inputs", message="malformed messages skipped", hardware_id="robot")
+        status.values = [KeyValue(key="malformed", value=str(self.malformed))]
+        self.pub_diag.publish(DiagnosticArray(status=[status]))
 
     def _answer(self, odom: Odometry, v: float, w: float) -> None:
         out = TwistStamped()
