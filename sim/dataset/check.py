@@ -13,6 +13,7 @@ import cv2  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from trolleybot.perception.coco import load_coco
 from trolleybot.perception.image_file import colour_problem
 from trolleybot.report import atomic_path, write_text
 from trolleybot.settings import KEYPOINT_NAMES  # noqa: E402
@@ -28,17 +29,11 @@ class DatasetError(ValueError):
 
 
 def _load_split(data_dir: Path, split: str) -> dict:
-    path = data_dir / "annotations" / f"{split}.json"
-    if not path.is_file():
-        raise DatasetError(f"{path}: missing annotation file")
+    """The split's COCO file through the shared check (``perception.coco.load_coco``)."""
     try:
-        coco = json.loads(path.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise DatasetError(f"{path}: not valid JSON: {e}") from None
-    for key in ("images", "annotations", "categories"):
-        if not isinstance(coco.get(key), list):
-            raise DatasetError(f"{path}: key '{key}' must be a list")
-    return coco
+        return load_coco(data_dir, split)
+    except (FileNotFoundError, ValueError) as e:
+        raise DatasetError(str(e)) from None
 
 
 def image_problem(path: Path, width: int, height: int) -> str:

@@ -36,14 +36,6 @@ def _tree_hash(root: Path, pattern: str) -> str:
     return h.hexdigest()
 
 
-def _file_hash(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def _commit(root: Path) -> str | None:
     """The checkout's commit (with ``+dirty`` for uncommitted changes), or None outside git."""
     try:
@@ -82,6 +74,7 @@ def current(model: Path | None = None, realism: str = "ideal") -> Provenance:
     from importlib import metadata, resources
 
     from trolleybot.perception.detector import default_model
+    from trolleybot.perception.model_card import file_sha256
 
     package = Path(trolleybot.__file__).resolve().parent
     areas = [Path(str(resources.files(f"trolleybot.{a}"))) for a in ("perception", "planning", "control", "behaviour", "sim")]
@@ -91,7 +84,7 @@ def current(model: Path | None = None, realism: str = "ideal") -> Provenance:
         version = metadata.version("trolleybot")
     except metadata.PackageNotFoundError:
         version = "unknown"
-    return Provenance(code, config, _file_hash(Path(model) if model else default_model()), _commit(package.parent), version, realism)
+    return Provenance(code, config, file_sha256(Path(model) if model else default_model()), _commit(package.parent), version, realism)
 
 
 def scenario_hash(scenario) -> str:
