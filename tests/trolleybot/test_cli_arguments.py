@@ -47,3 +47,29 @@ def test_an_out_that_cannot_be_written_is_refused_at_parse_time(tmp_path, capsys
             main(argv)
         assert info.value.code == 2 and message in capsys.readouterr().err
     assert a_file.read_text() == "keep me"
+
+
+def test_mission_without_a_scene_takes_the_default_scene_of_mission_yaml(monkeypatch, tmp_path):
+    import trolleybot.sim.missions.mission as mission_module
+    from trolleybot.settings import load_mission
+
+    seen = {}
+
+    def fake_run(out, scene, seed, model, **kwargs):
+        seen["scene"] = scene
+        return {"trolleys": [], "outcome": "done", "delivered": 0, "trolleys_in_scene": 0, "collisions": [], "sim_time_s": 0.0, "wall_time_s": 0.0, "abort_reason": ""}
+
+    monkeypatch.setattr(mission_module, "run_mission", fake_run)
+    main(["mission", "--out", str(tmp_path / "m")])
+    assert seen["scene"] == load_mission().default_scene
+    main(["mission", "--scene", "one_trolley", "--out", str(tmp_path / "m")])
+    assert seen["scene"] == "one_trolley"
+
+
+def test_an_out_where_nothing_may_be_written_is_refused(tmp_path, monkeypatch, capsys):
+    import os
+
+    monkeypatch.setattr(os, "access", lambda path, mode: False)  # a read-only place (root may write anywhere)
+    with pytest.raises(SystemExit) as info:
+        main(["mission", "--out", str(tmp_path / "m")])
+    assert info.value.code == 2 and "cannot be written" in capsys.readouterr().err
