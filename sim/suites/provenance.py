@@ -10,6 +10,7 @@ shipped YAML), so an uncommitted edit counts; the commit is recorded beside them
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import subprocess
 from dataclasses import dataclass
@@ -58,14 +59,7 @@ class Provenance:
     realism: str = "ideal"  # the twin's profile
 
     def as_dict(self) -> dict:
-        return {
-            "code_sha256": self.code_sha256,
-            "config_sha256": self.config_sha256,
-            "model_sha256": self.model_sha256,
-            "realism": self.realism,
-            "commit": self.commit,
-            "version": self.version,
-        }
+        return dataclasses.asdict(self)
 
 
 def current(model: Path | None = None, realism: str = "ideal") -> Provenance:

@@ -19,15 +19,13 @@ Intel's depth-quality tests; at fx = 615 px that is about 2.6 mm at 1 m and 94 m
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
 
 from trolleybot.config import ConfigError, config_path, load, quantity
-
-PROFILES = ("ideal", "d435i")
 
 
 @dataclass(frozen=True)
@@ -91,8 +89,9 @@ class RealismConfig:
 
 def load_realism(profile: str, path: str | Path | None = None) -> RealismProfile:
     """Profile ``profile`` (``ideal`` or ``d435i``) of ``config/realism.yaml`` (or ``path``)."""
-    if profile not in PROFILES:
-        raise ConfigError(f"no such realism profile; profiles: {list(PROFILES)}", key="realism", value=profile)
+    profiles = [f.name for f in fields(RealismConfig)]  # one field per profile
+    if profile not in profiles:
+        raise ConfigError(f"no such realism profile; profiles: {profiles}", key="realism", value=profile)
     return getattr(load(RealismConfig, path or config_path("realism.yaml")), profile)
 
 
