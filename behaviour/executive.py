@@ -24,54 +24,24 @@ loop, the fault injection and the ROS node.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import numpy as np
 
 from trolleybot.behaviour.docking import TrolleyDock
 from trolleybot.behaviour.executive_config import ExecutiveConfig, RobotCommand, RobotState, load_executive
-from trolleybot.behaviour.state_machine import Event, MissionMachine, State
-from trolleybot.behaviour.tasks import MissionContext, ObservePhase, RefinePhase, Task, make_tasks
+from trolleybot.behaviour.state_machine import MissionMachine, State
+from trolleybot.behaviour.tasks import MissionContext, ObservePhase, RefinePhase, Task, TrolleyOutcome, make_tasks
+from trolleybot.behaviour.telemetry import MissionTelemetry
 from trolleybot.control.collision import SweepChecker
 from trolleybot.control.controller import MotionController
 from trolleybot.frames import Pose2
 from trolleybot.perception.pipeline import Percept
 from trolleybot.planning.poses import corral_slots
-from trolleybot.planning.profile import Trajectory
 from trolleybot.planning.world_model import WorldModel
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
 __all__ = ["ExecutiveConfig", "MissionExecutive", "MissionTelemetry", "RobotCommand", "RobotState", "load_executive"]
 
 _NETWORK_STATES = (State.OBSERVE, State.SEARCH, State.PLAN, State.APPROACH, State.WAIT, State.REFINE, State.DOCK)
-
-
-@dataclass(frozen=True)
-class MissionTelemetry:
-    """A snapshot of the mission for those who watch it (map frame unless said otherwise).
-
-    Attributes
-    ----------
-    state, done, abort_reason : the state machine's
-    events : every event so far, oldest first
-    delivered : trolleys released in the corral
-    tracks_odom : confirmed trolley tracks, odom frame
-    target : the trolley being collected, best estimate, or None
-    trajectory : the path being followed, or None
-    relocalisations : each map match (time, accepted, detail)
-    network_mode : ``every_frame``, ``coarse`` or ``off``
-    last_error : the exception that aborted the mission, if one did
-    """
-
-    state: State
-    done: bool
-    abort_reason: str
-    events: tuple[Event, ...]
-    delivered: int
-    tracks_odom: tuple[Pose2, ...]
-    target: Pose2 | None
-    trajectory: Trajectory | None
-    relocalisations: tuple[dict, ...]
-    network_mode: str
-    last_error: str
 
 
 class MissionExecutive:
@@ -83,9 +53,14 @@ class MissionExecutive:
     start : the robot's start pose in the map
     control_dt_s : the control period, s
     cfg : default ``config/executive.yaml``
+    wanted : trolleys to deliver before the mission ends (None: every one it finds)
     """
 
-    def __init__(self, scene: SceneConfig, start: Pose2, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, control_dt_s: float, cfg: ExecutiveConfig | None = None) -> None:
+    def __init__(
+        self, scene: SceneConfig, start: Pose2, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, control_dt_s: float, cfg: ExecutiveConfig | None = None, wanted: int | None = None
+    ) -> None:
+        if wanted is not None and wanted < 1:
+            raise ValueError(f"wanted must be 1 or more trolleys (None: every one), got {wanted}")
         cfg = cfg or load_executive()
         checker = SweepChecker(robot, trolley, planning)
         m = robot.manipulator
@@ -102,6 +77,7 @@ class MissionExecutive:
             checker=checker,
             controller=MotionController(),
             slots=corral_slots(scene, trolley, planning),
+            wanted=wanted,
             pose=start,
             joints=(m.lift_range_m[0], m.reach_range_m[0], m.gripper_open_m),
             last_pose=start,
@@ -155,20 +131,29 @@ class MissionExecutive:
         phase = self._active.phase
         return (self.state in (State.OBSERVE, State.SEARCH) and phase is not ObservePhase.GO) or (self.state == State.REFINE and phase is RefinePhase.SCAN)
 
+    def obstacle_memory(self) -> np.ndarray:
+        """``(M, 2)`` remembered depth points the map does not explain (map frame; for display)."""
+        return self.ctx.world.remembered_points()
+
     def telemetry(self) -> MissionTelemetry:
         ctx, w = self.ctx, self.ctx.world
+        tracks = w.tracker.confirmed()
         return MissionTelemetry(
             state=self.state,
             done=self.done,
             abort_reason=self.machine.abort_reason,
             events=tuple(self.machine.events),
             delivered=len(w.delivered),
-            tracks_odom=tuple(tr.pose for tr in w.tracker.confirmed()),
+            tracks_odom=tuple(tr.pose for tr in tracks),
+            track_ids=tuple(tr.id for tr in tracks),
+            target_id=ctx.target_id,
+            map_from_odom=w.start,
             target=ctx.target,
             trajectory=ctx.trajectory,
             relocalisations=tuple(w.relocalisations),
             network_mode=self.network_mode(),
             last_error=self.last_error,
+            outcomes=tuple(ctx.outcomes),
         )
 
     # -- commands ---------------------------------------------------------------------------
@@ -204,6 +189,8 @@ class MissionExecutive:
                 self._given_up_seen = self.machine.given_up
                 if ctx.target is not None:
                     ctx.world.given_up.append(ctx.target)
+                    last = self.machine.events[-1]
+                    ctx.outcomes.append(TrolleyOutcome(ctx.target_id if ctx.target_id is not None else -1, "given_up", last.detail, cause=last.event))
                 ctx.target_id = ctx.target = None
             return cmd
         except Exception as e:  # noqa: BLE001 - the control path: whatever failed, stop and say why

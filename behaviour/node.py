@@ -1,4 +1,4 @@
-"""``mission``: the mission executive on ROS 2.
+"""``mission``: the mission executive on ROS 2, serving the ``CollectTrolleys`` action.
 
 Hosts ``MissionExecutive``, which calls the planner (OMPL) and the MPC in-process at the control
 rate, as in the twin. Every odometry message is one control period: the node feeds the
@@ -6,16 +6,28 @@ executive the robot state and the newest percept, and answers with ``cmd_vel`` (
 stamp echoing the odometry's, which is what a lockstep twin waits for) and, when the manipulator
 moves, ``manipulator/command``. Any failure on this path publishes zero velocity.
 
+Action ``trolleybot/collect_trolleys`` (``trolleybot_interfaces/action/CollectTrolleys``): a goal
+(how many trolleys, 0 for all) starts a mission once odometry and percepts flow; feedback at each
+state change; a cancel aborts the mission and answers that period with zero velocity; the result
+carries the error code (``mission_result.py``) and each trolley's outcome. One goal at a time.
+``autostart:=true`` starts one mission for every trolley without a goal (the twin's launch).
+
 In: ``odom``, ``joint_states``, ``manipulator/grasp_state``, ``trolleybot/perception/trolleys``
-and ``.../obstacles`` (see ``perception/percept_wire.py``). Out: ``cmd_vel``,
-``manipulator/command``, ``trolleybot/perception/mode`` (the network's duty), the mission state
-on ``trolleybot/mission/state`` (latched) and each transition as JSON on
-``trolleybot/mission/event``, ``diagnostics``. Services (std_srvs/Trigger):
-``trolleybot/mission/start``, ``trolleybot/mission/cancel``.
+(TrolleyArray) and ``.../obstacles`` (PointCloud2, see ``perception/percept_wire.py``). Out:
+``cmd_vel``, ``manipulator/command``, ``trolleybot/perception/mode`` (the network's duty), the
+mission state on ``trolleybot/mission/state`` (latched), each transition as JSON on
+``trolleybot/mission/event``, ``diagnostics``, ``map -> odom`` on ``/tf``, and at
+``view_rate_hz``: the tracks (``trolleybot/mission/tracks``, TrolleyArray in map), their markers
+(``trolleybot/mission/markers``: footprint, heading arrow, id, the target's rear plane), the plan
+(``trolleybot/mission/plan``, nav_msgs/Path) and the obstacle memory
+(``trolleybot/mission/obstacles``, PointCloud2 x, y, z in map).
 
 Percepts: the perception node publishes a frame's trolleys (when the network ran) and its
 obstacle points on two topics with the frame's stamp; a frame is complete when both arrived, or,
 for a frame without the network, when the next frame's obstacles arrive.
+
+It is over 400 lines because the action's life cycle, the control period and the views all
+read the one executive the node owns; split apart they would share its state across modules.
 """
 
 from __future__ import annotations
@@ -26,20 +38,27 @@ from collections import deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import TwistStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import PoseStamped, TwistStamped
+from nav_msgs.msg import Odometry, Path
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
+from rclpy.task import Future
 from rclpy.time import Time
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import String
-from std_srvs.srv import Trigger
+from tf2_msgs.msg import TFMessage
+from trolleybot_interfaces.action import CollectTrolleys
+from trolleybot_interfaces.msg import Trolley, TrolleyArray, TrolleyOutcome
+from visualization_msgs.msg import Marker, MarkerArray
 
 from trolleybot.behaviour.executive import MissionExecutive, RobotState, load_executive
 from trolleybot.behaviour.executive_config import GRASP_STATES
-from trolleybot.frames import Pose2, yaw_from_quaternion
-from trolleybot.node import spin
-from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, TROLLEY_FIELDS, WireError, percept_from_records
+from trolleybot.behaviour.mission_result import CANCELLED, NONE, MissionResult, mission_result
+from trolleybot.behaviour.telemetry import MissionTelemetry
+from trolleybot.frames import Pose2, quaternion_from_yaw, yaw_from_quaternion
+from trolleybot.node import MAP, ODOM, TF_QOS, cloud, spin, tf_message, transform
+from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, WireError, percept_from_records, records_from_trolley_msgs
 from trolleybot.perception.pipeline import Percept, percept_moved
 from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
 
@@ -62,8 +81,9 @@ class MissionNode(Node):
     def __init__(self) -> None:
         super().__init__("mission")
         self.declare_parameter("scene", "default")  # the map: hall, furniture, corral
-        self.declare_parameter("autostart", False)  # start without waiting for the start service
+        self.declare_parameter("autostart", False)  # one mission for every trolley, without a goal
         self.declare_parameter("executive", "")  # an executive YAML; default config/executive.yaml
+        self.declare_parameter("view_rate_hz", 2.0)  # tracks, markers, plan and obstacle memory
         self.scene = load_scene(self.get_parameter("scene").value)
         self.executive_cfg = load_executive(self.get_parameter("executive").value or None)
         self.executive: MissionExecutive | None = None
@@ -78,6 +98,12 @@ class MissionNode(Node):
         self.percepts = self.network_percepts = 0  # taken in by the executive
         self.malformed = 0  # messages that could not be used (odometry, joints, grasp state, percepts): skipped
         self._events_sent = 0
+        self._view_t = -math.inf
+        # the action: the goal being served, its count, and the future its execute coroutine awaits
+        self._goal = None
+        self._wanted: int | None = None
+        self._finished: Future | None = None
+        self._served: MissionExecutive | None = None  # the goal's mission, once started
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_joints = self.create_publisher(JointState, "manipulator/command", 10)
         self.pub_mode = self.create_publisher(String, "trolleybot/perception/mode", 10)
@@ -85,20 +111,28 @@ class MissionNode(Node):
         self.pub_state = self.create_publisher(String, "trolleybot/mission/state", latched)
         self.pub_event = self.create_publisher(String, "trolleybot/mission/event", 50)
         self.pub_diag = self.create_publisher(DiagnosticArray, "diagnostics", 10)
+        self.pub_tf = self.create_publisher(TFMessage, "/tf", TF_QOS)
+        self.pub_tracks = self.create_publisher(TrolleyArray, "trolleybot/mission/tracks", 10)
+        self.pub_markers = self.create_publisher(MarkerArray, "trolleybot/mission/markers", 10)
+        self.pub_plan = self.create_publisher(Path, "trolleybot/mission/plan", 10)
+        self.pub_memory = self.create_publisher(PointCloud2, "trolleybot/mission/obstacles", 10)
         self.create_subscription(Odometry, "odom", self._on_odom, 10)
         self.create_subscription(JointState, "joint_states", self._on_joints, 10)
         self.create_subscription(String, "manipulator/grasp_state", self._on_grasp, 10)
-        self.create_subscription(PointCloud2, "trolleybot/perception/trolleys", self._on_trolleys, 10)
+        self.create_subscription(TrolleyArray, "trolleybot/perception/trolleys", self._on_trolleys, 10)
         self.create_subscription(PointCloud2, "trolleybot/perception/obstacles", self._on_obstacles, 10)
-        self.create_service(Trigger, "trolleybot/mission/start", self._on_start)
-        self.create_service(Trigger, "trolleybot/mission/cancel", self._on_cancel)
+        self.action = ActionServer(self, CollectTrolleys, "trolleybot/collect_trolleys", execute_callback=self._execute, goal_callback=self._on_goal, cancel_callback=self._on_cancel_request)
         self.pub_state.publish(String(data="idle"))
         self._autostart = bool(self.get_parameter("autostart").value)
 
-    # -- services ---------------------------------------------------------------------------
+    # -- the action -------------------------------------------------------------------------
 
-    def _start(self) -> str:
-        if self.executive is not None and not self.executive.done:
+    def _running(self) -> bool:
+        return self.executive is not None and not self.executive.done
+
+    def _start(self, wanted: int | None) -> str:
+        """Start a mission; "" when it started, else why it cannot yet."""
+        if self._running():
             return "a mission is running"
         if self.odom is None:
             return "no odometry yet"
@@ -108,25 +142,60 @@ class MissionNode(Node):
         here = Pose2(s.xy_m[0], s.xy_m[1], s.yaw)  # the robot's map pose now
         map_from_odom = here.compose(self.odom[1].inverse())
         control_dt = 1.0 / load_mission().timing.control_rate_hz
-        self.executive = MissionExecutive(self.scene, map_from_odom, load_robot(), load_trolley(), load_planning(), control_dt, self.executive_cfg)
+        self.executive = MissionExecutive(self.scene, map_from_odom, load_robot(), load_trolley(), load_planning(), control_dt, self.executive_cfg, wanted)
         self._events_sent = 0
-        self.get_logger().info(f"mission started in scene {self.scene.name!r}")
+        self.get_logger().info(f"mission started in scene {self.scene.name!r} for {wanted or 'every'} trolley(s)")
         return ""
 
-    def _on_start(self, request, response):
-        why = self._start()
-        response.success, response.message = not why, why or "started"
-        return response
+    def _on_goal(self, request) -> GoalResponse:
+        if self._goal is not None or self._running():
+            self.get_logger().warn("CollectTrolleys goal rejected: a mission is running")
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
 
-    def _on_cancel(self, request, response):
-        if self.executive is None or self.executive.done:
-            response.success, response.message = False, "no mission is running"
-            return response
-        self.executive.abort(self.odom[0] if self.odom else 0.0, "cancelled by the operator")
-        self._stop()
-        self._report()
-        response.success, response.message = True, "cancelled"
-        return response
+    def _on_cancel_request(self, goal_handle) -> CancelResponse:
+        return CancelResponse.ACCEPT  # carried out at the next control period (_serve_goal)
+
+    async def _execute(self, goal_handle):
+        """Serve one goal: the mission starts at the next control period that can start it, and
+        this coroutine waits (without blocking the executor) for the period that ends it."""
+        self._goal, self._wanted, self._finished, self._served = goal_handle, (goal_handle.request.count or None), Future(), None
+        try:
+            outcome: MissionResult = await self._finished
+        finally:
+            self._goal = self._finished = self._served = None
+        result = CollectTrolleys.Result(error_code=outcome.error_code, error_msg=outcome.error_msg, delivered=outcome.delivered)
+        for o in outcome.outcomes:
+            msg = TrolleyOutcome(track_id=max(o.track_id, 0), outcome=o.outcome, reason=o.reason)
+            if o.slot is not None:
+                msg.delivered_at.x, msg.delivered_at.y, msg.delivered_at.theta = o.slot.x, o.slot.y, o.slot.yaw
+            result.outcomes.append(msg)
+        if outcome.error_code == CANCELLED and goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif outcome.error_code == NONE:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        return result
+
+    def _serve_goal(self, t: float) -> None:
+        """Once per control period: start the goal's mission when it can, carry out a cancel
+        (the step that follows halts the robot), and hand the result to the waiting coroutine
+        when the mission has ended."""
+        goal, ex = self._goal, self._served
+        if goal is None or self._finished is None or self._finished.done():
+            return
+        if ex is None:  # not started yet: odometry or percepts still missing
+            if goal.is_cancel_requested:
+                self._finished.set_result(MissionResult(CANCELLED, "cancelled before the mission started", 0, ()))
+            elif not self._start(self._wanted):
+                self._served = self.executive
+            return
+        if goal.is_cancel_requested and not ex.done:
+            ex.abort(t, "cancelled by the client")
+        if ex.done:
+            seen = ex.telemetry()
+            self._finished.set_result(mission_result(seen.state, seen.abort_reason, seen.delivered, seen.outcomes, self._wanted))
 
     # -- inputs -----------------------------------------------------------------------------
 
@@ -166,11 +235,13 @@ class MissionNode(Node):
             self._malformed(f"percept at t={t:.2f} s: {e}")
             return None
 
-    def _on_trolleys(self, msg: PointCloud2) -> None:
-        got = self._cloud(msg, TROLLEY_FIELDS, "trolleys")
-        if got is None:
+    def _on_trolleys(self, msg: TrolleyArray) -> None:
+        t = _t(msg.header.stamp)
+        try:
+            records = records_from_trolley_msgs(msg.trolleys)
+        except WireError as e:
+            self._malformed(f"trolleys at t={t:.2f} s: {e}")
             return
-        t, records = got
         if self._pending_obstacles is not None and abs(self._pending_obstacles[0] - t) < 1e-6:
             self._ready = self._percept(t, records, self._pending_obstacles[1])
             self._pending_obstacles = None
@@ -207,13 +278,16 @@ class MissionNode(Node):
         while self._odom_history and t - self._odom_history[0][0] > 3.0:
             self._odom_history.popleft()
         if self._autostart and self.executive is None:
-            self._autostart = bool(self._start())  # retried each period until perception is up
+            self._autostart = bool(self._start(None))  # retried each period until perception is up
+        self._serve_goal(t)
         ex = self.executive
         if ex is None or ex.done:
             if self._ready is not None:
                 self.percepts += 1  # perception is up: a mission can start
                 self._ready = None
             self._answer(msg, 0.0, 0.0)
+            if ex is not None:  # ended (a cancel ends it here): its last events, map -> odom, views
+                self._report(msg.header.stamp)
             return
         try:
             percept, self._ready = self._ready, None
@@ -227,7 +301,7 @@ class MissionNode(Node):
             self.get_logger().error(f"executive step failed: {type(e).__name__}: {e}")
             ex.abort(t, f"mission node: {type(e).__name__}: {e}")
             self._answer(msg, 0.0, 0.0)
-            self._report()
+            self._report(msg.header.stamp)
             return
         self._answer(msg, cmd.v, cmd.omega)
         if cmd.joints is not None:
@@ -238,7 +312,7 @@ class MissionNode(Node):
         if mode != self._mode:
             self._mode = mode
             self.pub_mode.publish(String(data=mode))
-        self._report()
+        self._report(msg.header.stamp)
 
     def _carried_to_now(self, percept: Percept) -> Percept | None:
         """The percept in base_link now: it arrives some periods after its frame was taken
@@ -263,16 +337,24 @@ class MissionNode(Node):
             cmd.header.stamp = Time(seconds=self.odom[0]).to_msg()
         self.pub_cmd.publish(cmd)
 
-    def _report(self) -> None:
+    def _report(self, stamp=None) -> None:
         seen = self.executive.telemetry()
         events = seen.events
         for ev in events[self._events_sent :]:
             line = json.dumps(ev.as_dict())
             self.pub_event.publish(String(data=line))
             self.get_logger().info(f"[{ev.t:7.2f} s] {ev.source.value} -> {ev.target.value} {ev.event}: {ev.detail}")
+        if stamp is not None:
+            self.pub_tf.publish(tf_message(transform(MAP, ODOM, seen.map_from_odom, stamp)))
+            if self.odom[0] - self._view_t >= 1.0 / float(self.get_parameter("view_rate_hz").value) - 1e-6:
+                self._view_t = self.odom[0]
+                self._publish_views(seen, stamp)
         if len(events) > self._events_sent:
             self._events_sent = len(events)
             self.pub_state.publish(String(data=seen.state.value))
+            if self._goal is not None and self._served is self.executive:
+                last = events[-1]
+                self._goal.publish_feedback(CollectTrolleys.Feedback(state=seen.state.value, event=last.event, current_track_id=max(seen.target_id or 0, 0), delivered=seen.delivered))
             status = DiagnosticStatus(
                 level=DiagnosticStatus.ERROR if seen.abort_reason else DiagnosticStatus.OK,
                 name="mission: executive",
@@ -288,6 +370,57 @@ class MissionNode(Node):
                 KeyValue(key="malformed", value=str(self.malformed)),
             ]
             self.pub_diag.publish(DiagnosticArray(status=[status]))
+
+    def _publish_views(self, seen: MissionTelemetry, stamp) -> None:
+        """Tracks, their markers, the plan and the obstacle memory, all in the map."""
+        header = Path().header
+        header.stamp, header.frame_id = stamp, MAP
+        trolley = load_trolley()
+        tracks = TrolleyArray(header=header)
+        markers = MarkerArray(markers=[Marker(header=header, action=Marker.DELETEALL)])
+        for tid, odom_pose in zip(seen.track_ids, seen.tracks_odom, strict=True):
+            p = seen.map_from_odom.compose(odom_pose)
+            msg = Trolley(track_id=tid, score=1.0)
+            msg.pose.pose.position.x, msg.pose.pose.position.y = p.x, p.y
+            _, _, msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = quaternion_from_yaw(p.yaw)
+            tracks.trolleys.append(msg)
+            target = tid == seen.target_id
+            colour = (1.0, 0.55, 0.1, 0.6) if target else (0.2, 0.5, 1.0, 0.5)
+            markers.markers += [
+                _marker(header, "footprint", tid, Marker.CUBE, msg.pose.pose, (trolley.length_m, trolley.width_m, 0.05), colour, z=0.025),
+                _marker(header, "heading", tid, Marker.ARROW, msg.pose.pose, (0.8, 0.08, 0.08), colour, z=0.1),
+                _marker(header, "id", tid, Marker.TEXT_VIEW_FACING, msg.pose.pose, (0.0, 0.0, 0.3), (1.0, 1.0, 1.0, 1.0), z=1.2, text=f"track {tid}"),
+            ]
+            if target and seen.target is not None:  # the refined rear plane: a panel across the trolley's back
+                rear = seen.target.compose(Pose2(-trolley.length_m / 2, 0.0, 0.0))
+                pose = msg.pose.pose.__class__()
+                pose.position.x, pose.position.y = rear.x, rear.y
+                _, _, pose.orientation.z, pose.orientation.w = quaternion_from_yaw(rear.yaw)
+                markers.markers.append(_marker(header, "rear_plane", tid, Marker.CUBE, pose, (0.01, trolley.width_m, 0.6), (1.0, 0.9, 0.2, 0.8), z=0.5))
+        self.pub_tracks.publish(tracks)
+        self.pub_markers.publish(markers)
+        path = Path(header=header)
+        if seen.trajectory is not None:
+            for x, y, yaw in seen.trajectory.poses[:: max(1, len(seen.trajectory.poses) // 200)]:
+                ps = PoseStamped(header=header)
+                ps.pose.position.x, ps.pose.position.y = float(x), float(y)
+                _, _, ps.pose.orientation.z, ps.pose.orientation.w = quaternion_from_yaw(float(yaw))
+                path.poses.append(ps)
+        self.pub_plan.publish(path)
+        pts = self.executive.obstacle_memory()
+        records = np.zeros(len(pts), OBSTACLE_FIELDS)
+        if len(pts):
+            records["x"], records["y"] = pts[:, 0], pts[:, 1]
+        self.pub_memory.publish(cloud(records, header))
+
+
+def _marker(header, ns: str, mid: int, kind: int, pose, scale, rgba, z: float = 0.0, text: str = "") -> Marker:
+    m = Marker(header=header, ns=ns, id=int(mid), type=kind, action=Marker.ADD, text=text)
+    m.pose.position.x, m.pose.position.y, m.pose.position.z = pose.position.x, pose.position.y, z
+    m.pose.orientation = pose.orientation
+    m.scale.x, m.scale.y, m.scale.z = (float(v) for v in scale)
+    m.color.r, m.color.g, m.color.b, m.color.a = (float(v) for v in rgba)
+    return m
 
 
 def main(args=None) -> None:

@@ -5,10 +5,11 @@ Owns the onnxruntime session (configure .. cleanup). Takes the colour image and 
 ``network_period_s`` of image time, or on every frame while ``trolleybot/perception/mode`` says
 ``every_frame`` (refine, dock), or not at all under ``off`` (a trolley held: nothing to see).
 
-Out: ``trolleybot/perception/trolleys`` (PointCloud2 of the records in ``percept_wire``, base_link,
+Out: ``trolleybot/perception/trolleys`` (``trolleybot_interfaces/TrolleyArray`` in base_link,
 published for frames the network ran on), ``trolleybot/perception/obstacles`` (PointCloud2 x, y, z
 in base_link, every frame), ``diagnostics`` (latency median / p90, frames, rejected frames and the
-last rejection). A malformed image or depth map is logged, counted and skipped; the node goes on
+last rejection), and on ``/tf_static`` the camera's mounting: ``base_link -> camera_link ->
+camera_color_optical_frame`` (``config/robot.yaml``). A malformed image or depth map is logged, counted and skipped; the node goes on
 with the next frame.
 """
 
@@ -20,26 +21,42 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
-from sensor_msgs.msg import Image, PointCloud2, PointField
+from sensor_msgs.msg import Image, PointCloud2
 from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from trolleybot_interfaces.msg import Trolley, TrolleyArray
 
 from trolleybot.camera_model import PinholeCamera
-from trolleybot.node import spin
+from trolleybot.frames import invert_transform, rotation_y, transform_from
+from trolleybot.node import BASE, CAMERA, OPTICAL, TF_STATIC_QOS, cloud, spin, tf_message, transform
 from trolleybot.perception.detector import Detector, ImageError
 from trolleybot.perception.image_wire import decode_colour, decode_depth
 from trolleybot.perception.onnx_model import ModelError
-from trolleybot.perception.percept_wire import obstacles_to_records, trolleys_to_records
+from trolleybot.perception.percept_wire import obstacles_to_records, trolley_fields, trolleys_to_records
 from trolleybot.perception.pipeline import Perception
 from trolleybot.settings import load_camera, load_robot
 
 MODES = ("coarse", "every_frame", "off")
 
 
-def cloud(records: np.ndarray, header) -> PointCloud2:
-    """A PointCloud2 of float32 structured ``records`` (one point each)."""
-    fields = [PointField(name=n, offset=records.dtype.fields[n][1], datatype=PointField.FLOAT32, count=1) for n in records.dtype.names]
-    step = records.dtype.itemsize
-    return PointCloud2(header=header, height=1, width=len(records), fields=fields, is_bigendian=False, point_step=step, row_step=step * len(records), data=records.tobytes(), is_dense=True)
+def trolley_array(records: np.ndarray, header) -> TrolleyArray:
+    """A ``TrolleyArray`` of ``percept_wire`` records (track id 0: detections of one frame)."""
+    out = TrolleyArray(header=header)
+    for r in records:
+        f = trolley_fields(r)
+        msg = Trolley(score=f["score"], method=f["method"], keypoints_used=f["keypoints_used"], rear_tried=f["rear_tried"], rear_used=f["rear_used"])
+        msg.rear_lateral_from_plane, msg.rear_inlier_ratio, msg.rear_reason = f["rear_lateral_from_plane"], f["rear_inlier_ratio"], f["rear_reason"]
+        msg.pose.pose.position.x, msg.pose.pose.position.y = f["x"], f["y"]
+        msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = float(np.sin(f["yaw"] / 2)), float(np.cos(f["yaw"] / 2))
+        msg.pose.covariance = f["covariance"]
+        out.trolleys.append(msg)
+    return out
+
+
+def camera_transforms(camera: PinholeCamera, mount, stamp) -> TFMessage:
+    """``base_link -> camera_link -> camera_color_optical_frame`` of the camera's mounting."""
+    link2base = transform_from(rotation_y(mount.pitch_rad), np.array([mount.x_m, mount.y_m, mount.z_m]))
+    return tf_message(transform(BASE, CAMERA, link2base, stamp), transform(CAMERA, OPTICAL, invert_transform(link2base) @ camera.optical2base, stamp))
 
 
 class PerceptionNode(LifecycleNode):
@@ -52,6 +69,7 @@ class PerceptionNode(LifecycleNode):
         self.declare_parameter("network_period_s", 0.2)
         self.declare_parameter("autostart", True)
         self.perception: Perception | None = None
+        self.pub_tf_static = self.create_publisher(TFMessage, "/tf_static", TF_STATIC_QOS)
         if self.get_parameter("autostart").value:
             self.trigger_configure()
             self.trigger_activate()
@@ -63,8 +81,10 @@ class PerceptionNode(LifecycleNode):
         except ModelError as e:
             self.get_logger().error(f"cannot load the model: {e}")
             return TransitionCallbackReturn.FAILURE
-        camera = PinholeCamera.from_config(load_camera(), load_robot().camera_mount)
+        mount = load_robot().camera_mount
+        camera = PinholeCamera.from_config(load_camera(), mount)
         self.perception = Perception(detector, camera)
+        self.pub_tf_static.publish(camera_transforms(camera, mount, self.get_clock().now().to_msg()))
         self.period_s = float(self.get_parameter("network_period_s").value)
         self.mode = "coarse"
         self._colour: tuple[float, np.ndarray] | None = None
@@ -73,7 +93,7 @@ class PerceptionNode(LifecycleNode):
         self._ms: list[float] = []
         self.frames = self.rejected = 0
         self.last_rejection = ""
-        self.pub_trolleys = self.create_lifecycle_publisher(PointCloud2, "trolleybot/perception/trolleys", 10)
+        self.pub_trolleys = self.create_lifecycle_publisher(TrolleyArray, "trolleybot/perception/trolleys", 10)
         self.pub_obstacles = self.create_lifecycle_publisher(PointCloud2, "trolleybot/perception/obstacles", 10)
         self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
         self.create_subscription(Image, "camera/color/image_raw", self._on_colour, qos_profile_sensor_data)
@@ -138,7 +158,7 @@ class PerceptionNode(LifecycleNode):
         header.frame_id = "base_link"
         if detect:
             self._net_t = t
-            self.pub_trolleys.publish(cloud(trolleys_to_records(percept), header))
+            self.pub_trolleys.publish(trolley_array(trolleys_to_records(percept), header))
         self.pub_obstacles.publish(cloud(obstacles_to_records(percept), header))
         if len(self._ms) >= 20:
             self._diagnose()

@@ -1,10 +1,12 @@
 """A ``Percept`` as flat records, for the ROS boundary (no ROS here).
 
-The perception node publishes each frame's trolley poses as a ``sensor_msgs/PointCloud2`` whose
-points are the records of :data:`TROLLEY_FIELDS` (one per trolley: pose, covariance, score,
-method, rear-plane outcome) and its depth obstacles as a plain x, y, z cloud; the behaviour node
-turns them back into a ``Percept``. Keeping the packing here, as numpy structured arrays, lets it
-be tested without ROS and keeps both nodes to message plumbing.
+The perception node publishes each frame's trolleys as a ``trolleybot_interfaces/TrolleyArray``
+(config/ros/interfaces: pose with covariance, score, method, rear-plane outcome per trolley) and
+its depth obstacles as a plain x, y, z ``sensor_msgs/PointCloud2``; the behaviour node turns
+them back into a ``Percept``. The packing lives here, through numpy records of
+:data:`TROLLEY_FIELDS` (:func:`trolley_fields` gives a message's plain values,
+:func:`records_from_trolley_msgs` reads messages back by attribute), so it is tested without ROS
+and both nodes are left to message plumbing.
 
 The rear-plane refusal reason travels as a code into :data:`REAR_REASONS` (its numbers are
 dropped); a reason outside the table arrives as ``"other"``.
@@ -85,6 +87,54 @@ def obstacles_to_records(percept: Percept) -> np.ndarray:
 
 class WireError(ValueError):
     """Records that are not a percept (fields missing, values not finite, codes out of range)."""
+
+
+def trolley_fields(record: np.void) -> dict:
+    """The fields of a ``trolleybot_interfaces/Trolley`` message for one record of
+    :data:`TROLLEY_FIELDS`: plain values, so the node only builds the message. ``covariance``
+    is the 6x6 row-major of ``geometry_msgs/PoseWithCovariance`` (x, y, z, roll, pitch, yaw)."""
+    r = record
+    cov = np.zeros((6, 6))
+    cov[np.ix_([0, 1, 5], [0, 1, 5])] = [[r["cov_xx"], r["cov_xy"], r["cov_xyaw"]], [r["cov_xy"], r["cov_yy"], r["cov_yyaw"]], [r["cov_xyaw"], r["cov_yyaw"], r["cov_yawyaw"]]]
+    return {
+        "x": float(r["x"]),
+        "y": float(r["y"]),
+        "yaw": float(r["yaw"]),
+        "covariance": [float(v) for v in cov.ravel()],
+        "score": float(r["score"]),
+        "method": int(r["method"]),
+        "keypoints_used": int(r["keypoints_used"]),
+        "rear_tried": bool(r["rear_tried"]),
+        "rear_used": bool(r["rear_used"]),
+        "rear_lateral_from_plane": bool(r["rear_lateral"]),
+        "rear_inlier_ratio": float(r["rear_inlier_ratio"]),
+        "rear_reason": REAR_REASONS[int(r["rear_reason"])],
+    }
+
+
+def records_from_trolley_msgs(trolleys) -> np.ndarray:
+    """``(N,)`` records of :data:`TROLLEY_FIELDS` from ``trolleybot_interfaces/Trolley`` messages
+    (read by attribute: any objects of that shape). The yaw is read off the pose's quaternion
+    (a rotation about z); a reason outside :data:`REAR_REASONS` arrives as ``"other"``.
+
+    Raises ``WireError`` for a message that is not a trolley (fields missing, a covariance that
+    is not 36 numbers); values are checked by :func:`percept_from_records`."""
+    out = np.zeros(len(trolleys), TROLLEY_FIELDS)
+    for i, m in enumerate(trolleys):
+        try:
+            p, q, cov = m.pose.pose.position, m.pose.pose.orientation, [float(v) for v in m.pose.covariance]
+            if len(cov) != 36:
+                raise WireError(f"trolley {i}: covariance holds {len(cov)} numbers, not 36")
+            c = np.reshape(cov, (6, 6))
+            yaw = 2.0 * np.arctan2(float(q.z), float(q.w))
+            reason = m.rear_reason if m.rear_reason in REAR_REASONS else "other"
+            out[i] = (p.x, p.y, np.arctan2(np.sin(yaw), np.cos(yaw)), c[0, 0], c[0, 1], c[1, 1], c[0, 5], c[1, 5], c[5, 5], m.score, m.method, m.keypoints_used,
+                      m.rear_tried, m.rear_used, m.rear_lateral_from_plane, REAR_REASONS.index(reason), m.rear_inlier_ratio)  # fmt: skip
+        except (AttributeError, TypeError, ValueError) as e:
+            if isinstance(e, WireError):
+                raise
+            raise WireError(f"trolley {i} is not a trolleybot_interfaces/Trolley: {e}") from e
+    return out
 
 
 def _checked(records, dtype: np.dtype, what: str) -> np.ndarray:

@@ -20,6 +20,11 @@ from trolleybot import __version__
 from trolleybot.config import ConfigError
 from trolleybot.perception.onnx_model import ModelError
 
+# config/realism.yaml's profiles and the one missions and suites use (sim/twin/realism.py holds
+# the same two facts; a test keeps them equal, so --help need not import the twin)
+REALISM_PROFILES = ("ideal", "d435i")
+MISSION_REALISM = "d435i"
+
 DESCRIPTION = """\
 trolleybot: autonomy for robots that collect luggage trolleys at airports.
 
@@ -263,6 +268,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         lr=args.lr,
         bf16={"auto": None, "bf16": True, "fp32": False}[args.precision],
         time_budget_min=args.time_budget_min,
+        budget_clock=args.budget_clock,
         patience=args.patience,
         optimizer=args.optimizer,
         schedule=args.schedule,
@@ -488,7 +494,7 @@ def build_parser() -> argparse.ArgumentParser:
     mission.add_argument("--model", default=None, help="ONNX model with its card beside it (default: the shipped models/umcp.onnx)")
     mission.add_argument("--max-sim-s", type=_number(0.0), default=900.0, help="abort after this much sim time (default: 900)")
     mission.add_argument("--quiet", action="store_true", help="no live progress line")
-    mission.add_argument("--realism", default="ideal", choices=["ideal", "d435i"], help="how kind the twin is (config/realism.yaml; default: ideal)")
+    mission.add_argument("--realism", default=MISSION_REALISM, choices=REALISM_PROFILES, help=f"how kind the twin is (config/realism.yaml; default: {MISSION_REALISM})")
     mission.set_defaults(func=_cmd_mission)
 
     demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
@@ -548,7 +554,8 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--schedule", default="cosine", choices=["cosine", "onecycle"], help="stage-1 learning-rate schedule (default: cosine)")
     tr.add_argument("--augment", type=_number(0.0, strict=False), default=1.0, help="photometric augmentation strength, 0 for none (default: 1)")
     tr.add_argument("--patience", type=_whole(1), default=3, help="epochs without a better validation fitness before a stage stops (default: 3)")
-    tr.add_argument("--time-budget-min", type=_number(0.0), default=None, help="wall minutes for both stages (stage 1 gets 80 %%); stops in time")
+    tr.add_argument("--time-budget-min", type=_number(0.0), default=None, help="minutes for both stages (stage 1 gets 80 %%); stops in time")
+    tr.add_argument("--budget-clock", default="wall", choices=["wall", "cpu"], help="what --time-budget-min counts: wall time, or CPU time over --threads (fair on a shared machine; default: wall)")
     tr.add_argument("--export", default=None, help="export the trained model to this ONNX file at the end")
     tr.add_argument("--lr", type=_number(0.0), default=2e-3, help="stage-1 peak learning rate, AdamW (default: 2e-3)")
     tr.add_argument(
@@ -612,7 +619,7 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--ci", action="store_true", help="run only the suite's CI subset")
     scr.add_argument("--limit", type=_whole(1), default=None, help="run only the first N selected scenarios")
     scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
-    scr.add_argument("--realism", default="ideal", choices=["ideal", "d435i"], help="how kind the twin is (config/realism.yaml; default: ideal)")
+    scr.add_argument("--realism", default=MISSION_REALISM, choices=REALISM_PROFILES, help=f"how kind the twin is (config/realism.yaml; default: {MISSION_REALISM})")
     scr.add_argument("--repeats", type=_whole(1), default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
     scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")

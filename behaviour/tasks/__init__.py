@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from trolleybot.behaviour.state_machine import State
 from trolleybot.behaviour.tasks.back_off import BackOff
-from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
+from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task, TrolleyOutcome
 from trolleybot.behaviour.tasks.dock import Dock
 from trolleybot.behaviour.tasks.follow import Follow
 from trolleybot.behaviour.tasks.grasp import Grasp
@@ -19,7 +19,7 @@ from trolleybot.behaviour.tasks.refine import Refine, RefinePhase
 from trolleybot.behaviour.tasks.release import Release
 from trolleybot.behaviour.tasks.wait import Wait
 
-__all__ = ["MissionContext", "ObservePhase", "Outcome", "RefinePhase", "Task", "make_tasks"]
+__all__ = ["MissionContext", "ObservePhase", "Outcome", "RefinePhase", "Task", "TrolleyOutcome", "make_tasks"]
 
 
 def make_tasks() -> dict[State, Task]:

@@ -30,6 +30,19 @@ Event = tuple[str, str]  # (event name for the state machine, detail in words)
 Outcome = tuple[RobotCommand, Event | None]
 
 
+@dataclass(frozen=True)
+class TrolleyOutcome:
+    """What became of one trolley the mission went for: ``delivered`` (``slot``: the corral
+    slot it was released in, map) or ``given_up`` (``cause``: the event that used up the last
+    retry; ``reason``: the machine's words)."""
+
+    track_id: int
+    outcome: str
+    reason: str = ""
+    slot: Pose2 | None = None
+    cause: str = ""
+
+
 @dataclass
 class MissionContext:
     """The blackboard of one mission (map frame for every pose unless said otherwise).
@@ -51,6 +64,7 @@ class MissionContext:
     checker: SweepChecker
     controller: MotionController
     slots: list[Pose2]  # corral slots in the order they are filled
+    wanted: int | None = None  # trolleys to deliver before the mission ends; None: every one found
     # -- the robot now (the executive writes these each step) ---------------------------------
     pose: Pose2 = Pose2(0.0, 0.0, 0.0)  # base_link in the map
     odometry_m: float = 0.0  # signed path length driven by odometry, forward positive (the fits' arc length)
@@ -63,6 +77,7 @@ class MissionContext:
     staging_scanned: bool = False  # the target's staging scan is done
     retry: bool = False  # a dock or grasp failed: back off and dock again
     slots_used: int = 0
+    outcomes: list[TrolleyOutcome] = field(default_factory=list)  # one per trolley delivered or given up
     # -- the path -------------------------------------------------------------------------------
     plan_goal: Pose2 | None = None
     trajectory: Trajectory | None = None

@@ -46,6 +46,8 @@ class Observe(Task):
 
     def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
         pose = ctx.pose
+        if ctx.wanted is not None and len(ctx.world.delivered) >= ctx.wanted:
+            return RobotCommand(), ("none_left", f"{len(ctx.world.delivered)} delivered, as many as the mission asked for")
         if self.phase is ObservePhase.GO:
             cmd = self._go(ctx, robot)
             if cmd is not None:

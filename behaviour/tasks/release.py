@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
-from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
+from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task, TrolleyOutcome
 from trolleybot.behaviour.tasks.manipulator import JointMover, opened
 
 
@@ -22,7 +22,9 @@ class Release(Task):
     def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
         joints, finished = self.mover.command(ctx, robot, self.open_at)
         if finished and robot.grasp == "open":
-            ctx.world.delivered.append(ctx.slots[ctx.slots_used])
+            slot = ctx.slots[ctx.slots_used]
+            ctx.world.delivered.append(slot)
+            ctx.outcomes.append(TrolleyOutcome(ctx.target_id if ctx.target_id is not None else -1, "delivered", slot=slot))
             ctx.slots_used += 1
             ctx.target_id = ctx.target = None
             return RobotCommand(joints=joints), ("released", f"slot {ctx.slots_used} of {len(ctx.slots)}")

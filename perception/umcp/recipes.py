@@ -1,8 +1,10 @@
 """`trolleybot bench recipes`: accuracy per CPU-hour, short training runs of equal time side by side.
 
 Each registered :class:`Recipe` (network variant, input size, batch, learning rate, warm-up, EMA)
-trains from scratch for the same wall-time budget on the same data and seed (both stages, the
-budget split as ``trolleybot train`` splits it), is exported, and is scored on the validation
+trains from scratch for the same budget of CPU time (the process's CPU time over its threads,
+so a machine shared with other work does not shorten one recipe's run more than another's) on
+the same data and seed (both stages, the budget split as ``trolleybot train`` splits it), is
+exported, and is scored on the validation
 split it trained against; then every exported model's inference time is measured in one loop,
 interleaved, so the latency ratios share the machine's state. ``recipes.json`` and
 ``recipes.md`` hold the table. A recipe whose ``result.json`` exists is not trained again
@@ -134,6 +136,7 @@ def run_recipes(data: Path, out: Path, minutes: float, recipes: list[Recipe], se
                 patience=10_000,
                 limit_val=limit_val,
                 time_budget_min=minutes,
+                budget_clock="cpu",
             )
             summary = train(cfg, progress=False)
             best = run / "best.pt"
@@ -186,13 +189,14 @@ def markdown(report: dict) -> str:
     """The table: validation accuracy after equal time, throughput and inference time."""
     m = report["machine"]
     lines = [
-        f"# Accuracy per CPU-hour: {report['minutes_each']:g} min of training each",
+        f"# Accuracy per CPU-hour: {report['minutes_each']:g} min of CPU time ({report['threads']} threads) of training each",
         "",
         f"Command: `{report['command']}`  ",
         f"Machine: {m['cpu']}, {m['cpu_count']} CPUs; " + ", ".join(f"{k} {v}" for k, v in report["versions"].items()),
         "",
         f"Data `{report['data']}`, seed {report['seed']}, {report['threads']} threads; each recipe from scratch, both stages "
-        "(80 % of the time to detection and keypoints), scored on the validation split. Inference: onnxruntime median, the models timed in turn.",
+        "(80 % of the time to detection and keypoints), the budget counted in the training process's CPU time over its threads, "
+        "scored on the validation split. Inference: onnxruntime median, the models timed in turn.",
         "",
         "| recipe | variant | input | batch | optimiser, schedule | lr | augment | val mAP50-95 | val PCK visible | val AAE (deg) | train img/s | images seen | CPU h | inference (ms) |",
         "| --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",

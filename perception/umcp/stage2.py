@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -89,10 +90,10 @@ def _targets(batch: dict[str, torch.Tensor], yaw_obs: torch.Tensor, yaw_cam: tor
     return torch.from_numpy(t.reshape(*batch["mask"].shape, -1))
 
 
-def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = True, deadline: float | None = None) -> dict[str, dict]:
+def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = True, deadline: float | None = None, clock: Callable[[], float] = time.perf_counter) -> dict[str, dict]:
     """Train the orientation branch of each variant in ``cfg.variants``; returns their best val metrics.
 
-    ``deadline`` (``time.perf_counter()`` seconds) ends training early: the epoch under way stops,
+    ``deadline`` (seconds on ``clock``: ``train.budget_clock``) ends training early: the epoch under way stops,
     is validated and saved, and no further epoch starts. At least 20 iterations run, so that every
     variant has a branch to save.
     """
@@ -151,7 +152,7 @@ def train_orientation(cfg: Stage2Config, resume: bool = False, progress: bool = 
         bar = tqdm(range(iters), disable=not progress, desc=f"stage 2 epoch {state['epoch'] + 1}/{cfg.epochs}", unit="it")
         done = 0
         for k in bar:
-            if deadline is not None and time.perf_counter() > deadline and done >= 20:
+            if deadline is not None and clock() > deadline and done >= 20:
                 out_of_time = True
                 break
             batch, yaw_obs, yaw_cam = pending.result()

@@ -20,6 +20,7 @@ import csv
 import json
 import math
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -69,11 +70,24 @@ class TrainConfig:
     stages: tuple[int, ...] = (1, 2)
     ablation: bool = False  # stage 2 also trains every other registered variant's orientation branch
     warm_start: str | None = None  # weights file, ONNX model or checkpoint to start from (a fresh schedule)
-    time_budget_min: float | None = None  # wall time for both stages (stage 1 gets STAGE1_SHARE); None: epochs decide
+    time_budget_min: float | None = None  # time for both stages (stage 1 gets STAGE1_SHARE); None: epochs decide
+    budget_clock: str = "wall"  # what the budget counts: "wall" time, or "cpu": this process's CPU time over ``threads``
     loss: LossWeights = field(default_factory=LossWeights)
 
 
 STAGE1_SHARE = 0.8  # of a time budget: detection and keypoints cost more to learn than the yaw branch
+
+
+def budget_clock(kind: str, threads: int) -> Callable[[], float]:
+    """The clock ``time_budget_min`` is counted on, in seconds: ``"wall"`` time, or ``"cpu"``,
+    this process's CPU time divided by its ``threads`` (a minute on an idle machine either way;
+    on a shared one the CPU clock slows with the share it gets, so runs of equal budget compared
+    side by side got equal compute)."""
+    if kind == "wall":
+        return time.perf_counter
+    if kind == "cpu":
+        return lambda: time.process_time() / max(1, threads)
+    raise ValueError(f"budget_clock must be 'wall' or 'cpu', got {kind!r}")
 
 
 class EMA:
@@ -204,12 +218,14 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
         (out / "config.json").write_text(json.dumps(asdict(cfg), indent=2))
     t_start = time.perf_counter()
     cpu_start = time.process_time()
+    clock = budget_clock(cfg.budget_clock, cfg.threads)
+    b_start = clock()
     budget_s = None if cfg.time_budget_min is None else 60.0 * cfg.time_budget_min
     share = STAGE1_SHARE if 2 in cfg.stages else 1.0
     init = cfg.init
     history: list[dict] = []
     if 1 in cfg.stages and not cfg.init:
-        history = train_stage1(cfg, resume, progress, deadline=None if budget_s is None else t_start + share * budget_s)
+        history = train_stage1(cfg, resume, progress, deadline=None if budget_s is None else b_start + share * budget_s, clock=clock)
         init = str(out / "best_stage1.pt")
         ranks = process_group()
         ranks.barrier()
@@ -243,7 +259,7 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
             keep_branch=(cfg.variant,) if cfg.warm_start else (),
             device=cfg.device,
         )
-        stage2 = train_orientation(s2, resume, progress, deadline=None if budget_s is None else t_start + budget_s)
+        stage2 = train_orientation(s2, resume, progress, deadline=None if budget_s is None else b_start + budget_s, clock=clock)
         final = out / "stage2" / cfg.variant / "best.pt"
     best = torch.load(final, map_location="cpu", weights_only=False)
     s1 = torch.load(init, map_location="cpu", weights_only=False)["metrics"] if init else {}
@@ -304,11 +320,12 @@ def _warm_legs(out: Path) -> list[dict]:
     return json.loads(path.read_text()) if path.exists() else []
 
 
-def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, deadline: float | None = None) -> list[dict]:
+def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, deadline: float | None = None, clock: Callable[[], float] = time.perf_counter) -> list[dict]:
     """Stage 1 (detection + keypoints), resumable per epoch; returns the epoch history.
 
-    ``deadline`` (``time.perf_counter()`` seconds) ends the stage early: the epoch under way
-    stops at the next iteration, is validated and saved, and counts as a partial epoch.
+    ``deadline`` (seconds on ``clock``, see :func:`budget_clock`) ends the stage early: the
+    epoch under way stops at the next iteration, is validated and saved, and counts as a
+    partial epoch.
     """
     from tqdm import tqdm
 
@@ -370,7 +387,7 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
         optimizer.load_state_dict(optimizer_state)
     iters_per_epoch = len(train_split) // cfg.batch
     total_iters = iters_per_epoch * cfg.stage1_epochs
-    t_stage = time.perf_counter()
+    t_stage = clock()
     while state["epoch"] < cfg.stage1_epochs:
         model.train()
         # one permutation per epoch and a seed per batch: a resumed run draws the same batches as
@@ -394,10 +411,10 @@ def train_stage1(cfg: TrainConfig, resume: bool = False, progress: bool = True, 
         t0 = time.perf_counter()
         done = 0
         for k, batch in enumerate(bar):
-            if ranks.agree(deadline is not None and time.perf_counter() > deadline):
+            if ranks.agree(deadline is not None and clock() > deadline):
                 break
             for gparam in optimizer.param_groups:
-                spent = 0.0 if deadline is None else (time.perf_counter() - t_stage) / max(1e-9, deadline - t_stage)
+                spent = 0.0 if deadline is None else (clock() - t_stage) / max(1e-9, deadline - t_stage)
                 gparam["lr"] = _lr_at(state["iter"], total_iters, cfg.lr, cfg.warmup_iters, spent, cfg.schedule)
             loss, parts = stage1_step(step_model, loss_fn, optimizer, params, batch, bf16, f"stage 1 epoch {state['epoch'] + 1} iteration {k}")
             ema.update(model)

@@ -34,6 +34,7 @@ from trolleybot.sim.missions.bag import MissionBag
 from trolleybot.sim.missions.delay import CommandQueue, PerceptQueue
 from trolleybot.sim.missions.faults import Dropout, Faults, FaultState, Nudge, PersonInPath, inject
 from trolleybot.sim.missions.topdown import plot_run
+from trolleybot.sim.twin.realism import MISSION_REALISM
 from trolleybot.sim.twin.robot import JointTargets
 from trolleybot.sim.twin.twin import Command, Twin
 
@@ -63,7 +64,7 @@ def run_mission(
     stop_event: str | None = None,
     bag: bool = True,
     threads: int = 2,
-    realism: str = "ideal",
+    realism: str = MISSION_REALISM,
 ) -> dict:
     """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``.
 

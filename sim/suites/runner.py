@@ -26,6 +26,7 @@ from tqdm import tqdm
 from trolleybot.report import write_json
 from trolleybot.sim.suites.provenance import Provenance, check_resume, current, scenario_hash
 from trolleybot.sim.suites.scenarios import Scenario
+from trolleybot.sim.twin.realism import MISSION_REALISM
 
 RESULT = "result.json"
 
@@ -79,7 +80,7 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
     }
 
 
-def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1, provenance: dict | None = None, realism: str = "ideal") -> dict:
+def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1, provenance: dict | None = None, realism: str = MISSION_REALISM) -> dict:
     """Run one scenario into ``out`` (its mission report, trajectory, snapshots) and return its
     result, with ``provenance`` (what made it) and the scenario's own hash; an exception becomes
     a failed result with the error as its reason."""
@@ -182,7 +183,7 @@ def _exit_with_parent(parent_pid: int, poll_s: float = 1.0) -> None:
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
-def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True, realism: str = "ideal") -> dict[str, dict]:
+def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True, realism: str = MISSION_REALISM) -> dict[str, dict]:
     """Run every scenario that has no result in ``out`` yet, ``workers`` at a time.
 
     Each worker is a fresh process (spawned: PyBullet and onnxruntime do not survive a fork)
@@ -261,7 +262,7 @@ def run_suite_file(
     fresh: bool = False,
     progress: bool = True,
     repeats: int = 1,
-    realism: str = "ideal",
+    realism: str = MISSION_REALISM,
 ) -> dict:
     """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
 

@@ -66,7 +66,7 @@ class GridConfig:
     trolley_yaws_deg: tuple[float, ...] = quantity("deg", ge=-360, le=360)
     in_view_only: bool = True
     state: Literal["idle", "occupied"] = "idle"
-    variants: tuple[str, ...] = ("steel_blue",)  # cycled over the placements
+    variants: tuple[str, ...] = ("steel_blue",)  # cycled over the grid's direction, distance and yaw indices
 
 
 @dataclass(frozen=True)
@@ -187,16 +187,18 @@ def _grid(suite: SuiteConfig) -> list[Scenario]:
     robot = Pose2(g.robot_start.xy_m[0], g.robot_start.xy_m[1], g.robot_start.yaw)
     cam_xy = robot.transform_points(camera.optical2base[None, :2, 3])[0]
     out = []
-    for direction in g.directions_deg:
-        for dist in g.distances_m:
+    for i, direction in enumerate(g.directions_deg):
+        for j, dist in enumerate(g.distances_m):
             a = robot.yaw + math.radians(direction)
             xy = cam_xy + dist * np.array([math.cos(a), math.sin(a)])
-            for yaw in g.trolley_yaws_deg:
+            for k, yaw in enumerate(g.trolley_yaws_deg):
                 trolley = Pose2(float(xy[0]), float(xy[1]), math.radians(yaw))
                 if g.in_view_only and keypoints_in_view(robot, trolley, camera) < 4:
                     continue
                 name = f"dir{direction:03.0f}_d{dist:04.1f}_yaw{yaw:03.0f}"
-                variant = g.variants[len(out) % len(g.variants)]
+                # keyed by the placement's place in the grid, not by how many the filter kept,
+                # so a placement is the same scene whatever else the grid holds
+                variant = g.variants[(i + j + k) % len(g.variants)]
                 placement = TrolleyPlacement(Pose2Config((float(xy[0]), float(xy[1])), float(yaw)), g.state, variant)
                 scene = _scene(suite, name, g.robot_start, [placement])
                 out.append(Scenario(suite.name, name, scene, Faults(), 0, suite.max_sim_s, (float(direction), float(dist), float(yaw))))

@@ -15,8 +15,9 @@ timer at the control rate, with the last command (zeroed after the timeout).
 
 Topics (see README for the table): ``camera/color/image_raw``, ``camera/color/camera_info``,
 ``camera/aligned_depth_to_color/image_raw``, ``odom``, ``joint_states``,
-``manipulator/grasp_state`` out; ``cmd_vel`` (TwistStamped), ``manipulator/command``
-(JointState: lift, reach, gripper positions) in; ``diagnostics``.
+``manipulator/grasp_state`` out, and ``odom -> base_link`` on ``/tf`` (a base driver's job);
+``cmd_vel`` (TwistStamped), ``manipulator/command`` (JointState: lift, reach, gripper positions)
+in; ``diagnostics``.
 """
 
 from __future__ import annotations
@@ -32,8 +33,9 @@ from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackRet
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
 
-from trolleybot.node import spin
+from trolleybot.node import BASE, ODOM, TF_QOS, spin, tf_message, transform
 from trolleybot.perception.image_wire import encode_colour, encode_depth
 from trolleybot.settings import load_mission
 from trolleybot.sim.twin.robot import JointTargets
@@ -93,6 +95,7 @@ class TwinBridge(LifecycleNode):
         self.pub_info = self.create_lifecycle_publisher(CameraInfo, "camera/color/camera_info", qos_profile_sensor_data)
         self.pub_depth = self.create_lifecycle_publisher(Image, "camera/aligned_depth_to_color/image_raw", qos_profile_sensor_data)
         self.pub_odom = self.create_lifecycle_publisher(Odometry, "odom", 10)
+        self.pub_tf = self.create_lifecycle_publisher(TFMessage, "/tf", TF_QOS)
         self.pub_joints = self.create_lifecycle_publisher(JointState, "joint_states", 10)
         self.pub_grasp = self.create_lifecycle_publisher(String, "manipulator/grasp_state", 10)
         self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
@@ -186,6 +189,7 @@ class TwinBridge(LifecycleNode):
         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(obs.odom.yaw / 2), math.cos(obs.odom.yaw / 2)
         odom.twist.twist.linear.x, odom.twist.twist.angular.z = obs.odom_twist
         self._published_t = t
+        self.pub_tf.publish(tf_message(transform(ODOM, BASE, obs.odom, head)))
         self.pub_odom.publish(odom)  # last: a controller answering it finds the frames already out
         if len(self._step_ms) >= 100:
             self._diagnose(head)

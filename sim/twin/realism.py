@@ -87,9 +87,15 @@ class RealismConfig:
     d435i: RealismProfile
 
 
+PROFILES: tuple[str, ...] = tuple(f.name for f in fields(RealismConfig))  # one field per profile
+# Missions and suites run the twin as a real camera and floor give it; ``ideal`` is for work on
+# planning and control alone, and for the twin's own physics tests.
+MISSION_REALISM = "d435i"
+
+
 def load_realism(profile: str, path: str | Path | None = None) -> RealismProfile:
-    """Profile ``profile`` (``ideal`` or ``d435i``) of ``config/realism.yaml`` (or ``path``)."""
-    profiles = [f.name for f in fields(RealismConfig)]  # one field per profile
+    """Profile ``profile`` (one of :data:`PROFILES`) of ``config/realism.yaml`` (or ``path``)."""
+    profiles = list(PROFILES)
     if profile not in profiles:
         raise ConfigError(f"no such realism profile; profiles: {profiles}", key="realism", value=profile)
     return getattr(load(RealismConfig, path or config_path("realism.yaml")), profile)

@@ -81,9 +81,17 @@ class SimRobot:
         joints = joint_indices(c, b)
         for name in ("front_caster_joint", "rear_caster_joint"):
             c.changeDynamics(b, joints[name], lateralFriction=0.0, rollingFriction=0.0, spinningFriction=0.0)
-        # The manipulator does not collide: the grasp is decided by the twin's tolerance check.
-        for j in (self.lift, self.reach, *self.fingers, self.camera_link, self.grasp_link):
-            c.setCollisionFilterGroupMask(b, j, 0, 0)
+
+    @property
+    def manipulator_links(self) -> tuple[int, ...]:
+        """Link indices of the lift carriage, the reach arm and the two fingers."""
+        return (self.lift, self.reach, *self.fingers)
+
+    def pass_through(self, body: int, link: int) -> None:
+        """Let the fingers pass through ``link`` of ``body`` (a trolley's grasp bar, which they
+        close around); every other part of the manipulator stays solid to it."""
+        for f in self.fingers:
+            self.client.setCollisionFilterPair(self.body, body, f, link, enableCollision=0)
 
     def reset_odometry(self) -> None:
         """Start odometry afresh: odom is base_link now."""

@@ -14,7 +14,7 @@ from trolleybot.frames import Pose2, transform_points, yaw_from_rotation
 from trolleybot.settings import TrolleyConfig
 from trolleybot.sim.twin.bullet import base_frame, joint_indices, load_urdf_text
 from trolleybot.sim.twin.trolley_build import TrolleyBuild
-from trolleybot.sim.twin.urdf import Shape, trolley_urdf
+from trolleybot.sim.twin.urdf import GRASP_BAR_MASS_KG, Shape, trolley_urdf
 
 LUGGAGE_COLOURS = (
     (0.10, 0.10, 0.12, 1.0),
@@ -96,13 +96,15 @@ class SimTrolley:
         text = trolley_urdf(self.build, cfg.mass_kg, luggage)
         self.body = load_urdf_text(client, text, workdir, f"trolley_{index}", pose.to_transform())
         mass = cfg.mass_kg + (cfg.luggage_mass_kg if state == "occupied" else 0.0)
-        client.changeDynamics(self.body, -1, mass=mass)
+        client.changeDynamics(self.body, -1, mass=mass - GRASP_BAR_MASS_KG)
         spec = self.build.specular
         for j in range(-1, client.getNumJoints(self.body)):
             client.changeVisualShape(self.body, j, specularColor=[spec, spec, spec])
         joints = joint_indices(client, self.body)
         self.swivel_joints = tuple(joints[f"{c}_swivel_joint"] for c in ("rear_left", "rear_right", "front_left", "front_right"))
         for name, j in joints.items():
+            if name == "grasp_bar_joint":
+                continue
             # velocity control at zero with a small force is how PyBullet models joint friction
             client.setJointMotorControl2(self.body, j, pybullet.VELOCITY_CONTROL, targetVelocity=0.0, force=cfg.caster_friction_nm)
             if name.endswith("wheel_joint"):

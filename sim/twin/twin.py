@@ -41,7 +41,7 @@ from trolleybot.settings import (
     load_trolley,
 )
 from trolleybot.sim.dataset.labels import KeypointLabels, keypoint_labels
-from trolleybot.sim.twin.bullet import base_frame, com_frame, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
+from trolleybot.sim.twin.bullet import base_frame, com_frame, joint_indices, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
 from trolleybot.sim.twin.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.twin.hall import HallBodies, build_hall
 from trolleybot.sim.twin.people import SimPerson
@@ -106,7 +106,7 @@ class CollisionEvent:
     kind: Literal["obstacle", "person", "trolley"]
     body: int
     point_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # first contact, world frame
-    mover: Literal["robot", "held_trolley"] = "robot"  # which of ours touched it
+    mover: Literal["robot", "manipulator", "held_trolley"] = "robot"  # which of ours touched it
 
 
 @dataclass(frozen=True)
@@ -262,6 +262,8 @@ class Twin:
             for i, (t, build) in enumerate(zip(scene.trolleys, builds, strict=True))
         ]
         people = [SimPerson(c, p, rng) for p in scene.people]
+        for t in trolleys:
+            robot.pass_through(t.body, joint_indices(c, t.body)["grasp_bar_joint"])
         self._ep = _Episode(scene, hall, robot, trolleys, people, np.random.default_rng(rng.integers(2**63)), start)
         # what a contact with the robot (or the trolley it holds, which is skipped as a mover) counts as
         self._ep.body_kinds = {b: "obstacle" for b in hall.obstacles}
@@ -391,7 +393,8 @@ class Twin:
             for contact in self.client.getContactPoints(bodyA=body):
                 other = contact[2]
                 if other in kinds and other not in movers and other not in touching:
-                    touching[other] = (tuple(round(float(v), 3) for v in contact[5]), mover)
+                    part = "manipulator" if body == ep.robot.body and contact[3] in ep.robot.manipulator_links else mover
+                    touching[other] = (tuple(round(float(v), 3) for v in contact[5]), part)
         for other in sorted(set(touching) - ep.contacts):
             point, mover = touching[other]
             ep.collisions.append(CollisionEvent(ep.t, kinds[other], other, point, mover))

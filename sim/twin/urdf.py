@@ -140,11 +140,13 @@ def robot_urdf(cfg: RobotConfig) -> str:
     lift_lo, lift_hi = m.lift_range_m
     reach_lo, reach_hi = m.reach_range_m
     arm_len = 0.20
-    parts.append(link("lift_carriage", [Shape("box", (0.03, 0.16, 0.08), (0.015, 0.0, 0.0), rgba=accent, collide=False)], 0.8))
+    # The manipulator's links collide like the chassis (a contact is a collision); only the
+    # fingers pass through a trolley's grasp bar, which they close around (the twin sets that pair).
+    parts.append(link("lift_carriage", [Shape("box", (0.03, 0.16, 0.08), (0.015, 0.0, 0.0), rgba=accent)], 0.8))
     parts.append(joint("lift_joint", "prismatic", "base_link", "lift_carriage", (front, 0.0, 0.0), (0, 0, 1), (lift_lo, lift_hi), damping=5.0))
-    parts.append(link("reach_arm", [Shape("box", (arm_len, 0.05, 0.04), (-arm_len / 2, 0.0, 0.0), rgba=grey, collide=False)], 0.5))
+    parts.append(link("reach_arm", [Shape("box", (arm_len, 0.05, 0.04), (-arm_len / 2, 0.0, 0.0), rgba=grey)], 0.5))
     parts.append(joint("reach_joint", "prismatic", "lift_carriage", "reach_arm", (0.0, 0.0, 0.0), (1, 0, 0), (reach_lo, reach_hi), damping=5.0))
-    finger = Shape("box", (m.finger_length_m, 0.01, 0.03), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark, collide=False)
+    finger = Shape("box", (m.finger_length_m, 0.01, 0.03), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark)
     gap = m.gripper_open_m
     for side, sign in (("left", 1.0), ("right", -1.0)):
         parts.append(link(f"finger_{side}", [finger], 0.05))
@@ -157,15 +159,24 @@ def robot_urdf(cfg: RobotConfig) -> str:
     return _lines(parts)
 
 
+GRASP_BAR_MASS_KG = 0.3  # of the trolley's mass, carried by its grasp bar link
+
+
 def trolley_urdf(build: TrolleyBuild, mass_kg: float, luggage: list[Shape] | None = None) -> str:
     """URDF of a luggage trolley ``build`` with four swivelling, rolling casters.
 
-    ``luggage`` adds boxes (trolley frame) to the body when the trolley is occupied.
+    ``luggage`` adds boxes (trolley frame) to the body when the trolley is occupied. The grasp
+    bar is a link of its own (``grasp_bar``, fixed to ``trolley_base``) so that the robot's
+    fingers can close around it while every other part of the trolley stays solid to them.
     """
-    shapes = build.shapes() + list(luggage or [])
+    parts_by_name = build.body_parts()
+    bar = parts_by_name.pop("grasp_bar")
+    shapes = [s for part in parts_by_name.values() for s in part] + list(luggage or [])
     L, W = build.length_m, build.width_m
     parts = ['<?xml version="1.0"?><robot name="trolley">']
-    parts.append(link("trolley_base", shapes, mass_kg, (-0.05, 0.0, 0.45), _box_inertia(mass_kg, L, W, 0.9)))
+    parts.append(link("trolley_base", shapes, mass_kg - GRASP_BAR_MASS_KG, (-0.05, 0.0, 0.45), _box_inertia(mass_kg, L, W, 0.9)))
+    parts.append(link("grasp_bar", bar, GRASP_BAR_MASS_KG, build.grasp_feature_m))
+    parts.append(joint("grasp_bar_joint", "fixed", "trolley_base", "grasp_bar", (0.0, 0.0, 0.0)))
     swivel_z = build.swivel_height_m()
     fork, wheel = build.caster_shapes()
     for name, (x, y) in build.caster_axes().items():

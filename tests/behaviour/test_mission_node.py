@@ -1,4 +1,4 @@
-"""The mission node's services and what it does before a mission runs (no twin needed)."""
+"""The mission node's action and what it does before a mission runs (no twin needed)."""
 
 from __future__ import annotations
 
@@ -15,16 +15,14 @@ rclpy = pytest.importorskip("rclpy")
 pytestmark = [pytest.mark.ros]
 
 
-def _call(ex, client, srv):
-    fut = client.call_async(srv.Request())
-    ex.spin_until_future_complete(fut, timeout_sec=10)
-    return fut.result()
-
-
-def test_start_and_cancel_say_why_they_cannot():
+def test_a_goal_waits_for_odometry_a_second_is_rejected_and_a_cancel_before_the_start_ends_cancelled():
+    pytest.importorskip("trolleybot_interfaces", reason="build the interfaces first: bash tools/build_ros_interfaces.sh")
+    from action_msgs.msg import GoalStatus
+    from rclpy.action import ActionClient
     from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, QoSProfile
     from std_msgs.msg import String
-    from std_srvs.srv import Trigger
+    from trolleybot_interfaces.action import CollectTrolleys
 
     from trolleybot.behaviour.node import MissionNode
 
@@ -36,25 +34,47 @@ def test_start_and_cancel_say_why_they_cannot():
     ex.add_node(mission)
     ex.add_node(client)
     states = []
-    from rclpy.qos import DurabilityPolicy, QoSProfile
-
     client.create_subscription(String, "trolleybot/mission/state", lambda m: states.append(m.data), QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    action = ActionClient(client, CollectTrolleys, "trolleybot/collect_trolleys")
+
+    def until(future, timeout_s=10.0):
+        ex.spin_until_future_complete(future, timeout_sec=timeout_s)
+        assert future.done()
+        return future.result()
+
     try:
-        start = client.create_client(Trigger, "trolleybot/mission/start")
-        cancel = client.create_client(Trigger, "trolleybot/mission/cancel")
-        assert start.wait_for_service(timeout_sec=10) and cancel.wait_for_service(timeout_sec=10)
-        r = _call(ex, start, Trigger)
-        assert not r.success and r.message == "no odometry yet"
-        r = _call(ex, cancel, Trigger)
-        assert not r.success and r.message == "no mission is running"
+        assert action.wait_for_server(timeout_sec=10)
+        first = until(action.send_goal_async(CollectTrolleys.Goal(count=1)))
+        assert first.accepted
+        second = until(action.send_goal_async(CollectTrolleys.Goal(count=0)))
+        assert not second.accepted  # one goal at a time
+        for _ in range(20):  # no odometry: the mission cannot start, the goal waits
+            ex.spin_once(timeout_sec=0.01)
+        assert mission.executive is None
+        until(first.cancel_goal_async())
+        mission._serve_goal(0.0)  # what the next control period does
+        res = until(first.get_result_async())
+        assert res.status == GoalStatus.STATUS_CANCELED
+        assert res.result.error_code == CollectTrolleys.Result.CANCELLED and res.result.delivered == 0
+        assert "before the mission started" in res.result.error_msg
         t0 = time.monotonic()
         while not states and time.monotonic() - t0 < 5:
             ex.spin_once(timeout_sec=0.1)
         assert states == ["idle"]  # latched: a late subscriber still learns the state
     finally:
+        action.destroy()
         mission.destroy_node()
         client.destroy_node()
         rclpy.shutdown()
+
+
+def test_the_result_codes_are_the_actions():
+    pytest.importorskip("trolleybot_interfaces", reason="build the interfaces first: bash tools/build_ros_interfaces.sh")
+    from trolleybot_interfaces.action import CollectTrolleys
+
+    from trolleybot.behaviour.mission_result import CODES
+
+    assert {name: getattr(CollectTrolleys.Result, name) for name in CODES} == CODES
 
 
 @pytest.mark.sim

@@ -14,11 +14,12 @@ import numpy as np
 from trolleybot.behaviour.executive import MissionExecutive, RobotCommand, RobotState
 from trolleybot.behaviour.state_machine import State
 from trolleybot.behaviour.tasks.back_off import BackOff
-from trolleybot.behaviour.tasks.context import MissionContext
+from trolleybot.behaviour.tasks.context import MissionContext, TrolleyOutcome
 from trolleybot.behaviour.tasks.dock import Dock
 from trolleybot.behaviour.tasks.grasp import Grasp, GraspPhase
 from trolleybot.behaviour.tasks.observe import Observe
 from trolleybot.behaviour.tasks.refine import Refine
+from trolleybot.behaviour.tasks.release import Release
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
@@ -107,6 +108,24 @@ def test_observe_passes_over_a_weak_track_and_one_in_the_corral():
     assert len(ctx.world.tracker.confirmed()) == 2
     events = _Robot(ctx, START).run(Observe(), 400)
     assert [e[1] for e in events] == ["none_left"]
+
+
+def test_observe_with_as_many_delivered_as_wanted_says_none_left_without_a_scan():
+    ctx = MissionExecutive(load_scene("one_trolley"), START, ROBOT, TROLLEY, PLANNING, DT, wanted=1).ctx
+    ctx.pose = START
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.world.delivered.append(ctx.slots[0])
+    events = _Robot(ctx, START).run(Observe(), 5)
+    assert [e[1] for e in events] == ["none_left"] and "as many as the mission asked for" in events[0][2]
+    assert events[0][0] == 0.0  # no scan: nothing more is wanted
+
+
+def test_release_records_the_delivered_trolley_and_its_slot():
+    ctx = _context(State.RELEASE)
+    ctx.target_id, ctx.target = 7, TROLLEY_AT
+    events = _Robot(ctx, ctx.slots[0], grasp="open").run(Release(), 200)
+    assert [e[1] for e in events] == ["released"]
+    assert ctx.outcomes == [TrolleyOutcome(7, "delivered", slot=ctx.slots[0])] and ctx.target_id is None
 
 
 # -- refine ------------------------------------------------------------------------------------

@@ -132,6 +132,22 @@ def test_a_time_budget_stops_training_in_time_and_records_the_leg(tiny_dataset, 
     assert (tmp_path / "m.onnx").is_file()
 
 
+def test_the_cpu_budget_clock_counts_compute_not_waiting():
+    from trolleybot.perception.umcp.train import budget_clock
+
+    clock = budget_clock("cpu", threads=2)
+    t0 = clock()
+    time.sleep(0.3)  # a machine busy with other work: this process gets no CPU
+    assert clock() - t0 < 0.05
+    t0, w0 = clock(), time.perf_counter()
+    while time.perf_counter() - w0 < 0.3:  # one thread busy: half of a 2-thread second per second
+        pass
+    assert 0.05 < clock() - t0 < 0.2
+    assert budget_clock("wall", 2) is time.perf_counter
+    with pytest.raises(ValueError, match="budget_clock must be"):
+        budget_clock("sundial", 2)
+
+
 def test_the_card_logs_every_training_leg_of_the_weights_beside_the_model(tmp_path):
     from trolleybot.perception.model_card import write_model_card
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from trolleybot.config import ConfigError
-from trolleybot.sim.twin.realism import correlated_field, load_realism, mount_error, occlusion_shadow, stereo_depth
+from trolleybot.sim.twin.realism import MISSION_REALISM, PROFILES, correlated_field, load_realism, mount_error, occlusion_shadow, stereo_depth
 
 FX = 615.0
 D435I = load_realism("d435i")
@@ -75,6 +75,23 @@ def test_an_unknown_profile_is_a_config_error():
 
 
 @pytest.mark.sim
+def test_missions_and_suites_default_to_the_d435i_profile_the_cli_offers_every_profile():
+    import inspect
+
+    from trolleybot import cli
+    from trolleybot.sim.missions.mission import run_mission
+    from trolleybot.sim.suites.runner import run_suite
+
+    assert MISSION_REALISM == "d435i" and cli.MISSION_REALISM == MISSION_REALISM
+    assert cli.REALISM_PROFILES == PROFILES
+    for fn in (run_mission, run_suite):
+        assert inspect.signature(fn).parameters["realism"].default == "d435i"
+    args = cli.build_parser().parse_args(["mission"])
+    assert args.realism == "d435i"
+    for profile in PROFILES:
+        load_realism(profile)
+
+
 def test_the_mounting_error_moves_the_rendered_view_but_not_the_robots_camera_model():
     from trolleybot.sim.twin.twin import Twin
 

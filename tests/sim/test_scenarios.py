@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -46,22 +47,37 @@ def test_ci_runs_at_most_12_scenarios_over_all_suites():
     assert 1 <= sum(len(load_suite(n).ci) for n in SUITES) <= 12
 
 
-def test_paper_grid_keeps_the_placements_in_view_over_its_directions_and_distances():
+def test_paper_grid_runs_every_placement_of_its_grid():
     suite = load_suite("paper_grid")
     scenarios = expand(suite)
     g = suite.grid
-    start = Pose2(g.robot_start.xy_m[0], g.robot_start.xy_m[1], g.robot_start.yaw)
+    assert len(scenarios) == len(g.directions_deg) * len(g.distances_m) * len(g.trolley_yaws_deg) == 420
+    assert {sc.grid for sc in scenarios} == {(d, r, y) for d in g.directions_deg for r in g.distances_m for y in g.trolley_yaws_deg}
     for sc in scenarios:
         t = sc.scene.trolleys[0].pose
-        assert keypoints_in_view(start, Pose2(t.xy_m[0], t.xy_m[1], t.yaw)) >= 4
-        direction, distance, yaw = sc.grid
-        assert direction in g.directions_deg and distance in g.distances_m and yaw in g.trolley_yaws_deg
-        assert math.isclose(t.yaw_deg, yaw)
-    # straight ahead every distance and yaw is in view; at 90 deg none is
-    ahead = [s for s in scenarios if s.grid[0] == 0.0]
-    assert len(ahead) == len(g.distances_m) * len(g.trolley_yaws_deg)
-    assert not [s for s in scenarios if s.grid[0] == 90.0]
+        assert math.isclose(t.yaw_deg, sc.grid[2])
+    # every direction is there, out of view at the start included
+    assert {sc.grid[0] for sc in scenarios} == set(g.directions_deg)
     assert suite.bars.as_dict() == {"success_rate": 0.98, "lateral_m_p95": 0.02, "longitudinal_m_p95": 0.02, "yaw_deg_p95": 1.0}
+
+
+def test_grid_in_view_filter_keeps_placements_in_view_and_keeps_their_variants():
+    suite = load_suite("paper_grid")
+    every = {sc.name: sc for sc in expand(suite)}
+    filtered = dataclasses.replace(suite, grid=dataclasses.replace(suite.grid, in_view_only=True))
+    kept = expand(filtered)
+    g = suite.grid
+    start = Pose2(g.robot_start.xy_m[0], g.robot_start.xy_m[1], g.robot_start.yaw)
+    assert 0 < len(kept) < len(every)
+    for sc in kept:
+        t = sc.scene.trolleys[0].pose
+        assert keypoints_in_view(start, Pose2(t.xy_m[0], t.xy_m[1], t.yaw)) >= 4
+        # a placement is the same scene (variant included) whether or not the filter runs
+        assert sc.scene.trolleys[0].variant == every[sc.name].scene.trolleys[0].variant
+    # straight ahead every distance and yaw is in view; at 90 deg none is
+    assert len([s for s in kept if s.grid[0] == 0.0]) == len(g.distances_m) * len(g.trolley_yaws_deg)
+    assert not [s for s in kept if s.grid[0] == 90.0]
+    assert len({sc.scene.trolleys[0].variant for sc in every.values()}) == len(g.variants)
 
 
 def test_keypoints_in_view_ahead_behind_and_beside():

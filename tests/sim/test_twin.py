@@ -209,7 +209,8 @@ def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
     """Dock the robot behind a trolley (placed by ground truth), grasp, pull it, release."""
     m = twin.robot_cfg.manipulator
     trolley_x, gz, reach = _docking_geometry(twin)
-    for offset, expect in ((0.0, "holding"), (m.grasp_tolerance_m + 0.02, "refused")):
+    # short of the bar: overshooting it drives the arm into the bar (a collision, tested below)
+    for offset, expect in ((0.0, "holding"), (-(m.grasp_tolerance_m + 0.02), "refused")):
         twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
         obs = twin.step(Command(joints=JointTargets(gz, reach + offset, m.gripper_open_m)))
         for _ in range(60):
@@ -237,6 +238,24 @@ def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
             assert twin.truth().held_trolley is None
             assert moved < 0.02
     assert twin.truth().collisions == ()
+
+
+def test_an_arm_driven_into_the_grasp_bar_is_a_manipulator_collision(twin):
+    """The fingers close around the bar, but the arm behind them is solid: reaching 4 cm past
+    the bar pushes the trolley, and that contact is a collision of the manipulator."""
+    m = twin.robot_cfg.manipulator
+    trolley_x, gz, reach = _docking_geometry(twin)
+    twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+    twin.step(Command(joints=JointTargets(gz, reach - 0.02, m.gripper_open_m)))
+    for _ in range(40):
+        twin.step(Command())
+    assert twin.truth().collisions == ()  # the open fingers straddle the bar without a contact
+    twin.step(Command(joints=JointTargets(gz, reach + 0.04, m.gripper_open_m)))
+    for _ in range(40):
+        twin.step(Command())
+    events = twin.truth().collisions
+    assert [(e.kind, e.mover) for e in events] == [("trolley", "manipulator")]
+    assert events[0].body == twin.truth().trolleys[0].body
 
 
 def test_trolley_casters_roll_and_swivel(twin):
