@@ -121,7 +121,14 @@ def _cmd_mission(args: argparse.Namespace) -> int:
     from trolleybot.sim.missions.mission import run_mission
 
     scene = args.scene or load_mission().default_scene
-    report = run_mission(Path(args.out), scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet, realism=args.realism)
+    from trolleybot.sim.missions.live import LiveViewError
+
+    live_port = args.live_port if args.live else None
+    try:
+        report = run_mission(Path(args.out), scene, args.seed, Path(args.model) if args.model else None, max_sim_s=args.max_sim_s, progress=not args.quiet, realism=args.realism, live_port=live_port)
+    except LiveViewError as e:
+        print(f"trolleybot: {e}", file=sys.stderr)
+        return 2
     for t in report["trolleys"]:
         e = t["dock_error"]
         err = f"dock {e['lateral_m'] * 100:+.1f} cm lateral, {e['longitudinal_m'] * 100:+.1f} cm longitudinal, {e['yaw_deg']:+.2f} deg" if e else "not docked"
@@ -177,7 +184,7 @@ def _cmd_scenarios_list(args: argparse.Namespace) -> int:
 def _cmd_ros_launch(args: argparse.Namespace) -> int:
     from trolleybot.launch import Supervisor, node_graph
 
-    specs = node_graph(args.twin, args.scene, args.autostart, args.model or "")
+    specs = node_graph(args.twin, args.scene, args.autostart, args.model or "", args.params)
     print("trolleybot ros launch: " + ", ".join(s.name for s in specs) + " (Ctrl-C stops them all)", flush=True)
     Supervisor(specs).run()
     return 0
@@ -495,6 +502,8 @@ def build_parser() -> argparse.ArgumentParser:
     mission.add_argument("--max-sim-s", type=_number(0.0), default=900.0, help="abort after this much sim time (default: 900)")
     mission.add_argument("--quiet", action="store_true", help="no live progress line")
     mission.add_argument("--realism", default=MISSION_REALISM, choices=REALISM_PROFILES, help=f"how kind the twin is (config/realism.yaml; default: {MISSION_REALISM})")
+    mission.add_argument("--live", action="store_true", help="serve the run to Foxglove as it runs (camera and detections, 3D scene, plan, true and estimated pose, state); live extra")
+    mission.add_argument("--live-port", type=_whole(0), default=8765, help="the live view's WebSocket port (default: 8765, Foxglove's; 0: any free port)")
     mission.set_defaults(func=_cmd_mission)
 
     demo = sub.add_parser("demo", help="drive the robot through a scene in the twin; write camera frames and a top-down plot")
@@ -635,8 +644,9 @@ def build_parser() -> argparse.ArgumentParser:
     rl = ros_sub.add_parser("launch", help="start the nodes, each its own process: logs forwarded, crashed nodes respawned, all stopped on Ctrl-C / SIGTERM")
     rl.add_argument("--twin", action="store_true", help="also start the twin bridge (the digital twin as the robot)")
     rl.add_argument("--scene", default="default", help="scene: the map for the mission node and, with --twin, the twin's world (default: default)")
-    rl.add_argument("--autostart", action="store_true", help="start the mission at once instead of waiting for trolleybot/mission/start")
+    rl.add_argument("--autostart", action="store_true", help="start a mission for every trolley at once instead of waiting for a CollectTrolleys goal on trolleybot/collect_trolleys")
     rl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
+    rl.add_argument("--params", default=None, metavar="FILE", help="ROS parameters file for every node (default: the shipped config/ros/params.yaml)")
     rl.set_defaults(func=_cmd_ros_launch)
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")
@@ -673,7 +683,7 @@ def build_parser() -> argparse.ArgumentParser:
     brc = bench_sub.add_parser("recipes", help="accuracy per CPU-hour: registered training recipes for equal time each, scored side by side")
     brc.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
     brc.add_argument("--out", type=_out_folder, default="out/recipes", help="output folder: one run per recipe, recipes.{json,md} (default: out/recipes)")
-    brc.add_argument("--minutes", type=_number(0.0), default=15.0, help="wall minutes of training per recipe (default: 15)")
+    brc.add_argument("--minutes", type=_number(0.0), default=15.0, help="minutes of training per recipe, counted in CPU time over --threads (default: 15)")
     brc.add_argument("--recipes", nargs="+", default=None, help="recipe names (default: all registered)")
     brc.add_argument("--threads", type=_whole(1), default=2)
     brc.add_argument("--seed", type=_whole(0), default=0)

@@ -20,6 +20,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TextIO
 
 
@@ -177,22 +178,33 @@ def _signal_group(proc: subprocess.Popen, sig: int) -> None:
         os.killpg(proc.pid, sig)
 
 
-def node_graph(twin: bool, scene: str = "default", autostart: bool = False, model: str = "") -> list[ProcessSpec]:
+def node_graph(twin: bool, scene: str = "default", autostart: bool = False, model: str = "", params_file: str | None = None) -> list[ProcessSpec]:
     """The trolleybot node graph: perception and mission, and the twin bridge with ``twin``.
 
-    Every process gets the shipped Fast DDS shared-memory profile (images cross processes in a
-    few ms without loss) unless ``FASTRTPS_DEFAULT_PROFILES_FILE`` is set already.
+    Every node reads ``params_file`` (``--ros-args --params-file``; default the shipped
+    ``config/ros/params.yaml``), then ``scene``, ``autostart`` and ``model`` on top of it. Every
+    process gets the shipped Fast DDS shared-memory profile (images cross processes in a few ms
+    without loss) unless ``FASTRTPS_DEFAULT_PROFILES_FILE`` is set already.
     """
     from trolleybot.config import config_path
 
+    params = str(params_file or config_path("ros/params.yaml"))
+    if not Path(params).is_file():
+        raise FileNotFoundError(f"ROS parameters file {params} does not exist")
     env = {}
     if "FASTRTPS_DEFAULT_PROFILES_FILE" not in os.environ:
         env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(config_path("ros/fastdds_shm.xml"))
     py = sys.executable
+
+    def node(name: str, module: str, *overrides: str) -> ProcessSpec:
+        args = [py, "-m", module, "--ros-args", "--params-file", params]
+        for o in overrides:
+            args += ["-p", o]
+        return ProcessSpec(name, tuple(args), env=env)
+
     specs = []
     if twin:
-        specs.append(ProcessSpec("twin_bridge", (py, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", f"scene:={scene}"), env=env))
-    perception = (py, "-m", "trolleybot.perception.node") + (("--ros-args", "-p", f"model:={model}") if model else ())
-    specs.append(ProcessSpec("perception", perception, env=env))
-    specs.append(ProcessSpec("mission", (py, "-m", "trolleybot.behaviour.node", "--ros-args", "-p", f"scene:={scene}", "-p", f"autostart:={'true' if autostart else 'false'}"), env=env))
+        specs.append(node("twin_bridge", "trolleybot.sim.twin.node", f"scene:={scene}"))
+    specs.append(node("perception", "trolleybot.perception.node", *((f"model:={model}",) if model else ())))
+    specs.append(node("mission", "trolleybot.behaviour.node", f"scene:={scene}", f"autostart:={'true' if autostart else 'false'}"))
     return specs

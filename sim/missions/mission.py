@@ -33,6 +33,7 @@ from trolleybot.settings import SceneConfig, load_mission, load_planning, load_s
 from trolleybot.sim.missions.bag import MissionBag
 from trolleybot.sim.missions.delay import CommandQueue, PerceptQueue
 from trolleybot.sim.missions.faults import Dropout, Faults, FaultState, Nudge, PersonInPath, inject
+from trolleybot.sim.missions.live import LiveView
 from trolleybot.sim.missions.topdown import plot_run
 from trolleybot.sim.twin.realism import MISSION_REALISM
 from trolleybot.sim.twin.robot import JointTargets
@@ -65,6 +66,7 @@ def run_mission(
     bag: bool = True,
     threads: int = 2,
     realism: str = MISSION_REALISM,
+    live_port: int | None = None,
 ) -> dict:
     """Run one mission; writes ``mission.json``, ``trajectory.png`` and camera snapshots to ``out``.
 
@@ -75,6 +77,8 @@ def run_mission(
     ``realism``: the twin's profile (``config/realism.yaml``); with ``d435i`` the depth is a
     stereo camera's, the camera's mounting is off by a per-run error, and percepts and commands
     arrive late by the profile's latencies (percepts carried to the present on odometry).
+    ``live_port``: serve the run to Foxglove on this port while it runs (``live.py``; 0: any
+    free port, printed).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -110,10 +114,14 @@ def run_mission(
         localisation_error: list[dict] = []  # the executive's map pose against the truth, at each event
         last_percept: Percept | None = None
         stopped = False
-        with MissionBag(out / "bag") if bag else contextlib.nullcontext() as recorder:
+        viewer = None
+        if live_port is not None:
+            viewer = LiveView(scene, twin.robot_cfg, twin.trolley_cfg, twin.camera_model.optical2base, port=live_port)
+            print(f"mission: live view at {viewer.url} (Foxglove: Open connection)", flush=True)
+        with MissionBag(out / "bag") if bag else contextlib.nullcontext() as recorder, viewer if viewer is not None else contextlib.nullcontext():
             try:
                 while not mission.done and not stopped and obs.t < max_sim_s:
-                    percept = None
+                    percept = shown = None
                     if obs.image is not None:
                         if any(d.start_s <= obs.t < d.start_s + d.duration_s for d in faults.dropouts):
                             dropped += 1
@@ -123,7 +131,7 @@ def run_mission(
                                 frames += 1
                                 if "inference" in fresh.timings_ms:
                                     net_ms.append(fresh.timings_ms["total"])
-                                last_percept = fresh
+                                last_percept = shown = fresh
                                 in_flight.push(fresh, obs.odom)
                             except ImageError as e:  # a bad frame is skipped and counted, never acted on
                                 rejected += 1
@@ -144,8 +152,11 @@ def run_mission(
                         if percept is not None:
                             recorder.trolleys(robot.t, list(seen.tracks_odom))
                     twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
+                    frame = obs.image
                     obs = twin.step(to_motors.pass_on(Command(cmd.v, cmd.omega, joints)))
                     truth = twin.truth()
+                    if viewer is not None:
+                        viewer.publish(obs.t, frame.rgb if frame is not None else None, shown if shown is not None and shown.network else None, truth, seen, mission.pose_in_map(obs.odom))
                     if recorder is not None:
                         recorder.ground_truth(obs.t, truth.robot)
                     gt_path.append(truth.robot.as_array())
