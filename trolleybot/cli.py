@@ -143,10 +143,38 @@ def _cmd_mission(args: argparse.Namespace) -> int:
 
 
 def _cmd_scenarios_run(args: argparse.Namespace) -> int:
+    from trolleybot.sim.suites.backends import BackendError
     from trolleybot.sim.suites.runner import run_suite_file
 
     model = Path(args.model) if args.model else None
-    r = run_suite_file(args.file, Path(args.out) if args.out else None, args.workers, model, args.only, args.ci, args.limit, args.fresh, repeats=args.repeats, realism=args.realism)
+    try:
+        r = _run_suite_file(run_suite_file, args, model)
+    except BackendError as e:
+        print(f"trolleybot: {e}", file=sys.stderr)
+        return 2
+    return _suite_summary(args, r)
+
+
+def _run_suite_file(run_suite_file, args: argparse.Namespace, model: Path | None) -> dict:
+    return run_suite_file(
+        args.file,
+        Path(args.out) if args.out else None,
+        args.workers,
+        model,
+        args.only,
+        args.ci,
+        args.limit,
+        args.fresh,
+        repeats=args.repeats,
+        realism=args.realism,
+        backend=args.backend,
+        address=args.address,
+        cpus_per_scenario=args.cpus_per_scenario,
+    )
+
+
+def _suite_summary(args: argparse.Namespace, r: dict) -> int:
+    """Print a suite report's figures; 0 when its bars (or, on a subset, every run) held."""
     p95 = (
         f"p95 {r['lateral_m_p95'] * 100:.2f} cm lateral, {r['longitudinal_m_p95'] * 100:.2f} cm longitudinal, {r['yaw_deg_p95']:.2f} deg"
         if r["lateral_m_p95"] is not None
@@ -629,6 +657,9 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--limit", type=_whole(1), default=None, help="run only the first N selected scenarios")
     scr.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
     scr.add_argument("--realism", default=MISSION_REALISM, choices=REALISM_PROFILES, help=f"how kind the twin is (config/realism.yaml; default: {MISSION_REALISM})")
+    scr.add_argument("--backend", default="process", choices=["process", "ray"], help="how scenarios are scheduled: a local process pool, or Ray tasks (the cluster extra; default: process)")
+    scr.add_argument("--address", default=None, help="with --backend ray: a running cluster ('auto', or ray://HOST:PORT); default: a local Ray of --workers CPUs")
+    scr.add_argument("--cpus-per-scenario", type=_number(0.0), default=None, help="CPUs (and onnxruntime threads) per scenario (default: cores // workers)")
     scr.add_argument("--repeats", type=_whole(1), default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
     scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")

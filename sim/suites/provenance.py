@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import trolleybot
+from trolleybot.sim.twin.realism import MISSION_REALISM
 
 KEYS = ("code_sha256", "config_sha256", "model_sha256", "realism")  # what must match for a resume
 
@@ -62,7 +63,7 @@ class Provenance:
         return dataclasses.asdict(self)
 
 
-def current(model: Path | None = None, realism: str = "ideal") -> Provenance:
+def current(model: Path | None = None, realism: str = MISSION_REALISM) -> Provenance:
     """The provenance of a run started now with ``model`` (default: the shipped one) in a twin of
     the ``realism`` profile."""
     from importlib import metadata, resources

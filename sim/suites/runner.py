@@ -10,20 +10,17 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import multiprocessing
 import os
 import shutil
 import sys
-import threading
+import tempfile
 import time
 import traceback
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 from tqdm import tqdm
 
-from trolleybot.report import write_json
+from trolleybot.report import atomic_path, write_json
 from trolleybot.sim.suites.provenance import Provenance, check_resume, current, scenario_hash
 from trolleybot.sim.suites.scenarios import Scenario
 from trolleybot.sim.twin.realism import MISSION_REALISM
@@ -80,39 +77,70 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
     }
 
 
-def run_scenario(sc: Scenario, out: Path, model: Path | None = None, threads: int = 1, provenance: dict | None = None, realism: str = MISSION_REALISM) -> dict:
-    """Run one scenario into ``out`` (its mission report, trajectory, snapshots) and return its
-    result, with ``provenance`` (what made it) and the scenario's own hash; an exception becomes
-    a failed result with the error as its reason."""
+def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, threads: int = 1, provenance: dict | None = None, realism: str = MISSION_REALISM) -> dict:
+    """Run one scenario in a folder of its own and return ``{"result": ..., "files": {path: bytes}}``:
+    its result, with ``provenance`` (what made it) and the scenario's own hash, and every file
+    of the run (mission report, trajectory, snapshots), for the caller to store (:func:`store`).
+    An exception becomes a failed result with the error as its reason.
+
+    ``model``: an ONNX path, or ``{file name: bytes}`` of the model and its card (what a Ray
+    worker on another machine gets through the object store); None: the shipped model.
+    The worker function of both backends (``backends.py``)."""
     from trolleybot.sim.missions.mission import run_mission  # in the worker: keeps the parent light
 
-    out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    try:
-        report = run_mission(out, scene=sc.scene, seed=sc.seed, model=model, max_sim_s=sc.max_sim_s, faults=sc.faults, progress=False, stop_event="held", bag=False, threads=threads, realism=realism)
-        result = result_from_report(sc, report)
-    except Exception as e:  # noqa: BLE001 - one broken scenario must not end the suite
-        (out / "error.txt").write_text(traceback.format_exc())
-        result = {
-            "suite": sc.suite,
-            "name": sc.name,
-            "seed": sc.seed,
-            "grid": list(sc.grid) if sc.grid is not None else None,
-        "repeat_of": sc.repeat_of,
-            "success": False,
-            "reason": f"error: {type(e).__name__}: {e}",
-            "trolley": None,
-            "dock_error": None,
-            "dock_attempts": 0,
-            "time_to_dock_s": None,
-            "collisions": [],
-            "sim_time_s": None,
-            "wall_time_s": time.perf_counter() - t0,
-            "frame_ms_median": None,
-        }
+    with tempfile.TemporaryDirectory(prefix="trolleybot-scenario-") as tmp:
+        out = Path(tmp) / "run"
+        out.mkdir()
+        if isinstance(model, dict):
+            for name, data in model.items():
+                (Path(tmp) / name).write_bytes(data)
+            model = Path(tmp) / next(n for n in model if n.endswith(".onnx"))
+        try:
+            report = run_mission(
+                out, scene=sc.scene, seed=sc.seed, model=model, max_sim_s=sc.max_sim_s, faults=sc.faults, progress=False, stop_event="held", bag=False, threads=threads, realism=realism
+            )
+            result = result_from_report(sc, report)
+        except Exception as e:  # noqa: BLE001 - one broken scenario must not end the suite
+            (out / "error.txt").write_text(traceback.format_exc())
+            result = failed_result(sc, f"error: {type(e).__name__}: {e}", time.perf_counter() - t0)
+        files = {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
     result["provenance"], result["scenario_sha256"] = provenance, scenario_hash(sc)
-    write_json(out / RESULT, result)  # last: its presence marks the scenario done
-    return result
+    return {"result": result, "files": files}
+
+
+def failed_result(sc: Scenario, reason: str, wall_s: float = 0.0) -> dict:
+    """The result of a scenario that did not run to its end (an error, a lost worker)."""
+    return {
+        "suite": sc.suite,
+        "name": sc.name,
+        "seed": sc.seed,
+        "grid": list(sc.grid) if sc.grid is not None else None,
+        "repeat_of": sc.repeat_of,
+        "success": False,
+        "reason": reason,
+        "trolley": None,
+        "dock_error": None,
+        "dock_attempts": 0,
+        "time_to_dock_s": None,
+        "collisions": [],
+        "sim_time_s": None,
+        "wall_time_s": wall_s,
+        "frame_ms_median": None,
+    }
+
+
+def store(out: Path, output: dict) -> dict:
+    """Write a :func:`run_scenario` output into ``out`` (the scenario's folder); the result
+    last, since its presence marks the scenario done. Returns the result."""
+    out.mkdir(parents=True, exist_ok=True)
+    for rel, data in output["files"].items():
+        path = out / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path) as tmp:
+            tmp.write_bytes(data)
+    write_json(out / RESULT, output["result"])
+    return output["result"]
 
 
 RESULT_FIELDS = {  # what the report reads of a result, and its type
@@ -171,55 +199,76 @@ def load_results(out: Path, scenarios: list[Scenario], now: Provenance | None = 
     return done
 
 
-def _exit_with_parent(parent_pid: int, poll_s: float = 1.0) -> None:
-    """Worker initializer: end this worker once the suite's process is gone (killed by SIGTERM
-    or SIGKILL, it cannot stop its pool, and an orphaned worker would run its scenario on)."""
+def run_suite(
+    scenarios: list[Scenario],
+    out: Path,
+    workers: int = 2,
+    model: Path | None = None,
+    fresh: bool = False,
+    progress: bool = True,
+    realism: str = MISSION_REALISM,
+    backend: str = "process",
+    address: str | None = None,
+    cpus_per_scenario: float | None = None,
+) -> dict[str, dict]:
+    """Run every scenario that has no result in ``out`` yet, ``workers`` at a time, on
+    ``backend`` (``"process"``: a local pool of spawned processes; ``"ray"``: Ray tasks, a local
+    Ray of ``workers`` CPUs or the cluster at ``address``, see ``backends.py``).
 
-    def watch() -> None:
-        while os.getppid() == parent_pid:
-            time.sleep(poll_s)
-        os._exit(1)
-
-    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
-
-
-def run_suite(scenarios: list[Scenario], out: Path, workers: int = 2, model: Path | None = None, fresh: bool = False, progress: bool = True, realism: str = MISSION_REALISM) -> dict[str, dict]:
-    """Run every scenario that has no result in ``out`` yet, ``workers`` at a time.
-
-    Each worker is a fresh process (spawned: PyBullet and onnxruntime do not survive a fork)
-    with ``cpu_count // workers`` onnxruntime threads. Returns all results by name, in the
-    scenarios' order. Results on disk from other code, configs or model raise
-    ``ProvenanceMismatch`` unless ``fresh``.
+    Each scenario gets ``cpus_per_scenario`` onnxruntime threads (default ``cpu_count // workers``).
+    Results are written as each scenario finishes; on Ctrl-C the outstanding ones are cancelled
+    and the finished ones kept. Returns all results by name, in the scenarios' order. Results on
+    disk from other code, configs or model raise ``ProvenanceMismatch`` unless ``fresh``.
     """
+    from trolleybot.sim.suites.backends import BackendError, ProcessBackend, RayBackend
+
     out = Path(out)
     if fresh and (out / "runs").exists():
         shutil.rmtree(out / "runs")
     now = current(model, realism)
     results = load_results(out, scenarios, now)
-    todo = [sc for sc in scenarios if sc.name not in results]
-    threads = max(1, (os.cpu_count() or 1) // max(1, workers))
+    todo = {sc.name: sc for sc in scenarios if sc.name not in results}
+    cpus = cpus_per_scenario or max(1, (os.cpu_count() or 1) // max(1, workers))
+    threads = max(1, int(cpus))
     bar = tqdm(total=len(scenarios), initial=len(results), desc=scenarios[0].suite if scenarios else "scenarios", unit="run", disable=not progress)
     if todo:
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=ctx, initializer=_exit_with_parent, initargs=(os.getpid(),)) as pool:
-            pending = {pool.submit(run_scenario, sc, out / "runs" / sc.name, model, threads, now.as_dict(), realism): sc for sc in todo}
-            while pending:
-                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for f in finished:
-                    sc = pending.pop(f)
-                    try:
-                        results[sc.name] = f.result()
-                    except BrokenProcessPool as e:
-                        running = sorted([sc.name] + [p.name for p in pending.values()])
-                        raise RuntimeError(
-                            f"a worker process died (killed for memory?) while one of these ran: {running}; "
-                            f"the {len(results)} results so far are kept in {out / 'runs'}: run again to resume"
-                        ) from e
-                    ok = sum(r["success"] for r in results.values())
-                    bar.set_postfix_str(f"{ok}/{len(results)} ok")
-                    bar.update(1)
+        if backend == "process":
+            runner, model_arg = ProcessBackend(workers), model
+        elif backend == "ray":
+            runner = RayBackend(address, cpus, num_cpus=None if address else max(1, workers) * int(cpus))
+            model_arg = runner.put(_model_files(model)) if model is not None else None
+        else:
+            raise ValueError(f"backend must be 'process' or 'ray', got {backend!r}")
+        calls = {name: (sc, model_arg, threads, now.as_dict(), realism) for name, sc in todo.items()}
+        finished = runner.run(run_scenario, calls)
+        try:
+            for name, output in finished:
+                sc = todo[name]
+                if isinstance(output, BaseException):  # the worker was lost, not the scenario
+                    output = {"result": failed_result(sc, f"error: worker lost: {type(output).__name__}: {str(output).splitlines()[0][:200]}"), "files": {}}
+                    output["result"]["provenance"], output["result"]["scenario_sha256"] = now.as_dict(), scenario_hash(sc)
+                results[name] = store(out / "runs" / name, output)
+                ok = sum(r["success"] for r in results.values())
+                bar.set_postfix_str(f"{ok}/{len(results)} ok")
+                bar.update(1)
+        except BackendError as e:
+            raise RuntimeError(f"{e}; the {len(results)} results so far are kept in {out / 'runs'}: run again to resume") from e
+        finally:  # Ctrl-C included: the outstanding tasks are cancelled, the finished kept
+            finished.close()
+            if backend == "ray":
+                runner.close()
     bar.close()
     return {sc.name: results[sc.name] for sc in scenarios}
+
+
+def _model_files(model: Path) -> dict[str, bytes]:
+    """The model and its card, by file name, for workers that cannot read this disk."""
+    model = Path(model)
+    files = {model.name: model.read_bytes()}
+    card = model.with_suffix(".md")
+    if card.is_file():
+        files[card.name] = card.read_bytes()
+    return files
 
 
 REPEAT_SEED_STEP = 1000  # repeat k runs with seed + k * 1000: far from the suites' own seeds
@@ -263,6 +312,9 @@ def run_suite_file(
     progress: bool = True,
     repeats: int = 1,
     realism: str = MISSION_REALISM,
+    backend: str = "process",
+    address: str | None = None,
+    cpus_per_scenario: float | None = None,
 ) -> dict:
     """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
 
@@ -280,7 +332,8 @@ def run_suite_file(
     picked = repeated(picked, repeats)
     out = Path(out) if out is not None else Path("out/scenarios") / suite.name
     t0 = time.perf_counter()
-    results = run_suite(picked, out, workers, model, fresh, progress, realism)
+    results = run_suite(picked, out, workers, model, fresh, progress, realism, backend, address, cpus_per_scenario)
     full = len(picked) == len(scenarios) * repeats
-    note = f"This run: {len(picked) // repeats} of {len(scenarios)} scenarios x {repeats} seeds, {workers} workers, {time.perf_counter() - t0:.0f} s wall."
+    where = f"{workers} workers" if backend == "process" else f"Ray at {address}" if address else f"a local Ray of {workers} workers"
+    note = f"This run: {len(picked) // repeats} of {len(scenarios)} scenarios x {repeats} seeds, {where}, {time.perf_counter() - t0:.0f} s wall."
     return write_report(out, suite.name, suite.description, list(results.values()), suite.bars.as_dict() if full else None, note)

@@ -309,7 +309,7 @@ def test_a_resume_across_changed_code_config_model_or_scenario_refuses(tmp_path,
 _POOL_THEN_WAIT = """
 import multiprocessing, os, time
 from concurrent.futures import ProcessPoolExecutor
-from trolleybot.sim.suites.runner import _exit_with_parent
+from trolleybot.sim.suites.backends import _exit_with_parent
 
 if __name__ == "__main__":
     pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"), initializer=_exit_with_parent, initargs=(os.getpid(), 0.1))

@@ -1,0 +1,80 @@
+"""The Ray backend runs the process pool's scenario function: the same seeds give the same
+outcomes and final errors, and a Ray worker killed mid-scenario loses no finished result (its
+scenario is run again by Ray, or reported failed with the reason)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("ray", reason="the cluster extra: pip install 'trolleybot[cluster]'")
+
+from trolleybot.sim.suites.backends import BackendError, RayBackend  # noqa: E402
+from trolleybot.sim.suites.runner import RESULT, run_suite  # noqa: E402
+from trolleybot.sim.suites.scenarios import expand, load_suite  # noqa: E402
+
+pytestmark = [pytest.mark.sim, pytest.mark.slow]
+
+# two short docks of the paper's grid: 3 m straight ahead, the trolley square and turned 30 deg
+NAMES = ("dir000_d03.0_yaw000", "dir000_d03.0_yaw030")
+
+
+def _scenarios():
+    return [s for s in expand(load_suite("paper_grid")) if s.name in NAMES]
+
+
+def _ray_workers() -> list[int]:
+    """PIDs of Ray worker processes running a scenario now."""
+    pids = []
+    for p in Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                if (p / "cmdline").read_bytes().startswith(b"ray::run_scenario"):
+                    pids.append(int(p.name))
+            except OSError:
+                continue
+    return pids
+
+
+def test_ray_gives_the_process_pools_outcomes_and_a_killed_worker_loses_nothing(tmp_path):
+    scenarios = _scenarios()
+    assert [s.name for s in scenarios] == list(NAMES)
+    pool = run_suite(scenarios, tmp_path / "pool", workers=2, progress=False)
+    killed: list[int] = []
+
+    def kill_one() -> None:  # mid-scenario: a worker that has run for a while
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 300 and not killed:
+            pids = _ray_workers()
+            if pids and time.monotonic() - t0 > 20:
+                os.kill(pids[0], signal.SIGKILL)
+                killed.append(pids[0])
+            time.sleep(0.5)
+
+    killer = threading.Thread(target=kill_one, daemon=True)
+    killer.start()
+    ray = run_suite(scenarios, tmp_path / "ray", workers=2, progress=False, backend="ray")
+    killer.join(timeout=1)
+    assert killed, "no Ray worker was seen running a scenario"
+    for name in NAMES:
+        assert (tmp_path / "ray" / "runs" / name / RESULT).is_file()
+        a, b = pool[name], ray[name]
+        if b["reason"].startswith("error: worker lost"):  # Ray gave up on it: reported, with the reason
+            continue
+        assert (a["success"], a["reason"], a["trolley"]) == (b["success"], b["reason"], b["trolley"]), name
+        if a["dock_error"] is not None:
+            ea, eb = a["dock_error"], b["dock_error"]
+            assert abs(ea["lateral_m"] - eb["lateral_m"]) <= 0.002 and abs(ea["longitudinal_m"] - eb["longitudinal_m"]) <= 0.002, name
+            assert abs(ea["yaw_deg"] - eb["yaw_deg"]) <= 0.2, name
+    assert sum(r["reason"].startswith("error: worker lost") for r in ray.values()) <= 1
+
+
+def test_no_cluster_to_join_is_a_backend_error(monkeypatch):
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    with pytest.raises(BackendError, match="cannot start or reach Ray at auto"):
+        RayBackend(address="auto")  # no `ray start` ran here
