@@ -192,6 +192,36 @@ def _suite_summary(args: argparse.Namespace, r: dict) -> int:
     return 0 if ok else 1
 
 
+def _cmd_scenarios_sweep(args: argparse.Namespace) -> int:
+    from trolleybot.sim.suites.backends import BackendError
+    from trolleybot.sim.suites.sweep import parse_generated, run_sweep
+
+    generated = [parse_generated(g) for g in args.generated]
+    try:
+        r = run_sweep(
+            args.files,
+            Path(args.out),
+            generated,
+            args.repeats,
+            args.workers,
+            Path(args.model) if args.model else None,
+            args.fresh,
+            True,
+            args.realism,
+            args.backend,
+            args.address,
+            args.cpus_per_scenario,
+        )
+    except BackendError as e:
+        print(f"trolleybot: {e}", file=sys.stderr)
+        return 2
+    for row in r["suites"]:
+        print(f"  {row['suite']}: {row['successes']}/{row['runs']} succeeded")
+    rate = r["scenarios_per_hour"]
+    print(f"sweep: {r['successes']}/{r['runs']} succeeded; {r['wall_time_s']:.0f} s wall" + (f", {rate:.1f} scenarios/h" if rate else "") + f"; wrote {args.out}/sweep.json, sweep.md")
+    return 0 if r["successes"] == r["runs"] else 1
+
+
 def _cmd_scenarios_generate(args: argparse.Namespace) -> int:
     from trolleybot.sim.suites.generate import write_generated
 
@@ -662,6 +692,19 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--cpus-per-scenario", type=_number(0.0), default=None, help="CPUs (and onnxruntime threads) per scenario (default: cores // workers)")
     scr.add_argument("--repeats", type=_whole(1), default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
     scr.set_defaults(func=_cmd_scenarios_run)
+    sw = sc_sub.add_parser("sweep", help="several suites (and generated ones) x repeats as one run: one scheduler, one progress bar with an ETA, one report across them")
+    sw.add_argument("files", nargs="*", metavar="FILE", help="suite names or YAML paths")
+    sw.add_argument("--generated", nargs="+", default=[], metavar="SEED:COUNT", help="generated suites to add (scenarios generate --seed SEED --count COUNT)")
+    sw.add_argument("--repeats", type=_whole(1), default=1, help="run each scenario with this many seeds (default: 1)")
+    sw.add_argument("--workers", type=_whole(1), default=2, help="parallel workers (default: 2)")
+    sw.add_argument("--out", type=_out_folder, default="out/sweep", help="output folder (default: out/sweep)")
+    sw.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
+    sw.add_argument("--fresh", action="store_true", help="discard earlier results in --out instead of resuming")
+    sw.add_argument("--realism", default=MISSION_REALISM, choices=REALISM_PROFILES, help=f"how kind the twin is (default: {MISSION_REALISM})")
+    sw.add_argument("--backend", default="process", choices=["process", "ray"], help="a local process pool, or Ray tasks (default: process)")
+    sw.add_argument("--address", default=None, help="with --backend ray: a running cluster ('auto', or ray://HOST:PORT)")
+    sw.add_argument("--cpus-per-scenario", type=_number(0.0), default=None, help="CPUs (and onnxruntime threads) per scenario (default: cores // workers)")
+    sw.set_defaults(func=_cmd_scenarios_sweep)
     scg = sc_sub.add_parser("generate", help="a suite of random scenes (another hall, the robot anywhere, 1-3 trolleys, pillars, people), the same for the same seed")
     scg.add_argument("--seed", type=_whole(0), required=True, help="the draw's seed")
     scg.add_argument("--count", type=_whole(1), default=40, help="scenes (default: 40)")
