@@ -491,6 +491,23 @@ def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_backends(args: argparse.Namespace) -> int:
+    from trolleybot.sim.suites.backends import BackendError
+    from trolleybot.sim.suites.bench import run_bench_backends
+
+    try:
+        report = run_bench_backends(Path(args.out), args.suite, args.count, tuple(args.workers), realism=args.realism)
+    except BackendError as e:
+        print(f"trolleybot: {e}", file=sys.stderr)
+        return 2
+    for r in report["runs"]:
+        print(f"  {r['backend']:>7} x {r['workers']}: {r['scenarios']} scenarios in {r['wall_s']:.0f} s, {r['scenarios_per_hour']:.1f} per hour")
+    for w, ratio in report["ray_over_process"].items():
+        print(f"  {w} workers: Ray {ratio:.3f}x the process pool; same outcomes: {report['same_outcomes'][w]}")
+    print(f"wrote {Path(args.out) / 'backends.json'}")
+    return 0
+
+
 def _cmd_bench_recipes(args: argparse.Namespace) -> int:
     try:
         from trolleybot.perception.umcp.recipes import recipes_named, run_recipes
@@ -754,6 +771,13 @@ def build_parser() -> argparse.ArgumentParser:
     btr.add_argument("--batch", type=_whole(1), default=16)
     btr.add_argument("--steps", type=_whole(1), default=4, help="steps per precision, the first a warm-up (default: 4)")
     btr.set_defaults(func=_cmd_bench_train)
+    bbk = bench_sub.add_parser("backends", help="scenarios per hour on the process pool and on Ray, 1 and 2 workers, the same scenarios fresh on each")
+    bbk.add_argument("--out", type=_out_folder, default="out/bench_backends", help="output folder (default: out/bench_backends)")
+    bbk.add_argument("--suite", default="paper_grid", help="suite whose first --count scenarios run (default: paper_grid)")
+    bbk.add_argument("--count", type=_whole(1), default=4, help="scenarios per configuration (default: 4)")
+    bbk.add_argument("--workers", type=_whole(1), nargs="+", default=[1, 2], help="worker counts (default: 1 2)")
+    bbk.add_argument("--realism", default=MISSION_REALISM, choices=REALISM_PROFILES, help=f"twin profile (default: {MISSION_REALISM})")
+    bbk.set_defaults(func=_cmd_bench_backends)
     brc = bench_sub.add_parser("recipes", help="accuracy per CPU-hour: registered training recipes for equal time each, scored side by side")
     brc.add_argument("--data", required=True, help="dataset folder from 'dataset render'")
     brc.add_argument("--out", type=_out_folder, default="out/recipes", help="output folder: one run per recipe, recipes.{json,md} (default: out/recipes)")
