@@ -14,19 +14,49 @@ rclpy = pytest.importorskip("rclpy")
 
 from trolleybot.launch import ProcessSpec, Supervisor, SupervisorConfig  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.sim, pytest.mark.slow]
+pytestmark = [pytest.mark.ros]
+
+
+pytest.importorskip("trolleybot_interfaces", reason="build the interfaces first: bash tools/build_ros_interfaces.sh")
 
 
 def _records(msg) -> np.ndarray:
-    from trolleybot.perception.percept_wire import TROLLEY_FIELDS
+    from trolleybot.perception.percept_wire import records_from_trolley_msgs
 
-    return np.frombuffer(bytes(msg.data), TROLLEY_FIELDS, count=msg.width)
+    return records_from_trolley_msgs(msg.trolleys)
 
 
+@pytest.mark.parametrize("used", [True, False])
+def test_a_percept_crosses_as_a_trolley_array_and_comes_back_the_same(used):
+    from std_msgs.msg import Header
+
+    from trolleybot.perception.localise import TrolleyPose
+    from trolleybot.perception.node import trolley_array
+    from trolleybot.perception.percept_wire import percept_from_records, trolleys_to_records
+    from trolleybot.perception.pipeline import Percept
+    from trolleybot.perception.rear_plane import RearPlaneResult
+
+    cov = np.array([[4e-4, 1e-5, 2e-5], [1e-5, 9e-4, -3e-5], [2e-5, -3e-5, 1e-3]])
+    pose = TrolleyPose(3.2, -0.4, 2.9, cov, "rear_plane" if used else "umcp", 5, 0.87)
+    fit = RearPlaneResult(pose, used, "" if used else "inlier ratio too low", 0.8, 300, lateral_from_plane=used)
+    percept = Percept(12.5, (pose,), (), np.zeros((0, 2)), (fit,), True)
+    msg = trolley_array(trolleys_to_records(percept), Header(frame_id="base_link"))
+    t = msg.trolleys[0]
+    assert t.track_id == 0 and t.method == (t.METHOD_REAR_PLANE if used else t.METHOD_UMCP) and t.keypoints_used == 5
+    assert np.isclose(t.pose.covariance[35], 1e-3) and np.isclose(t.pose.covariance[5], 2e-5) and t.pose.covariance[14] == 0.0
+    back = percept_from_records(12.5, _records(msg), None).poses[0]
+    assert np.allclose((back.x_m, back.y_m, back.yaw_rad), (3.2, -0.4, 2.9), atol=1e-6) and np.allclose(back.covariance, cov, atol=1e-9)
+    again = percept_from_records(12.5, _records(msg), None).rear_plane[0]
+    assert (again.used, again.reason, again.lateral_from_plane) == (used, fit.reason, used)
+
+
+@pytest.mark.slow
+@pytest.mark.sim
 def test_poses_from_the_twin_a_malformed_frame_is_skipped_and_a_killed_node_comes_back():
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.qos import qos_profile_sensor_data
-    from sensor_msgs.msg import Image, PointCloud2
+    from sensor_msgs.msg import Image
+    from trolleybot_interfaces.msg import TrolleyArray
 
     domain = str(21 + os.getpid() % 20)
     env = {"ROS_DOMAIN_ID": domain}
@@ -42,7 +72,7 @@ def test_poses_from_the_twin_a_malformed_frame_is_skipped_and_a_killed_node_come
     node = rclpy.create_node("perception_test")
     clouds: list[tuple[float, np.ndarray]] = []
     diags: list = []
-    node.create_subscription(PointCloud2, "trolleybot/perception/trolleys", lambda m: clouds.append((time.monotonic(), _records(m))), 10)
+    node.create_subscription(TrolleyArray, "trolleybot/perception/trolleys", lambda m: clouds.append((time.monotonic(), _records(m))), 10)
     node.create_subscription(DiagnosticArray, "diagnostics", lambda m: diags.extend(s for s in m.status if s.name.startswith("perception")), 10)
     bad = node.create_publisher(Image, "camera/color/image_raw", qos_profile_sensor_data)
 
