@@ -78,6 +78,10 @@ class TrainConfig:
 STAGE1_SHARE = 0.8  # of a time budget: detection and keypoints cost more to learn than the yaw branch
 
 
+def budget_s_of(cfg: TrainConfig) -> float | None:
+    return None if cfg.time_budget_min is None else 60.0 * cfg.time_budget_min
+
+
 def budget_clock(kind: str, threads: int) -> Callable[[], float]:
     """The clock ``time_budget_min`` is counted on, in seconds: ``"wall"`` time, or ``"cpu"``,
     this process's CPU time divided by its ``threads`` (a minute on an idle machine either way;
@@ -219,8 +223,13 @@ def train(cfg: TrainConfig, resume: bool = False, progress: bool = True) -> dict
     t_start = time.perf_counter()
     cpu_start = time.process_time()
     clock = budget_clock(cfg.budget_clock, cfg.threads)
+    if budget_s_of(cfg) is not None and 1 in cfg.stages:
+        # the splits' image caches are built (once per input size) before the budget starts:
+        # a first run at a size would otherwise spend its budget decoding images
+        load_split(Path(cfg.data), "train", cfg.input_hw, cfg.limit_train)
+        load_split(Path(cfg.data), "val", cfg.input_hw, cfg.limit_val)
     b_start = clock()
-    budget_s = None if cfg.time_budget_min is None else 60.0 * cfg.time_budget_min
+    budget_s = budget_s_of(cfg)
     share = STAGE1_SHARE if 2 in cfg.stages else 1.0
     init = cfg.init
     history: list[dict] = []
