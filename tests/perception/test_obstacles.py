@@ -42,3 +42,21 @@ def test_depth_of_the_wrong_kind_is_an_error():
         depth_obstacles(np.zeros((cam.height, cam.width), np.uint16), cam)
     with pytest.raises(ImageError):
         depth_obstacles(np.zeros((10, 10), np.float32), cam)
+
+
+def test_flying_pixels_between_a_near_face_and_the_wall_behind_it_are_not_obstacles():
+    """A stereo matcher's edge pixels take depths between the two surfaces: free space, where
+    nothing stands. Samples on either surface stay; the smear between them goes."""
+    cam = default_camera()
+    depth = _floor(cam)
+    depth[60:340, :] = 3.5  # a wall
+    depth[100:300, 280:360] = 2.0  # a face in front of it
+    rng = np.random.default_rng(0)
+    for c0 in (278, 279, 280, 281, 358, 359, 360, 361):  # two pixels each side of both edges
+        depth[100:300, c0] = 2.0 + rng.random(200) * 1.5
+    pts = depth_obstacles(depth, cam)
+    x = pts[:, 0] - cam.optical2base[0, 3]
+    cfg = ObstacleConfig()
+    near, far = (np.abs(x - d) <= cfg.agree_rel * d + cfg.agree_abs_m for d in (2.0, 3.5))  # on a surface, within the noise allowed
+    assert near.sum() > 50 and far.sum() > 50
+    assert not np.any(~near & ~far), f"points in free space at {np.unique(np.round(x[~near & ~far], 2))} m"
