@@ -112,7 +112,7 @@ def run_mission(
         step_ms: list[tuple[float, bool]] = []  # the executive's step (wall ms) and whether it had a percept
         seen_events = 0
         localisation_error: list[dict] = []  # the executive's map pose against the truth, at each event
-        last_percept: Percept | None = None
+        net_frame, net_percept = None, None  # the newest frame the network ran on, and its percept
         stopped = False
         viewer = None
         if live_port is not None:
@@ -131,7 +131,9 @@ def run_mission(
                                 frames += 1
                                 if "inference" in fresh.timings_ms:
                                     net_ms.append(fresh.timings_ms["total"])
-                                last_percept = shown = fresh
+                                shown = fresh
+                                if fresh.network:
+                                    net_frame, net_percept = obs.image, fresh  # what a snapshot shows: a frame and what the network saw in it
                                 in_flight.push(fresh, obs.odom)
                             except ImageError as e:  # a bad frame is skipped and counted, never acted on
                                 rejected += 1
@@ -175,9 +177,9 @@ def run_mission(
                             print(("\r" + line[:150].ljust(150)) if live else line, flush=True)
                         if ev.event == "trolley_found":
                             current = None
-                            _snapshot(out, f"found_{len(snaps):02d}", obs.image, last_percept, snaps)
+                            _snapshot(out, f"found_{len(snaps):02d}", net_frame, net_percept, snaps)
                         if ev.event in ("refined", "target_lost"):
-                            _snapshot(out, f"refined_{len(snaps):02d}", obs.image, last_percept, snaps)
+                            _snapshot(out, f"refined_{len(snaps):02d}", net_frame, net_percept, snaps)
                         if ev.event in ("docked", "dock_out_of_tolerance"):
                             truth = twin.truth()
                             idx, err = _dock_error(twin, truth, plan_cfg)

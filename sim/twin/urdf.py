@@ -142,7 +142,9 @@ def robot_urdf(cfg: RobotConfig) -> str:
     arm_len = 0.20
     # The manipulator's links collide like the chassis (a contact is a collision); only the
     # fingers pass through a trolley's grasp bar, which they close around (the twin sets that pair).
-    parts.append(link("lift_carriage", [Shape("box", (0.03, 0.16, 0.08), (0.015, 0.0, 0.0), rgba=accent)], 0.8))
+    # The carriage rides in a recess of the front face, flush with it: nothing but the arm and
+    # fingers reaches into the dock gap, which is measured from the front face.
+    parts.append(link("lift_carriage", [Shape("box", (0.03, 0.16, 0.08), (-0.015, 0.0, 0.0), rgba=accent)], 0.8))
     parts.append(joint("lift_joint", "prismatic", "base_link", "lift_carriage", (front, 0.0, 0.0), (0, 0, 1), (lift_lo, lift_hi), damping=5.0))
     parts.append(link("reach_arm", [Shape("box", (arm_len, 0.05, 0.04), (-arm_len / 2, 0.0, 0.0), rgba=grey)], 0.5))
     parts.append(joint("reach_joint", "prismatic", "lift_carriage", "reach_arm", (0.0, 0.0, 0.0), (1, 0, 0), (reach_lo, reach_hi), damping=5.0))
