@@ -49,6 +49,11 @@ def _reason(report: dict) -> str:
     return f"ended in {report['outcome']} without a grasp"
 
 
+def _identity(sc: Scenario) -> dict:
+    """What names a scenario's result: suite, name, seed, grid place, the scenario it repeats."""
+    return {"suite": sc.suite, "name": sc.name, "seed": sc.seed, "grid": list(sc.grid) if sc.grid is not None else None, "repeat_of": sc.repeat_of}
+
+
 def result_from_report(sc: Scenario, report: dict) -> dict:
     """The per-scenario result kept for the suite report."""
     held = report["outcome"] == "stopped"
@@ -57,11 +62,7 @@ def result_from_report(sc: Scenario, report: dict) -> dict:
     # the robot's own "held" is not enough: the gripper must hold the trolley it docked to
     success = held and not report["collisions"] and dock is not None and dock.get("held") is True
     return {
-        "suite": sc.suite,
-        "name": sc.name,
-        "seed": sc.seed,
-        "grid": list(sc.grid) if sc.grid is not None else None,
-        "repeat_of": sc.repeat_of,
+        **_identity(sc),
         "success": success,
         "reason": "" if success else _reason(report),
         "trolley": dock["index"] if dock else None,
@@ -112,11 +113,7 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
 def failed_result(sc: Scenario, reason: str, wall_s: float = 0.0) -> dict:
     """The result of a scenario that did not run to its end (an error, a lost worker)."""
     return {
-        "suite": sc.suite,
-        "name": sc.name,
-        "seed": sc.seed,
-        "grid": list(sc.grid) if sc.grid is not None else None,
-        "repeat_of": sc.repeat_of,
+        **_identity(sc),
         "success": False,
         "reason": reason,
         "trolley": None,
