@@ -69,6 +69,9 @@ def _latency_ms(models: dict[str, Path], threads: int, rounds: int = 30) -> dict
         opts = ort.SessionOptions()
         opts.intra_op_num_threads = threads
         opts.inter_op_num_threads = 1
+        # the sessions take turns: a session's threads spinning while the next one runs would
+        # take its cores (two sessions of two spinning threads on two cores doubled every time)
+        opts.add_session_config_entry("session.intra_op.allow_spinning", "0")
         sess = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
         shape = sess.get_inputs()[0].shape
         sessions[name] = (sess, np.random.default_rng(0).random(shape, dtype=np.float32))
