@@ -520,7 +520,8 @@ def _cmd_bench_recipes(args: argparse.Namespace) -> int:
     report = run_recipes(Path(args.data), Path(args.out), args.minutes, recipes, args.seed, args.threads, args.fresh)
     for row in report["recipes"]:
         v = row["val"]
-        print(f"{row['recipe']['name']}: val mAP50-95 {v['map50_95']:.3f}, PCK visible {v['pck_0_01_visible']:.3f}, AAE {v['aae_deg']:.1f} deg, {row['inference_ms']:.1f} ms")
+        ms = "no model kept" if row["inference_ms"] is None else f"{row['inference_ms']:.1f} ms"
+        print(f"{row['recipe']['name']}: val mAP50-95 {v['map50_95']:.3f}, PCK visible {v['pck_0_01_visible']:.3f}, AAE {v['aae_deg']:.1f} deg, {ms}")
     print(f"wrote {Path(args.out) / 'recipes.md'}")
     return 0
 

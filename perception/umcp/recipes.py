@@ -158,9 +158,12 @@ def run_recipes(data: Path, out: Path, minutes: float, recipes: list[Recipe], se
             }
             write_json(done, result)
         rows.append(json.loads(done.read_text()))
-    latency = _latency_ms({row["recipe"]["name"]: out / row["recipe"]["name"] / "model.onnx" for row in rows}, threads)
+    # the models timed together; a recipe resumed from a kept result.json alone (models/recipes)
+    # has no model here to time: its latency is not guessed
+    models = {row["recipe"]["name"]: out / row["recipe"]["name"] / "model.onnx" for row in rows}
+    latency = _latency_ms({n: p for n, p in models.items() if p.is_file()}, threads)
     for row in rows:
-        row["inference_ms"] = latency[row["recipe"]["name"]]
+        row["inference_ms"] = latency.get(row["recipe"]["name"])
     report = {
         **report_header("torch", "onnxruntime", "numpy"),
         "data": str(data),
