@@ -241,8 +241,10 @@ def run_suite(
         try:
             for name, output in finished:
                 sc = todo[name]
-                if isinstance(output, BaseException):  # the worker was lost, not the scenario
-                    output = {"result": failed_result(sc, f"error: worker lost: {type(output).__name__}: {str(output).splitlines()[0][:200]}"), "files": {}}
+                if isinstance(output, BaseException):  # the task failed outside the scenario (run_scenario catches its own)
+                    what = "worker lost" if type(output).__name__ in ("WorkerCrashedError", "NodeDiedError") else "task failed"
+                    first = (str(output).splitlines() or [""])[0][:200]
+                    output = {"result": failed_result(sc, f"error: {what}: {type(output).__name__}: {first}"), "files": {}}
                     output["result"]["provenance"], output["result"]["scenario_sha256"] = now.as_dict(), scenario_hash(sc)
                 results[name] = store(out / "runs" / name, output)
                 ok = sum(r["success"] for r in results.values())

@@ -78,3 +78,63 @@ def test_no_cluster_to_join_is_a_backend_error(monkeypatch):
     monkeypatch.delenv("RAY_ADDRESS", raising=False)
     with pytest.raises(BackendError, match="cannot start or reach Ray at auto"):
         RayBackend(address="auto")  # no `ray start` ran here
+
+
+def _sleep_then_mark(seconds: float, mark: str) -> int:
+    """A stand-in task: records its worker's pid, sleeps, then leaves a mark."""
+    Path(mark + ".pid").write_text(str(os.getpid()))
+    time.sleep(seconds)
+    Path(mark).write_text("done")
+    return os.getpid()
+
+
+def test_closing_the_task_stream_cancels_what_has_not_finished(tmp_path):
+    """What Ctrl-C does to a sweep on Ray: the finished result is in hand, the rest is cancelled
+    (its worker stopped, its task never finishing), nothing left running."""
+    import sys
+
+    from ray import cloudpickle
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the workers cannot import a test module
+    backend = RayBackend(cpus_per_task=1, num_cpus=2)
+    try:
+        fast, slow = str(tmp_path / "fast"), str(tmp_path / "slow")
+        stream = backend.run(_sleep_then_mark, {"fast": (0.5, fast), "slow": (60.0, slow)})
+        key, output = next(stream)
+        assert key == "fast" and isinstance(output, int)
+        t0 = time.monotonic()
+        while not Path(slow + ".pid").exists() and time.monotonic() - t0 < 30:
+            time.sleep(0.1)
+        pid = int(Path(slow + ".pid").read_text())
+        stream.close()  # what a KeyboardInterrupt in the caller's loop does (runner.run_suite's finally)
+        t0 = time.monotonic()
+        while Path(f"/proc/{pid}").exists() and time.monotonic() - t0 < 20:
+            time.sleep(0.2)
+        assert not Path(f"/proc/{pid}").exists(), "the cancelled task's worker is still running"
+        assert not Path(slow).exists()
+    finally:
+        backend.close()
+
+
+def test_an_interrupted_suite_keeps_the_results_that_finished(tmp_path, monkeypatch):
+    """run_suite stores each result as it arrives: a Ctrl-C after the first leaves it on disk."""
+    from trolleybot.sim.suites import backends
+
+    scenarios = _scenarios()
+
+    def one_then_interrupt(self, fn, calls):
+        name = next(iter(calls))
+        yield name, {"result": {**failed_or_ok(scenarios, name)}, "files": {"mission.json": b"{}"}}
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(backends.ProcessBackend, "run", one_then_interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        run_suite(scenarios, tmp_path, workers=1, progress=False)
+    done = sorted(p.parent.name for p in (tmp_path / "runs").glob(f"*/{RESULT}"))
+    assert done == [scenarios[0].name] and (tmp_path / "runs" / scenarios[0].name / "mission.json").is_file()
+
+
+def failed_or_ok(scenarios, name: str) -> dict:
+    from trolleybot.sim.suites.runner import failed_result
+
+    return failed_result(next(s for s in scenarios if s.name == name), "stand-in result of the test")
