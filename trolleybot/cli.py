@@ -242,7 +242,7 @@ def _cmd_scenarios_list(args: argparse.Namespace) -> int:
 def _cmd_ros_launch(args: argparse.Namespace) -> int:
     from trolleybot.launch import Supervisor, node_graph
 
-    specs = node_graph(args.twin, args.scene, args.autostart, args.model or "", args.params)
+    specs = node_graph(args.twin, args.scene, args.autostart, args.model or "", args.params, args.live_port if args.live else None)
     print("trolleybot ros launch: " + ", ".join(s.name for s in specs) + " (Ctrl-C stops them all)", flush=True)
     Supervisor(specs).run()
     return 0
@@ -739,6 +739,8 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--autostart", action="store_true", help="start a mission for every trolley at once instead of waiting for a CollectTrolleys goal on trolleybot/collect_trolleys")
     rl.add_argument("--model", default=None, help="ONNX model (default: the shipped one)")
     rl.add_argument("--params", default=None, metavar="FILE", help="ROS parameters file for every node (default: the shipped config/ros/params.yaml)")
+    rl.add_argument("--live", action="store_true", help="also serve the graph's topics to Foxglove (the live extra): open ws://127.0.0.1:PORT in Foxglove")
+    rl.add_argument("--live-port", type=int, default=8765, metavar="PORT", help="the live view's WebSocket port (default: 8765)")
     rl.set_defaults(func=_cmd_ros_launch)
 
     bench = sub.add_parser("bench", help="benchmarks that write JSON reports")

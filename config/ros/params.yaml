@@ -11,6 +11,7 @@ twin_bridge:
     command_timeout_s: 0.5        # wall s without a command before stepping with zero velocity
     max_real_time_factor: 1.0     # lockstep never faster than this times real time (0: unbounded)
     autostart: true               # configure and activate at start
+    realism: d435i                # how kind the twin is (config/realism.yaml): ideal | d435i
 perception:
   ros__parameters:
     model: ""                     # ONNX model with its card beside it; "": the shipped models/umcp.onnx
@@ -30,3 +31,9 @@ planner:
 path_follower:
   ros__parameters:
     control_dt_s: 0.05            # the MPC's period, s
+live_view:
+  ros__parameters:
+    host: 127.0.0.1               # where the Foxglove WebSocket server listens
+    port: 8765                    # its port (0: any free one, logged); ros launch --live-port sets it
+    topics: [""]                  # the topics to relay; [""]: every topic of the graph
+    discovery_period_s: 1.0       # how often the graph is looked at for new topics, s

@@ -35,6 +35,7 @@ from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
+from trolleybot.config import ConfigError
 from trolleybot.node import BASE, ODOM, TF_QOS, spin, tf_message, transform
 from trolleybot.perception.image_wire import encode_colour, encode_depth
 from trolleybot.settings import load_mission
@@ -67,6 +68,9 @@ class TwinBridge(LifecycleNode):
         # would make perception's latency, in sim seconds, many times what it is on the robot
         self.declare_parameter("max_real_time_factor", 1.0)
         self.declare_parameter("autostart", True)
+        # how kind the twin is (config/realism.yaml): the missions' default, stereo depth and
+        # the rest; over DDS the latencies are the graph's own, so only the twin's part applies
+        self.declare_parameter("realism", "d435i")
         self.twin: Twin | None = None
         self._timer = None
         if self.get_parameter("autostart").value:
@@ -84,7 +88,11 @@ class TwinBridge(LifecycleNode):
         rtf = float(self.get_parameter("max_real_time_factor").value)
         self._min_step_wall = 0.0 if rtf <= 0 else 1.0 / (rtf * load_mission().timing.control_rate_hz)
         self._last_step_wall = -math.inf
-        self.twin = Twin()
+        try:
+            self.twin = Twin(realism=str(self.get_parameter("realism").value))
+        except ConfigError as e:
+            self.get_logger().error(f"parameter realism: {e}")
+            return TransitionCallbackReturn.FAILURE
         self.obs = self.twin.reset(int(p["seed"]), p["scene"])
         cam = self.twin.camera_model
         self.info = CameraInfo(width=cam.width, height=cam.height, distortion_model="plumb_bob", d=[0.0] * 5)

@@ -2,12 +2,14 @@
 a ``CollectTrolleys`` goal delivers the one_trolley scene's trolley (the perception node killed
 on the way and respawned), with feedback through every state, typed trolley messages and a TF
 tree from ``map`` to the camera's optical frame; a second graph's goal, cancelled on the
-approach, stops the robot within one control period and ends cancelled."""
+approach, stops the robot within one control period and ends cancelled, while a Foxglove client
+of the graph's live view receives the camera, TF, markers, plan and state as ROS messages."""
 
 from __future__ import annotations
 
 import io
 import os
+import re
 import time
 
 import pytest
@@ -20,12 +22,13 @@ from trolleybot.launch import Supervisor, SupervisorConfig, node_graph  # noqa: 
 pytestmark = [pytest.mark.ros, pytest.mark.sim, pytest.mark.slow]
 
 CONTROL_DT_S = 0.05  # config/mission.yaml's control rate, 20 Hz
+LIVE_TOPICS = ("/camera/color/image_raw", "/tf", "/tf_static", "/odom", "/trolleybot/perception/trolleys", "/trolleybot/mission/markers", "/trolleybot/mission/plan", "/trolleybot/mission/state")
 
 
 class _Client:
     """The graph under test and an outside client of it, on a domain of their own."""
 
-    def __init__(self, domain: int) -> None:
+    def __init__(self, domain: int, live: bool = False) -> None:
         from geometry_msgs.msg import TwistStamped
         from rclpy.action import ActionClient
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -34,7 +37,7 @@ class _Client:
         from trolleybot_interfaces.msg import TrolleyArray
 
         os.environ["ROS_DOMAIN_ID"] = str(domain)
-        specs = node_graph(twin=True, scene="one_trolley")
+        specs = node_graph(twin=True, scene="one_trolley", live_port=0 if live else None)
         for s in specs:
             s.env["ROS_DOMAIN_ID"] = str(domain)
         self.log = io.StringIO()
@@ -76,6 +79,11 @@ class _Client:
         handle = future.result()
         assert handle.accepted
         return handle
+
+    def live_url(self) -> str:
+        """The live view's address, from its log line (it serves on a free port)."""
+        assert self.spin_until(lambda: "Foxglove live view on" in self.log.getvalue(), 60), self.log.getvalue()[-3000:]
+        return re.search(r"Foxglove live view on (ws://[\d.]+:\d+)", self.log.getvalue()).group(1)
 
     def close(self) -> dict:
         self.node.destroy_node()
@@ -127,10 +135,17 @@ def test_a_collect_trolleys_goal_delivers_the_trolley_with_feedback_typed_trolle
 
 
 def test_a_goal_cancelled_on_the_approach_stops_the_robot_and_ends_cancelled():
-    c = _Client(41 + os.getpid() % 20)
+    import foxglove_client  # tests/foxglove_client.py
+
+    c = _Client(41 + os.getpid() % 20, live=True)
     try:
         handle = c.send(count=1)
         assert c.spin_until(lambda: any(f.state == "approach" for f in c.feedback), 600), c.log.getvalue()[-3000:]
+        with foxglove_client.connect(c.live_url()) as ws:  # the graph's live view, mid-approach
+            channels = foxglove_client.advertised(ws, LIVE_TOPICS, timeout_s=20)
+            assert set(LIVE_TOPICS) <= set(channels), sorted(channels)
+            subs = foxglove_client.subscribe(ws, [channels[t]["id"] for t in LIVE_TOPICS])
+            live = foxglove_client.messages(ws, time.monotonic() + 20, want=set(subs))
         c.spin_until(lambda: False, 2.0)  # well on the way
         assert any(abs(v) > 0.05 for _, v, _ in c.cmd[-10:]), c.cmd[-10:]
         cancel = handle.cancel_goal_async()
@@ -144,6 +159,9 @@ def test_a_goal_cancelled_on_the_approach_stops_the_robot_and_ends_cancelled():
         c.close()
     from action_msgs.msg import GoalStatus
 
+    assert {LIVE_TOPICS[k - 1] for k in live} == set(LIVE_TOPICS), f"the live view sent nothing on {sorted(set(LIVE_TOPICS) - {LIVE_TOPICS[k - 1] for k in live})}"
+    assert channels["/trolleybot/mission/markers"]["schemaName"] == "visualization_msgs/msg/MarkerArray"
+    assert max(len(m) for m in live[LIVE_TOPICS.index("/camera/color/image_raw") + 1]) > 640 * 480 * 3  # whole frames
     assert result.status == GoalStatus.STATUS_CANCELED
     assert result.result.error_code == c.CollectTrolleys.Result.CANCELLED and "cancel" in result.result.error_msg
     after = [(t, v, w) for t, v, w in c.cmd if t > cancelled_at + CONTROL_DT_S + 1e-6]

@@ -3,15 +3,15 @@ each one from a twin frame, its detections, ground truth and the executive's tel
 
 from __future__ import annotations
 
-import json
-import struct
 import time
 
 import numpy as np
 import pytest
 
 pytest.importorskip("foxglove", reason="the live extra: pip install 'trolleybot[live]'")
-sync_client = pytest.importorskip("websockets.sync.client")
+pytest.importorskip("websockets.sync.client")
+
+import foxglove_client  # noqa: E402 - tests/foxglove_client.py
 
 from trolleybot.behaviour.executive import MissionExecutive  # noqa: E402
 from trolleybot.frames import Pose2  # noqa: E402
@@ -28,17 +28,6 @@ def _detection() -> Detection:
     return Detection(np.array([280.0, 190.0, 360.0, 340.0]), 0.9, kps, np.full(6, 0.95), np.full(360, 1 / 360), 10.0, 5.0, "observation")
 
 
-def _receive(ws, until: float) -> list:
-    out = []
-    while time.monotonic() < until:
-        try:
-            out.append(ws.recv(timeout=0.2))
-        except TimeoutError:
-            if out:
-                break
-    return out
-
-
 def test_a_foxglove_client_receives_every_channel(twin):
     scene = load_scene("one_trolley")
     obs = twin.reset(0, scene)
@@ -48,26 +37,18 @@ def test_a_foxglove_client_receives_every_channel(twin):
     percept = Percept(obs.t, (), (_detection(),), np.zeros((0, 2)))
     with LiveView(scene, twin.robot_cfg, twin.trolley_cfg, twin.camera_model.optical2base, port=0) as view:
         assert view.port > 0
-        with sync_client.connect(view.url, subprotocols=["foxglove.sdk.v1", "foxglove.websocket.v1"], open_timeout=10) as ws:
-            control = [json.loads(m) for m in _receive(ws, time.monotonic() + 5) if isinstance(m, str)]
-            channels = {c["topic"]: c for m in control if m.get("op") == "advertise" for c in m["channels"]}
+        with foxglove_client.connect(view.url) as ws:
+            channels = foxglove_client.advertised(ws, CHANNELS, timeout_s=5)
             assert set(CHANNELS) <= set(channels), sorted(channels)
-            subs = {k: channels[topic]["id"] for k, topic in enumerate(CHANNELS, start=1)}
-            ws.send(json.dumps({"op": "subscribe", "subscriptions": [{"id": k, "channelId": cid} for k, cid in subs.items()]}))
+            subs = foxglove_client.subscribe(ws, [channels[topic]["id"] for topic in CHANNELS])
             time.sleep(0.3)  # the server takes the subscription in
             view.publish(obs.t, obs.image.rgb, percept, twin.truth(), ex.telemetry(), ex.pose_in_map(obs.odom))
-            got: dict[int, bytes] = {}
-            deadline = time.monotonic() + 10
-            while len(got) < len(subs) and time.monotonic() < deadline:
-                for m in _receive(ws, deadline):
-                    if isinstance(m, bytes) and m[0] == 0x01:  # message data: opcode, subscription, log time, payload
-                        sub, _log_time = struct.unpack_from("<IQ", m, 1)
-                        got.setdefault(sub, m[13:])
+            got = foxglove_client.messages(ws, time.monotonic() + 10, want=set(subs))
     topics = {CHANNELS[k - 1] for k in got}
     assert topics == set(CHANNELS), f"nothing on {sorted(set(CHANNELS) - topics)}"
     assert channels["/camera/image"]["schemaName"] == "foxglove.RawImage"
     assert channels["/scene"]["schemaName"] == "foxglove.SceneUpdate"
-    assert len(got[CHANNELS.index("/camera/image") + 1]) > 640 * 480 * 3  # the whole frame
+    assert len(got[CHANNELS.index("/camera/image") + 1][0]) > 640 * 480 * 3  # the whole frame
 
 
 def test_a_port_in_use_is_a_live_view_error(twin):

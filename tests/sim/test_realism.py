@@ -88,6 +88,13 @@ def test_missions_and_suites_default_to_the_d435i_profile_the_cli_offers_every_p
         assert inspect.signature(fn).parameters["realism"].default == "d435i"
     args = cli.build_parser().parse_args(["mission"])
     assert args.realism == "d435i"
+    # the twin bridge's parameter too (read from its source: the node needs ROS to import)
+    import yaml
+
+    from trolleybot.config import config_path
+
+    bridge = yaml.safe_load(config_path("ros/params.yaml").read_text())["twin_bridge"]["ros__parameters"]
+    assert bridge["realism"] == MISSION_REALISM
     for profile in PROFILES:
         load_realism(profile)
 

@@ -42,7 +42,7 @@ def test_the_executive_is_a_short_coordinator():
 
 def test_a_module_over_400_lines_says_why_at_its_top():
     long = []
-    for area in ("trolleybot", "perception", "planning", "control", "behaviour", "sim"):
+    for area in ("trolleybot", "perception", "planning", "control", "behaviour", "sim", "viewer"):
         for f in (ROOT / area).rglob("*.py"):
             text = f.read_text()
             doc = ast.get_docstring(ast.parse(text)) or ""

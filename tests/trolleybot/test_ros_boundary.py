@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-AREAS = ("trolleybot", "perception", "planning", "control", "behaviour", "sim")
+AREAS = ("trolleybot", "perception", "planning", "control", "behaviour", "sim", "viewer")
 ROS_PACKAGES = {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "nav_msgs", "visualization_msgs", "diagnostic_msgs", "std_srvs", "lifecycle_msgs", "builtin_interfaces", "rosidl_runtime_py"}
 
 

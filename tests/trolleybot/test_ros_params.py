@@ -14,7 +14,7 @@ from trolleybot.config import config_path
 from trolleybot.launch import node_graph
 
 ROOT = Path(__file__).resolve().parents[2]
-NODE_FILES = ["sim/twin/node.py", "perception/node.py", "behaviour/node.py", "planning/node.py", "control/node.py"]
+NODE_FILES = ["sim/twin/node.py", "perception/node.py", "behaviour/node.py", "planning/node.py", "control/node.py", "viewer/node.py"]
 
 
 def _declared(path: Path) -> tuple[str, dict]:
@@ -45,6 +45,9 @@ def test_launch_passes_the_params_file_to_every_node_and_its_flags_on_top(tmp_pa
         assert args[args.index("--params-file") + 1] == str(config_path("ros/params.yaml"))
     mission = next(s for s in specs if s.name == "mission")
     assert "scene:=one_trolley" in mission.argv and "autostart:=true" in mission.argv
+    assert "live_view" not in {s.name for s in specs}
+    live = next(s for s in node_graph(twin=False, live_port=9123) if s.name == "live_view")
+    assert live.argv[1:3] == ("-m", "trolleybot.viewer.node") and "port:=9123" in live.argv
     with pytest.raises(FileNotFoundError, match="ROS parameters file"):
         node_graph(twin=False, params_file=str(tmp_path / "nowhere.yaml"))
 
