@@ -16,7 +16,8 @@ In: ``odom``, ``joint_states``, ``manipulator/grasp_state``, ``trolleybot/percep
 (TrolleyArray) and ``.../obstacles`` (PointCloud2, see ``perception/percept_wire.py``). Out:
 ``cmd_vel``, ``manipulator/command``, ``trolleybot/perception/mode`` (the network's duty), the
 mission state on ``trolleybot/mission/state`` (latched), each transition as JSON on
-``trolleybot/mission/event``, ``diagnostics``, ``map -> odom`` on ``/tf``, and at
+``trolleybot/mission/event``, ``diagnostics``, ``map -> odom`` on ``/tf``, the map it plans in
+as markers on ``trolleybot/mission/map`` (latched: walls, pillars, benches, corral), and at
 ``view_rate_hz``: the tracks (``trolleybot/mission/tracks``, TrolleyArray in map), their markers
 (``trolleybot/mission/markers``: footprint, heading arrow, id, the target's rear plane), the plan
 (``trolleybot/mission/plan``, nav_msgs/Path) and the obstacle memory
@@ -57,9 +58,10 @@ from trolleybot.behaviour.executive_config import GRASP_STATES
 from trolleybot.behaviour.mission_result import CANCELLED, NONE, MissionResult, mission_result
 from trolleybot.behaviour.telemetry import MissionTelemetry
 from trolleybot.frames import Pose2, quaternion_from_yaw, yaw_from_quaternion
-from trolleybot.node import MAP, ODOM, TF_QOS, cloud, spin, tf_message, transform
+from trolleybot.node import MAP, ODOM, TF_QOS, cloud, marker, pose_msg, spin, tf_message, transform
 from trolleybot.perception.percept_wire import OBSTACLE_FIELDS, WireError, percept_from_records, records_from_trolley_msgs
 from trolleybot.perception.pipeline import Percept, percept_moved
+from trolleybot.scene_layout import fixed_bodies
 from trolleybot.settings import load_mission, load_planning, load_robot, load_scene, load_trolley
 
 JOINTS = ("lift", "reach", "gripper")
@@ -116,6 +118,7 @@ class MissionNode(Node):
         self.pub_markers = self.create_publisher(MarkerArray, "trolleybot/mission/markers", 10)
         self.pub_plan = self.create_publisher(Path, "trolleybot/mission/plan", 10)
         self.pub_memory = self.create_publisher(PointCloud2, "trolleybot/mission/obstacles", 10)
+        self.pub_map = self.create_publisher(MarkerArray, "trolleybot/mission/map", latched)
         self.create_subscription(Odometry, "odom", self._on_odom, 10)
         self.create_subscription(JointState, "joint_states", self._on_joints, 10)
         self.create_subscription(String, "manipulator/grasp_state", self._on_grasp, 10)
@@ -123,6 +126,9 @@ class MissionNode(Node):
         self.create_subscription(PointCloud2, "trolleybot/perception/obstacles", self._on_obstacles, 10)
         self.action = ActionServer(self, CollectTrolleys, "trolleybot/collect_trolleys", execute_callback=self._execute, goal_callback=self._on_goal, cancel_callback=self._on_cancel_request)
         self.pub_state.publish(String(data="idle"))
+        header = Path().header
+        header.stamp, header.frame_id = self.get_clock().now().to_msg(), MAP
+        self.pub_map.publish(map_markers(self.scene, header))
         self._autostart = bool(self.get_parameter("autostart").value)
 
     # -- the action -------------------------------------------------------------------------
@@ -387,16 +393,16 @@ class MissionNode(Node):
             target = tid == seen.target_id
             colour = (1.0, 0.55, 0.1, 0.6) if target else (0.2, 0.5, 1.0, 0.5)
             markers.markers += [
-                _marker(header, "footprint", tid, Marker.CUBE, msg.pose.pose, (trolley.length_m, trolley.width_m, 0.05), colour, z=0.025),
-                _marker(header, "heading", tid, Marker.ARROW, msg.pose.pose, (0.8, 0.08, 0.08), colour, z=0.1),
-                _marker(header, "id", tid, Marker.TEXT_VIEW_FACING, msg.pose.pose, (0.0, 0.0, 0.3), (1.0, 1.0, 1.0, 1.0), z=1.2, text=f"track {tid}"),
+                marker(header, "footprint", tid, Marker.CUBE, msg.pose.pose, (trolley.length_m, trolley.width_m, 0.05), colour, z=0.025),
+                marker(header, "heading", tid, Marker.ARROW, msg.pose.pose, (0.8, 0.08, 0.08), colour, z=0.1),
+                marker(header, "id", tid, Marker.TEXT_VIEW_FACING, msg.pose.pose, (0.0, 0.0, 0.3), (1.0, 1.0, 1.0, 1.0), z=1.2, text=f"track {tid}"),
             ]
             if target and seen.target is not None:  # the refined rear plane: a panel across the trolley's back
                 rear = seen.target.compose(Pose2(-trolley.length_m / 2, 0.0, 0.0))
                 pose = msg.pose.pose.__class__()
                 pose.position.x, pose.position.y = rear.x, rear.y
                 _, _, pose.orientation.z, pose.orientation.w = quaternion_from_yaw(rear.yaw)
-                markers.markers.append(_marker(header, "rear_plane", tid, Marker.CUBE, pose, (0.01, trolley.width_m, 0.6), (1.0, 0.9, 0.2, 0.8), z=0.5))
+                markers.markers.append(marker(header, "rear_plane", tid, Marker.CUBE, pose, (0.01, trolley.width_m, 0.6), (1.0, 0.9, 0.2, 0.8), z=0.5))
         self.pub_tracks.publish(tracks)
         self.pub_markers.publish(markers)
         path = Path(header=header)
@@ -414,13 +420,22 @@ class MissionNode(Node):
         self.pub_memory.publish(cloud(records, header))
 
 
-def _marker(header, ns: str, mid: int, kind: int, pose, scale, rgba, z: float = 0.0, text: str = "") -> Marker:
-    m = Marker(header=header, ns=ns, id=int(mid), type=kind, action=Marker.ADD, text=text)
-    m.pose.position.x, m.pose.position.y, m.pose.position.z = pose.position.x, pose.position.y, z
-    m.pose.orientation = pose.orientation
-    m.scale.x, m.scale.y, m.scale.z = (float(v) for v in scale)
-    m.color.r, m.color.g, m.color.b, m.color.a = (float(v) for v in rgba)
-    return m
+MAP_COLOURS = {"hall": (0.85, 0.86, 0.88, 0.35), "pillars": (0.85, 0.86, 0.88, 0.35), "benches": (0.5, 0.4, 0.3, 1.0), "corral": (0.95, 0.8, 0.1, 1.0)}
+
+
+def map_markers(scene, header) -> MarkerArray:
+    """The map the mission plans in, as markers in ``map``: walls, pillars, benches, corral rails
+    (``scene_layout.fixed_bodies``), one namespace each."""
+    out = MarkerArray()
+    for i, (body, height) in enumerate(fixed_bodies(scene)):
+        kind = body.key.split("[")[0]
+        pose = pose_msg(Pose2(body.xy[0], body.xy[1], body.yaw))
+        if body.radius is not None:
+            shape, scale = Marker.CYLINDER, (2 * body.radius, 2 * body.radius, height)
+        else:
+            shape, scale = Marker.CUBE, (2 * body.half[0], 2 * body.half[1], height)
+        out.markers.append(marker(header, kind, i, shape, pose, scale, MAP_COLOURS[kind], z=height / 2))
+    return out
 
 
 def main(args=None) -> None:

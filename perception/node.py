@@ -6,7 +6,9 @@ Owns the onnxruntime session (configure .. cleanup). Takes the colour image and 
 ``every_frame`` (refine, dock), or not at all under ``off`` (a trolley held: nothing to see).
 
 Out: ``trolleybot/perception/trolleys`` (``trolleybot_interfaces/TrolleyArray`` in base_link,
-published for frames the network ran on), ``trolleybot/perception/obstacles`` (PointCloud2 x, y, z
+published for frames the network ran on), ``trolleybot/perception/detections`` (the same frames'
+boxes and visible keypoints as a ``visualization_msgs/ImageMarker`` on the colour image, for
+Foxglove's Image panel and rqt), ``trolleybot/perception/obstacles`` (PointCloud2 x, y, z
 in base_link, every frame), ``diagnostics`` (latency median / p90, frames, rejected frames and the
 last rejection), and on ``/tf_static`` the camera's mounting: ``base_link -> camera_link ->
 camera_color_optical_frame`` (``config/robot.yaml``). A malformed image or depth map is logged, counted and skipped; the node goes on
@@ -19,12 +21,14 @@ import time
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Image, PointCloud2
-from std_msgs.msg import String
+from std_msgs.msg import ColorRGBA, Header, String
 from tf2_msgs.msg import TFMessage
 from trolleybot_interfaces.msg import Trolley, TrolleyArray
+from visualization_msgs.msg import ImageMarker
 
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.frames import invert_transform, rotation_y, transform_from
@@ -37,6 +41,30 @@ from trolleybot.perception.pipeline import Perception
 from trolleybot.settings import load_camera, load_robot
 
 MODES = ("coarse", "every_frame", "off")
+BOX_RGBA, KEYPOINT_RGBA = (1.0, 0.55, 0.1, 1.0), (0.2, 1.0, 0.3, 1.0)
+KEYPOINT_ARM_PX = 5.0  # half the size of a keypoint's cross
+KEYPOINT_MIN_CONF = 0.5  # keypoints drawn: those the network calls visible
+
+
+def detection_marker(detections, header) -> ImageMarker:
+    """One frame's detections drawn on its image: a ``LINE_LIST`` ``ImageMarker`` (pixels of the
+    colour image, ``header`` its header) with each box's four edges and a cross at each visible
+    keypoint; no detections, no lines (so the last frame's are cleared)."""
+    m = ImageMarker(header=header, ns="detections", id=0, type=ImageMarker.LINE_LIST, action=ImageMarker.ADD, scale=2.0)
+    box_c, kp_c = (ColorRGBA(r=r, g=g, b=b, a=a) for r, g, b, a in (BOX_RGBA, KEYPOINT_RGBA))
+    m.outline_color = box_c
+    for det in detections:
+        x0, y0, x1, y1 = (float(v) for v in det.box)
+        corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        for a, b in zip(corners, corners[1:] + corners[:1], strict=True):
+            m.points += [Point(x=a[0], y=a[1]), Point(x=b[0], y=b[1])]
+            m.outline_colors += [box_c, box_c]
+        for (u, v), c in zip(det.keypoints, det.keypoint_conf, strict=True):
+            if c > KEYPOINT_MIN_CONF:
+                u, v, r = float(u), float(v), KEYPOINT_ARM_PX
+                m.points += [Point(x=u - r, y=v), Point(x=u + r, y=v), Point(x=u, y=v - r), Point(x=u, y=v + r)]
+                m.outline_colors += [kp_c] * 4
+    return m
 
 
 def trolley_array(records: np.ndarray, header) -> TrolleyArray:
@@ -94,6 +122,7 @@ class PerceptionNode(LifecycleNode):
         self.frames = self.rejected = 0
         self.last_rejection = ""
         self.pub_trolleys = self.create_lifecycle_publisher(TrolleyArray, "trolleybot/perception/trolleys", 10)
+        self.pub_detections = self.create_lifecycle_publisher(ImageMarker, "trolleybot/perception/detections", 10)
         self.pub_obstacles = self.create_lifecycle_publisher(PointCloud2, "trolleybot/perception/obstacles", 10)
         self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
         self.create_subscription(Image, "camera/color/image_raw", self._on_colour, qos_profile_sensor_data)
@@ -155,9 +184,11 @@ class PerceptionNode(LifecycleNode):
             return
         self._ms.append((time.perf_counter() - t0) * 1000.0)
         self.frames += 1
+        image_header = Header(stamp=header.stamp, frame_id=header.frame_id)
         header.frame_id = "base_link"
         if detect:
             self._net_t = t
+            self.pub_detections.publish(detection_marker(percept.detections, image_header))
             self.pub_trolleys.publish(trolley_array(trolleys_to_records(percept), header))
         self.pub_obstacles.publish(cloud(obstacles_to_records(percept), header))
         if len(self._ms) >= 20:

@@ -1,5 +1,5 @@
-"""What every trolleybot ROS 2 node shares: ``spin`` (init, spin, clean up on every exit) and
-the REP-105 frames it publishes on ``/tf`` and ``/tf_static``.
+"""What every trolleybot ROS 2 node shares: ``spin`` (init, spin, clean up on every exit), the
+REP-105 frames it publishes on ``/tf`` and ``/tf_static``, clouds and markers.
 
 A ``node.py`` file like the nodes it serves (only these import rclpy).
 """
@@ -11,15 +11,16 @@ from collections.abc import Callable
 
 import numpy as np
 import rclpy
-from geometry_msgs.msg import TransformStamped
+from geometry_msgs.msg import Pose, TransformStamped
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import PointCloud2, PointField
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker
 
-from trolleybot.frames import Pose2, quaternion_from_rotation
+from trolleybot.frames import Pose2, quaternion_from_rotation, quaternion_from_yaw
 
 # REP-105 and the RealSense driver's names (DESIGN.md section 4)
 MAP, ODOM, BASE, CAMERA, OPTICAL = "map", "odom", "base_link", "camera_link", "camera_color_optical_frame"
@@ -48,6 +49,26 @@ def cloud(records: np.ndarray, header) -> PointCloud2:
     fields = [PointField(name=n, offset=records.dtype.fields[n][1], datatype=PointField.FLOAT32, count=1) for n in records.dtype.names]
     step = records.dtype.itemsize
     return PointCloud2(header=header, height=1, width=len(records), fields=fields, is_bigendian=False, point_step=step, row_step=step * len(records), data=records.tobytes(), is_dense=True)
+
+
+def pose_msg(p: Pose2) -> Pose:
+    """A floor pose as a ``geometry_msgs/Pose`` (z 0, a rotation about z)."""
+    msg = Pose()
+    msg.position.x, msg.position.y = float(p.x), float(p.y)
+    q = msg.orientation
+    q.x, q.y, q.z, q.w = (float(v) for v in quaternion_from_yaw(p.yaw))
+    return msg
+
+
+def marker(header, ns: str, mid: int, kind: int, pose, scale, rgba, z: float = 0.0, text: str = "") -> Marker:
+    """A ``Marker`` of ``kind`` (``Marker.CUBE``, ...) at ``pose``'s x, y and heading, raised to
+    ``z`` (m), of ``scale`` (m) and colour ``rgba`` (0-1)."""
+    m = Marker(header=header, ns=ns, id=int(mid), type=kind, action=Marker.ADD, text=text)
+    m.pose.position.x, m.pose.position.y, m.pose.position.z = pose.position.x, pose.position.y, z
+    m.pose.orientation = pose.orientation
+    m.scale.x, m.scale.y, m.scale.z = (float(v) for v in scale)
+    m.color.r, m.color.g, m.color.b, m.color.a = (float(v) for v in rgba)
+    return m
 
 
 def _interrupt(signum, frame) -> None:

@@ -142,3 +142,22 @@ def check_layout(scene) -> None:
             if gap < margin - 1e-9:
                 how = f"overlap by {-gap:.2f} m" if gap < 0 else f"are {gap:.2f} m apart, closer than {margin:.2f} m"
                 raise ConfigError(f"{a.what} and {b.what} ({b.key}) {how}", key=a.key, value=list(a.xy))
+
+
+BENCH_HEIGHT_M = 0.45  # the twin's benches
+
+
+def fixed_bodies(scene) -> list[tuple[Body, float]]:
+    """The hall as a map shows it, each footprint with its height (m): the four walls (outside
+    the floor, ``key`` "hall"), pillars, benches and the corral's rails; none of the scene's
+    trolleys or people, which a map does not hold."""
+    hx, hy = scene.hall.size_m[0] / 2, scene.hall.size_m[1] / 2
+    th, hh = scene.hall.wall_thickness_m, scene.hall.wall_height_m
+    walls = [
+        Body("hall", "the north wall", (0.0, hy + th / 2), half=(hx + th, th / 2)),
+        Body("hall", "the south wall", (0.0, -hy - th / 2), half=(hx + th, th / 2)),
+        Body("hall", "the east wall", (hx + th / 2, 0.0), half=(th / 2, hy)),
+        Body("hall", "the west wall", (-hx - th / 2, 0.0), half=(th / 2, hy)),
+    ]
+    height = {"pillars": hh, "benches": BENCH_HEIGHT_M, "corral": scene.corral.rail_height_m}
+    return [(w, hh) for w in walls] + [(b, height[k]) for b in bodies(scene) for k in height if b.key.startswith(k)]

@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from trolleybot.frames import Pose2, quaternion_from_rotation, quaternion_from_yaw
+from trolleybot.scene_layout import fixed_bodies
 from trolleybot.settings import RobotConfig, SceneConfig, TrolleyConfig
 
 CHANNELS = ("/camera/image", "/camera/detections", "/scene", "/robot/true_pose", "/robot/estimated_pose", "/mission/state", "/tf")
@@ -165,29 +166,17 @@ class LiveView:
 
         s = self.scene
         hx, hy = s.hall.size_m[0] / 2, s.hall.size_m[1] / 2
-        th, hh = s.hall.wall_thickness_m, s.hall.wall_height_m
         wall = Color(r=0.85, g=0.86, b=0.88, a=0.35)
+        colours = {"hall": wall, "pillars": wall, "benches": Color(r=0.5, g=0.4, b=0.3, a=1.0), "corral": Color(r=0.95, g=0.8, b=0.1, a=1.0)}
         cubes = [CubePrimitive(pose=_pose(Pose2(0.0, 0.0, 0.0), -0.005), size=Vector3(x=2 * hx, y=2 * hy, z=0.01), color=Color(r=0.78, g=0.76, b=0.72, a=1.0))]
-        for x, y, sx, sy in ((0.0, hy + th / 2, 2 * hx + 2 * th, th), (0.0, -hy - th / 2, 2 * hx + 2 * th, th), (hx + th / 2, 0.0, th, 2 * hy), (-hx - th / 2, 0.0, th, 2 * hy)):
-            cubes.append(CubePrimitive(pose=_pose(Pose2(x, y, 0.0), hh / 2), size=Vector3(x=sx, y=sy, z=hh), color=wall))
-        for bench in s.benches:
-            cubes.append(
-                CubePrimitive(
-                    pose=_pose(Pose2(bench.pose.xy_m[0], bench.pose.xy_m[1], bench.pose.yaw), 0.225),
-                    size=Vector3(x=bench.size_m[0], y=bench.size_m[1], z=0.45),
-                    color=Color(r=0.5, g=0.4, b=0.3, a=1.0),
-                )
-            )
-        c = s.corral
-        corral = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw)
-        rail = Color(r=0.95, g=0.8, b=0.1, a=1.0)
-        for x, y, sx, sy in ((c.depth_m / 2, c.width_m / 2, c.depth_m, 0.05), (c.depth_m / 2, -c.width_m / 2, c.depth_m, 0.05), (c.depth_m, 0.0, 0.05, c.width_m)):
-            cubes.append(CubePrimitive(pose=_pose(corral.compose(Pose2(x, y, 0.0)), c.rail_height_m / 2), size=Vector3(x=sx, y=sy, z=c.rail_height_m), color=rail))
-        pillars = [
-            CylinderPrimitive(pose=_pose(Pose2(p.xy_m[0], p.xy_m[1], 0.0), hh / 2), size=Vector3(x=2 * p.radius_m, y=2 * p.radius_m, z=hh), bottom_scale=1.0, top_scale=1.0, color=wall)
-            for p in s.pillars
-        ]
-        return SceneEntity(timestamp=ts, frame_id="map", id="hall", cubes=cubes, cylinders=pillars)
+        cylinders = []
+        for body, height in fixed_bodies(s):
+            pose, colour = _pose(Pose2(body.xy[0], body.xy[1], body.yaw), height / 2), colours[body.key.split("[")[0]]
+            if body.radius is not None:
+                cylinders.append(CylinderPrimitive(pose=pose, size=Vector3(x=2 * body.radius, y=2 * body.radius, z=height), bottom_scale=1.0, top_scale=1.0, color=colour))
+            else:
+                cubes.append(CubePrimitive(pose=pose, size=Vector3(x=2 * body.half[0], y=2 * body.half[1], z=height), color=colour))
+        return SceneEntity(timestamp=ts, frame_id="map", id="hall", cubes=cubes, cylinders=cylinders)
 
 
 def _pose(p: Pose2, z: float = 0.0):

@@ -16,6 +16,8 @@ timer at the control rate, with the last command (zeroed after the timeout).
 Topics (see README for the table): ``camera/color/image_raw``, ``camera/color/camera_info``,
 ``camera/aligned_depth_to_color/image_raw``, ``odom``, ``joint_states``,
 ``manipulator/grasp_state`` out, and ``odom -> base_link`` on ``/tf`` (a base driver's job);
+for viewers only, the twin's ground truth: ``twin/truth/pose`` (the robot, PoseStamped in map)
+and ``twin/truth/markers`` (trolleys, people and robot, each frame; no robot node reads them);
 ``cmd_vel`` (TwistStamped), ``manipulator/command`` (JointState: lift, reach, gripper positions)
 in; ``diagnostics``.
 """
@@ -27,16 +29,17 @@ import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
 
 from trolleybot.config import ConfigError
-from trolleybot.node import BASE, ODOM, TF_QOS, spin, tf_message, transform
+from trolleybot.node import BASE, MAP, ODOM, TF_QOS, marker, pose_msg, spin, tf_message, transform
 from trolleybot.perception.image_wire import encode_colour, encode_depth
 from trolleybot.settings import load_mission
 from trolleybot.sim.twin.robot import JointTargets
@@ -107,6 +110,9 @@ class TwinBridge(LifecycleNode):
         self.pub_joints = self.create_lifecycle_publisher(JointState, "joint_states", 10)
         self.pub_grasp = self.create_lifecycle_publisher(String, "manipulator/grasp_state", 10)
         self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
+        # ground truth, for viewers only (Foxglove, RViz): no node of the robot's subscribes to it
+        self.pub_true_pose = self.create_lifecycle_publisher(PoseStamped, "twin/truth/pose", 10)
+        self.pub_truth = self.create_lifecycle_publisher(MarkerArray, "twin/truth/markers", 10)
         self.sub_cmd = self.create_subscription(TwistStamped, "cmd_vel", self._on_cmd, 10)
         self.sub_joints = self.create_subscription(JointState, "manipulator/command", self._on_joints, 10)
         self._cmd = (0.0, 0.0)
@@ -187,6 +193,12 @@ class TwinBridge(LifecycleNode):
                 pub.publish(msg)
             self.info.header.stamp, self.info.header.frame_id = head, "camera_color_optical_frame"
             self.pub_info.publish(self.info)
+        truth = self.twin.truth()
+        if obs.image is not None:
+            self.pub_truth.publish(truth_markers(truth, self.twin, head))
+        true_pose = PoseStamped(pose=pose_msg(truth.robot))
+        true_pose.header.stamp, true_pose.header.frame_id = head, MAP
+        self.pub_true_pose.publish(true_pose)
         js = JointState(name=list(JOINTS), position=[obs.joints.lift_m, obs.joints.reach_m, obs.joints.gripper_m])
         js.header.stamp = head
         self.pub_joints.publish(js)
@@ -214,6 +226,21 @@ class TwinBridge(LifecycleNode):
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = head
         self.pub_diag.publish(arr)
+
+
+def truth_markers(truth, twin: Twin, head: Time) -> MarkerArray:
+    """The twin's trolleys (the held one orange), people and robot at their true poses, in ``map``."""
+    out = MarkerArray(markers=[Marker(action=Marker.DELETEALL)])
+    out.markers[0].header.stamp, out.markers[0].header.frame_id = head, MAP
+    header = out.markers[0].header
+    tc, base = twin.trolley_cfg, twin.robot_cfg.base
+    for tr in truth.trolleys:
+        rgba = (1.0, 0.55, 0.1, 0.9) if tr.index == truth.held_trolley else (0.2, 0.45, 0.9, 0.9)
+        out.markers.append(marker(header, "trolleys", tr.index, Marker.CUBE, pose_msg(tr.pose), (tc.length_m, tc.width_m, 1.0), rgba, z=0.5))
+    for i, p in enumerate(truth.people):
+        out.markers.append(marker(header, "people", i, Marker.CYLINDER, pose_msg(p), (0.45, 0.45, 1.7), (0.85, 0.3, 0.3, 0.9), z=0.85))
+    out.markers.append(marker(header, "robot", 0, Marker.CUBE, pose_msg(truth.robot), (base.length_m, base.width_m, base.height_m), (0.3, 0.32, 0.36, 1.0), z=base.height_m / 2))
+    return out
 
 
 def main(args=None) -> None:

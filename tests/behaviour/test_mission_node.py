@@ -77,6 +77,24 @@ def test_the_result_codes_are_the_actions():
     assert {name: getattr(CollectTrolleys.Result, name) for name in CODES} == CODES
 
 
+def test_the_map_markers_are_the_maps_fixed_bodies_at_their_places():
+    pytest.importorskip("trolleybot_interfaces", reason="build the interfaces first: bash tools/build_ros_interfaces.sh")
+    from std_msgs.msg import Header
+    from visualization_msgs.msg import Marker
+
+    from trolleybot.behaviour.node import map_markers
+    from trolleybot.scene_layout import fixed_bodies
+    from trolleybot.settings import load_scene
+
+    scene = load_scene("default")
+    markers = map_markers(scene, Header(frame_id="map")).markers
+    fixed = fixed_bodies(scene)
+    assert len(markers) == len(fixed) and {m.ns for m in markers} == {b.key.split("[")[0] for b, _ in fixed}
+    for m, (body, height) in zip(markers, fixed, strict=True):
+        assert (m.pose.position.x, m.pose.position.y) == pytest.approx(body.xy) and m.scale.z == pytest.approx(height)
+        assert m.type == (Marker.CYLINDER if body.radius is not None else Marker.CUBE) and m.header.frame_id == "map"
+
+
 @pytest.mark.sim
 @pytest.mark.slow
 def test_ros_launch_starts_every_node_and_sigterm_leaves_none_running():

@@ -3,7 +3,8 @@ a ``CollectTrolleys`` goal delivers the one_trolley scene's trolley (the percept
 on the way and respawned), with feedback through every state, typed trolley messages and a TF
 tree from ``map`` to the camera's optical frame; a second graph's goal, cancelled on the
 approach, stops the robot within one control period and ends cancelled, while a Foxglove client
-of the graph's live view receives the camera, TF, markers, plan and state as ROS messages."""
+of the graph's live view receives the camera with its detections, TF, the map, markers, plan,
+state and the twin's ground truth as ROS messages."""
 
 from __future__ import annotations
 
@@ -22,7 +23,20 @@ from trolleybot.launch import Supervisor, SupervisorConfig, node_graph  # noqa: 
 pytestmark = [pytest.mark.ros, pytest.mark.sim, pytest.mark.slow]
 
 CONTROL_DT_S = 0.05  # config/mission.yaml's control rate, 20 Hz
-LIVE_TOPICS = ("/camera/color/image_raw", "/tf", "/tf_static", "/odom", "/trolleybot/perception/trolleys", "/trolleybot/mission/markers", "/trolleybot/mission/plan", "/trolleybot/mission/state")
+LIVE_TOPICS = (
+    "/camera/color/image_raw",
+    "/trolleybot/perception/detections",
+    "/tf",
+    "/tf_static",
+    "/odom",
+    "/trolleybot/perception/trolleys",
+    "/trolleybot/mission/markers",
+    "/trolleybot/mission/map",
+    "/trolleybot/mission/plan",
+    "/trolleybot/mission/state",
+    "/twin/truth/pose",
+    "/twin/truth/markers",
+)
 
 
 class _Client:

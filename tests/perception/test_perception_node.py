@@ -50,6 +50,26 @@ def test_a_percept_crosses_as_a_trolley_array_and_comes_back_the_same(used):
     assert (again.used, again.reason, again.lateral_from_plane) == (used, fit.reason, used)
 
 
+def test_detections_are_drawn_on_the_image_as_one_line_list():
+    from std_msgs.msg import Header
+    from visualization_msgs.msg import ImageMarker
+
+    from trolleybot.perception.detector import Detection
+    from trolleybot.perception.node import detection_marker
+
+    kps = np.array([[300.0, 260.0], [340.0, 262.0], [300.0, 330.0], [340.0, 332.0], [290.0, 200.0], [350.0, 200.0]])
+    conf = np.array([0.9, 0.9, 0.9, 0.2, 0.9, 0.1])  # two keypoints not visible
+    det = Detection(np.array([280.0, 190.0, 360.0, 340.0]), 0.9, kps, conf, np.full(360, 1 / 360), 10.0, 5.0, "observation")
+    m = detection_marker((det,), Header(frame_id="camera_color_optical_frame"))
+    assert m.type == ImageMarker.LINE_LIST and m.header.frame_id == "camera_color_optical_frame"
+    assert len(m.points) == 8 + 4 * 4 and len(m.outline_colors) == len(m.points)  # 4 edges, a cross per visible keypoint
+    xs, ys = {p.x for p in m.points[:8]}, {p.y for p in m.points[:8]}
+    assert xs == {280.0, 360.0} and ys == {190.0, 340.0}
+    centres = {((a.x + b.x) / 2, (a.y + b.y) / 2) for a, b in zip(m.points[8::2], m.points[9::2], strict=True)}
+    assert centres == {(float(u), float(v)) for (u, v), c in zip(kps, conf, strict=True) if c > 0.5}
+    assert len(detection_marker((), Header()).points) == 0  # a frame without trolleys clears the last one's
+
+
 @pytest.mark.slow
 @pytest.mark.sim
 def test_poses_from_the_twin_a_malformed_frame_is_skipped_and_a_killed_node_comes_back():

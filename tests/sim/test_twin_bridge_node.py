@@ -1,4 +1,5 @@
-"""The twin bridge over DDS: a separate process publishes the robot's topics and obeys cmd_vel."""
+"""The twin bridge over DDS: a separate process publishes the robot's topics (and, for viewers, the
+twin's ground truth) and obeys cmd_vel."""
 
 from __future__ import annotations
 
@@ -16,10 +17,14 @@ pytestmark = [pytest.mark.ros, pytest.mark.sim, pytest.mark.slow]
 
 
 def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
-    from geometry_msgs.msg import TwistStamped
+    from geometry_msgs.msg import PoseStamped, TwistStamped
     from nav_msgs.msg import Odometry
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import CameraInfo, Image
+    from visualization_msgs.msg import MarkerArray
+
+    from trolleybot.frames import yaw_from_quaternion
+    from trolleybot.settings import load_scene
 
     domain = str(1 + os.getpid() % 20)  # 1-20: apart from the other DDS tests (Linux-safe ids are 0-101)
     env = {**os.environ, "ROS_DOMAIN_ID": domain, "PYTHONUNBUFFERED": "1"}
@@ -27,7 +32,7 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     os.environ["ROS_DOMAIN_ID"] = domain
     rclpy.init()
     node = rclpy.create_node("bridge_test")
-    got = {"odom": [], "rgb": [], "depth": [], "info": []}
+    got = {"odom": [], "rgb": [], "depth": [], "info": [], "true_pose": [], "truth": []}
     pub = node.create_publisher(TwistStamped, "cmd_vel", 10)
 
     def on_odom(msg: Odometry) -> None:
@@ -42,6 +47,8 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     node.create_subscription(Image, "camera/color/image_raw", lambda m: got["rgb"].append(m), qos_profile_sensor_data)
     node.create_subscription(Image, "camera/aligned_depth_to_color/image_raw", lambda m: got["depth"].append(m), qos_profile_sensor_data)
     node.create_subscription(CameraInfo, "camera/color/camera_info", lambda m: got["info"].append(m), qos_profile_sensor_data)
+    node.create_subscription(PoseStamped, "twin/truth/pose", lambda m: got["true_pose"].append(m), 10)
+    node.create_subscription(MarkerArray, "twin/truth/markers", lambda m: got["truth"].append(m), 10)
     try:
         t0 = time.monotonic()
         # Sensor QoS is best effort: a loaded machine drops frames, so the test runs until it has
@@ -67,6 +74,15 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     assert got["depth"] and got["depth"][0].encoding == "32FC1"
     assert got["info"] and math.isclose(got["info"][0].k[0], 615.0, rel_tol=0.05)
     assert bridge.returncode is not None
+    # ground truth for viewers: the robot where it truly is (its start plus the drive), the scene's bodies
+    scene = load_scene("default")
+    start, true = scene.robot_start, got["true_pose"][-1].pose
+    assert got["true_pose"][-1].header.frame_id == "map"
+    yaw = scene.robot_start.yaw
+    along = (true.position.x - start.xy_m[0]) * math.cos(yaw) + (true.position.y - start.xy_m[1]) * math.sin(yaw)
+    assert 0.45 < along < 0.65 and abs(yaw_from_quaternion(true.orientation.x, true.orientation.y, true.orientation.z, true.orientation.w) - yaw) < 0.05
+    ns = [m.ns for m in got["truth"][-1].markers[1:]]
+    assert ns.count("trolleys") == len(scene.trolleys) and ns.count("people") == len(scene.people) and ns.count("robot") == 1
 
 
 def test_a_non_finite_command_stops_the_robot_and_is_counted():

@@ -46,3 +46,9 @@ def test_the_core_imports_with_ros_hidden():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def test_no_robot_node_reads_the_twins_ground_truth():
+    # the twin bridge publishes twin/truth/* for viewers; the mission path never subscribes to it
+    readers = [str(p.relative_to(ROOT)) for area in AREAS for p in sorted((ROOT / area).rglob("*.py")) if p != ROOT / "sim/twin/node.py" and "twin/truth" in p.read_text()]
+    assert readers == []

@@ -75,3 +75,20 @@ def test_a_scene_file_that_cannot_exist_fails_to_load_naming_the_file(tmp_path):
     with pytest.raises(ConfigError) as info:
         load_scene(path)
     assert str(path) in str(info.value) and "trolley 0 and pillar 0" in str(info.value)
+
+
+def test_the_maps_fixed_bodies_are_walls_pillars_benches_and_rails_and_nothing_that_moves():
+    from trolleybot.scene_layout import fixed_bodies
+
+    scene = load_scene("default")
+    fixed = fixed_bodies(scene)
+    keys = [b.key.split("[")[0] for b, _ in fixed]
+    assert keys.count("hall") == 4 and keys.count("pillars") == len(scene.pillars) and keys.count("benches") == len(scene.benches) and keys.count("corral") == 3
+    assert not {"trolleys", "people", "robot_start"} & set(keys)
+    hx, hy = scene.hall.size_m[0] / 2, scene.hall.size_m[1] / 2
+    walls = [b for b, _ in fixed if b.key == "hall"]
+    # the walls enclose the floor from outside: their inner faces are the hall's edges
+    assert sorted(round(abs(b.xy[0]) - b.half[0], 6) for b in walls if b.half[0] < b.half[1])[0] == pytest.approx(hx)
+    assert sorted(round(abs(b.xy[1]) - b.half[1], 6) for b in walls if b.half[1] < b.half[0])[0] == pytest.approx(hy)
+    heights = {b.key.split("[")[0]: h for b, h in fixed}
+    assert heights["hall"] == scene.hall.wall_height_m and heights["corral"] == scene.corral.rail_height_m
