@@ -19,6 +19,7 @@ from pathlib import Path
 from trolleybot import __version__
 from trolleybot.config import ConfigError
 from trolleybot.perception.onnx_model import ModelError
+from trolleybot.sim.suites.backends import BackendError
 
 # config/realism.yaml's profiles and the one missions and suites use (sim/twin/realism.py holds
 # the same two facts; a test keeps them equal, so --help need not import the twin)
@@ -44,7 +45,6 @@ examples:
   trolleybot bench train --out out/bench     training steps per second, fp32 against bf16 autocast
   trolleybot scenarios run paper_grid --workers 2   docking accuracy over the paper's grid
 """
-
 
 
 def _whole(low: int, high: int | None = None):
@@ -104,6 +104,7 @@ def _out_file(text: str) -> str:
         raise argparse.ArgumentTypeError(f"{text} cannot be written: no permission, or a file stands where a folder is needed")
     return text
 
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from trolleybot.sim.missions.demo import run_demo
 
@@ -135,8 +136,7 @@ def _cmd_mission(args: argparse.Namespace) -> int:
         print(f"  trolley {t['index']} ({t['variant']}): {'delivered' if t['success'] else 'NOT delivered'}; {err}")
     print(
         f"mission {report['outcome']}: {report['delivered']}/{report['trolleys_in_scene']} delivered, {len(report['collisions'])} collisions, "
-        f"{report['sim_time_s']:.1f} s sim / {report['wall_time_s']:.1f} s wall; wrote {args.out}/mission.json"
-        + (f"\nabort reason: {report['abort_reason']}" if report["abort_reason"] else "")
+        f"{report['sim_time_s']:.1f} s sim / {report['wall_time_s']:.1f} s wall; wrote {args.out}/mission.json" + (f"\nabort reason: {report['abort_reason']}" if report["abort_reason"] else "")
     )
     ok = report["delivered"] == report["trolleys_in_scene"] and not report["collisions"]
     return 0 if ok else 1
@@ -175,11 +175,7 @@ def _run_suite_file(run_suite_file, args: argparse.Namespace, model: Path | None
 
 def _suite_summary(args: argparse.Namespace, r: dict) -> int:
     """Print a suite report's figures; 0 when its bars (or, on a subset, every run) held."""
-    p95 = (
-        f"p95 {r['lateral_m_p95'] * 100:.2f} cm lateral, {r['longitudinal_m_p95'] * 100:.2f} cm longitudinal, {r['yaw_deg_p95']:.2f} deg"
-        if r["lateral_m_p95"] is not None
-        else "no successful dock"
-    )
+    p95 = f"p95 {r['lateral_m_p95'] * 100:.2f} cm lateral, {r['longitudinal_m_p95'] * 100:.2f} cm longitudinal, {r['yaw_deg_p95']:.2f} deg" if r["lateral_m_p95"] is not None else "no successful dock"
     ci = r["success_rate_ci95"]
     print(f"suite {r['suite']}: {r['successes']}/{r['runs']} succeeded ({100 * r['success_rate']:.1f} %, 95 % interval {100 * ci[0]:.1f}-{100 * ci[1]:.1f} %); {p95}")
     for k, n in r["failures_by_reason"].items():
@@ -263,11 +259,7 @@ def _cmd_dataset_render(args: argparse.Namespace) -> int:
     spec = DatasetSpec(count=args.count, seed=args.seed, block_size=args.block_size)
     summary = render_dataset(Path(args.out), spec, workers=args.workers, progress=not args.quiet)
     rate = summary["images_per_s"]
-    print(
-        f"dataset: {args.count} images in {args.out} ({summary['rendered_now']} rendered now"
-        + (f", {rate:.1f} images/s with {args.workers} workers" if rate else ", nothing left to render")
-        + ")"
-    )
+    print(f"dataset: {args.count} images in {args.out} ({summary['rendered_now']} rendered now" + (f", {rate:.1f} images/s with {args.workers} workers" if rate else ", nothing left to render") + ")")
     return 0
 
 
@@ -552,8 +544,7 @@ def _cmd_bench_plan(args: argparse.Namespace) -> int:
 
 def _cmd_bench_dock(args: argparse.Namespace) -> int:
     if not args.oracle:
-        print("trolleybot bench dock: only --oracle (true trolley pose as target) is a bench of control alone; "
-              "docking with perception in the loop is measured by the scenario suites", file=sys.stderr)
+        print("trolleybot bench dock: only --oracle (true trolley pose as target) is a bench of control alone; docking with perception in the loop is measured by the scenario suites", file=sys.stderr)
         return 2
     from trolleybot.control.bench import run_bench_dock
 
@@ -564,9 +555,7 @@ def _cmd_bench_dock(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    parser = argparse.ArgumentParser(prog="trolleybot", description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"trolleybot {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
@@ -809,6 +798,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except ConfigError as e:
         print(f"trolleybot: config error: {e}", file=sys.stderr)
+        return 2
+    except BackendError as e:
+        print(f"trolleybot: scenario backend: {e}", file=sys.stderr)
         return 2
     except (ValueError, FileNotFoundError) as e:
         print(f"trolleybot: {e}", file=sys.stderr)

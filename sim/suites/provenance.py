@@ -26,6 +26,10 @@ class ProvenanceMismatch(ValueError):
     """Results in the output folder were made by other code, configs or model."""
 
 
+class WorkerMismatch(ValueError):
+    """A worker runs other code or configs than the command that sent it a scenario."""
+
+
 def _tree_hash(root: Path, pattern: str) -> str:
     h = hashlib.sha256()
     for p in sorted(root.rglob(pattern)):
@@ -63,18 +67,27 @@ class Provenance:
         return dataclasses.asdict(self)
 
 
+def code_digests() -> tuple[str, str]:
+    """sha256 of this installation's code (``*.py`` of the package and the areas a mission runs)
+    and of its shipped configs (``*.yaml``): what a worker compares with its command's."""
+    from importlib import resources
+
+    package = Path(trolleybot.__file__).resolve().parent
+    areas = [Path(str(resources.files(f"trolleybot.{a}"))) for a in ("perception", "planning", "control", "behaviour", "sim")]
+    code = hashlib.sha256("".join(_tree_hash(p, "*.py") for p in [package, *areas]).encode()).hexdigest()
+    return code, _tree_hash(Path(str(resources.files("trolleybot.config_files"))), "*.yaml")
+
+
 def current(model: Path | None = None, realism: str = MISSION_REALISM) -> Provenance:
     """The provenance of a run started now with ``model`` (default: the shipped one) in a twin of
     the ``realism`` profile."""
-    from importlib import metadata, resources
+    from importlib import metadata
 
     from trolleybot.perception.detector import default_model
     from trolleybot.perception.model_card import file_sha256
 
     package = Path(trolleybot.__file__).resolve().parent
-    areas = [Path(str(resources.files(f"trolleybot.{a}"))) for a in ("perception", "planning", "control", "behaviour", "sim")]
-    code = hashlib.sha256("".join(_tree_hash(p, "*.py") for p in [package, *areas]).encode()).hexdigest()
-    config = _tree_hash(Path(str(resources.files("trolleybot.config_files"))), "*.yaml")
+    code, config = code_digests()
     try:
         version = metadata.version("trolleybot")
     except metadata.PackageNotFoundError:
@@ -99,6 +112,5 @@ def check_resume(path: Path, result: dict, now: Provenance, scenario_sha256: str
     if diff:
         what = ", ".join(k.replace("_sha256", "") + (" profile" if k == "realism" else "") for k in diff)
         raise ProvenanceMismatch(
-            f"{path} was made by other {what} (its commit {then.get('commit') or 'unknown'}, now {now.commit or 'unknown'}): "
-            "run with --fresh to discard the earlier results, or choose another --out"
+            f"{path} was made by other {what} (its commit {then.get('commit') or 'unknown'}, now {now.commit or 'unknown'}): run with --fresh to discard the earlier results, or choose another --out"
         )

@@ -9,9 +9,11 @@ run ends, so a suite interrupted anywhere resumes with the scenarios that have n
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import os
 import shutil
+import socket
 import sys
 import tempfile
 import time
@@ -21,7 +23,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from trolleybot.report import atomic_path, write_json
-from trolleybot.sim.suites.provenance import Provenance, check_resume, current, scenario_hash
+from trolleybot.sim.suites.provenance import Provenance, WorkerMismatch, check_resume, code_digests, current, scenario_hash
 from trolleybot.sim.suites.scenarios import Scenario
 from trolleybot.sim.twin.realism import MISSION_REALISM
 
@@ -86,9 +88,17 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
 
     ``model``: an ONNX path, or ``{file name: bytes}`` of the model and its card (what a Ray
     worker on another machine gets through the object store); None: the shipped model.
-    The worker function of both backends (``backends.py``)."""
+    The worker function of both backends (``backends.py``). A worker whose code or configs are
+    not those ``provenance`` names (a cluster node with another checkout, a file edited since the
+    command started) runs nothing and returns ``{"mismatch": why}`` instead."""
     from trolleybot.sim.missions.mission import run_mission  # in the worker: keeps the parent light
 
+    if provenance is not None:
+        mine = dict(zip(("code_sha256", "config_sha256"), _loaded_digests(), strict=True))
+        differs = [{"code_sha256": "code", "config_sha256": "configs"}[key] for key, digest in mine.items() if provenance.get(key) != digest]
+        if differs:
+            digests = "; ".join(f"{key} {mine[key][:12]} here, {str(provenance.get(key))[:12]} in the command" for key in mine)
+            return {"mismatch": f"a worker on {socket.gethostname()} runs other trolleybot {' and '.join(differs)} than the command ({digests})"}
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="trolleybot-scenario-") as tmp:
         out = Path(tmp) / "run"
@@ -108,6 +118,13 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
         files = {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
     result["provenance"], result["scenario_sha256"] = provenance, scenario_hash(sc)
     return {"result": result, "files": files}
+
+
+@functools.cache
+def _loaded_digests() -> tuple[str, str]:
+    """This process's code and config digests, taken once: what it loaded, not what a later
+    edit left on disk (a long-lived worker runs the code it imported)."""
+    return code_digests()
 
 
 def failed_result(sc: Scenario, reason: str, wall_s: float = 0.0) -> dict:
@@ -241,6 +258,8 @@ def run_suite(
         try:
             for name, output in finished:
                 sc = todo[name]
+                if isinstance(output, dict) and "mismatch" in output:
+                    raise WorkerMismatch(f"{output['mismatch']}: install the command's checkout on every worker; the {len(results)} results so far are kept in {out / 'runs'}")
                 if isinstance(output, BaseException):  # the task failed outside the scenario (run_scenario catches its own)
                     what = "worker lost" if type(output).__name__ in ("WorkerCrashedError", "NodeDiedError") else "task failed"
                     first = (str(output).splitlines() or [""])[0][:200]
@@ -251,7 +270,7 @@ def run_suite(
                 bar.set_postfix_str(f"{ok}/{len(results)} ok")
                 bar.update(1)
         except BackendError as e:
-            raise RuntimeError(f"{e}; the {len(results)} results so far are kept in {out / 'runs'}: run again to resume") from e
+            raise BackendError(f"{e}; the {len(results)} results so far are kept in {out / 'runs'}: run again to resume") from e
         finally:  # Ctrl-C included: the outstanding tasks are cancelled, the finished kept
             finished.close()
             if backend == "ray":

@@ -306,6 +306,24 @@ def test_a_resume_across_changed_code_config_model_or_scenario_refuses(tmp_path,
     assert path.is_file()  # nothing discarded without --fresh
 
 
+def test_a_worker_with_other_code_runs_nothing_and_the_suite_stops_naming_it(tmp_path, monkeypatch, capsys):
+    from trolleybot.sim.suites import runner
+    from trolleybot.sim.suites.provenance import WorkerMismatch
+
+    scenarios = select(expand(load_suite("paper_grid")), limit=1)
+    prov = current().as_dict()
+    # what the worker does with a command's provenance that is not its own code
+    out = runner.run_scenario(scenarios[0], provenance={**prov, "code_sha256": "0" * 64})
+    assert set(out) == {"mismatch"} and "runs other trolleybot code than the command" in out["mismatch"]
+    assert runner.run_scenario(scenarios[0], provenance={**prov, "config_sha256": "1" * 64})["mismatch"].count("configs") == 1
+    # a suite whose command started with other code than its (spawned) worker has: it stops at once
+    other = dataclasses.replace(current(), code_sha256="0" * 64)
+    monkeypatch.setattr(runner, "current", lambda *a, **k: other)
+    with pytest.raises(WorkerMismatch, match="install the command's checkout on every worker"):
+        run_suite(scenarios, tmp_path, workers=1, progress=False)
+    assert not (tmp_path / "runs" / scenarios[0].name / RESULT).exists()  # nothing ran, nothing stored
+
+
 _POOL_THEN_WAIT = """
 import multiprocessing, os, time
 from concurrent.futures import ProcessPoolExecutor
