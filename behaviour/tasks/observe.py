@@ -2,9 +2,8 @@
 
 The circle's depth points are matched to the map (``planning/relocalise.py``) to correct
 odometry drift. A circle that found no trolley but saw something the map does not explain (a
-person, mostly), or stood near a pillar whose far side no earlier circle saw, looks again from a
-step aside before it concludes that none is left (``planning/viewpoints.py``): search drives to
-that viewpoint first.
+person, mostly) looks again from a step aside before it concludes that none is left
+(``planning/viewpoints.py``): search drives to that viewpoint first.
 """
 
 from __future__ import annotations
@@ -19,7 +18,7 @@ from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint
 from trolleybot.planning.planner import PlanningError
 from trolleybot.planning.profile import time_parameterise
-from trolleybot.planning.viewpoints import Occluder, occluders, pillar_occluders, viewpoints
+from trolleybot.planning.viewpoints import Occluder, occluders, viewpoints
 
 
 class ObservePhase(Enum):
@@ -61,7 +60,6 @@ class Observe(Task):
         if not self.scan.advance(pose.yaw):
             return RobotCommand(0.0, ctx.cfg.scan_rate_rad_s), None
         ctx.relocalise(robot.t)
-        ctx.scan_spots.append(ctx.pose)
         found = ctx.world.candidates()
         if found:
             # the nearest, a trolley given up before (a person stood in the way) only when no other is left
@@ -78,18 +76,16 @@ class Observe(Task):
         if view is not None and len(ctx.viewpoints_used) < ctx.cfg.max_viewpoints:
             v, occ = view
             ctx.viewpoints_used.append(v)
-            return RobotCommand(), ("view_blocked", f"{occ.what} {occ.range_m:.1f} m away at ({occ.centre[0]:.2f}, {occ.centre[1]:.2f}) m may hide a trolley: look from ({v.x:.2f}, {v.y:.2f}) m")
+            return RobotCommand(), ("view_blocked", f"something {occ.range_m:.1f} m away at ({occ.centre[0]:.2f}, {occ.centre[1]:.2f}) m may hide a trolley: look from ({v.x:.2f}, {v.y:.2f}) m")
         ctx.viewpoint = None
         return RobotCommand(), ("none_left", f"{len(ctx.world.delivered)} delivered, {len(ctx.viewpoints_used)} looks from aside")
 
     def _next_viewpoint(self, ctx: MissionContext, pose: Pose2) -> tuple[Pose2, Occluder] | None:
-        """A viewpoint behind the nearest occluder of the scan just done (people and the like, or a
-        pillar whose far side no earlier scan saw), or None."""
-        cfg = ctx.cfg.viewpoint
+        """A viewpoint behind the nearest occluder of the scan just done, or None."""
         pts = ctx.people_points(also=ctx.world.given_up)
-        occ = occluders(pts, pose, cfg) if len(pts) else []
-        occ = sorted(occ + pillar_occluders(ctx.world.static_map, pose, ctx.scan_spots[:-1], cfg), key=lambda o: o.range_m)
-        found = viewpoints(pose, occ, ctx.world.static_map, pts, ctx.viewpoints_used, cfg) if occ else []
+        if not len(pts):
+            return None
+        found = viewpoints(pose, occluders(pts, pose, ctx.cfg.viewpoint), ctx.world.static_map, pts, ctx.viewpoints_used, ctx.cfg.viewpoint)
         return found[0] if found else None
 
     def _start_go(self, ctx: MissionContext, robot: RobotState) -> None:
