@@ -17,7 +17,7 @@ Topics (see README for the table): ``camera/color/image_raw``, ``camera/color/ca
 ``camera/aligned_depth_to_color/image_raw``, ``odom``, ``joint_states``,
 ``manipulator/grasp_state`` out, and ``odom -> base_link`` on ``/tf`` (a base driver's job);
 for viewers only, the twin's ground truth: ``twin/truth/pose`` (the robot, PoseStamped in map)
-and ``twin/truth/markers`` (trolleys, people and robot, each frame; no robot node reads them);
+and ``twin/truth/markers`` (trolleys, people and robot), each camera frame; no robot node reads them;
 ``cmd_vel`` (TwistStamped), ``manipulator/command`` (JointState: lift, reach, gripper positions)
 in; ``diagnostics``.
 """
@@ -193,12 +193,13 @@ class TwinBridge(LifecycleNode):
                 pub.publish(msg)
             self.info.header.stamp, self.info.header.frame_id = head, "camera_color_optical_frame"
             self.pub_info.publish(self.info)
-        truth = self.twin.truth()
-        if obs.image is not None:
+            # ground truth at the camera's rate: Twin.truth() transforms every trolley's keypoints,
+            # work the 20 Hz step need not do for a viewer
+            truth = self.twin.truth()
             self.pub_truth.publish(truth_markers(truth, self.twin, head))
-        true_pose = PoseStamped(pose=pose_msg(truth.robot))
-        true_pose.header.stamp, true_pose.header.frame_id = head, MAP
-        self.pub_true_pose.publish(true_pose)
+            true_pose = PoseStamped(pose=pose_msg(truth.robot))
+            true_pose.header.stamp, true_pose.header.frame_id = head, MAP
+            self.pub_true_pose.publish(true_pose)
         js = JointState(name=list(JOINTS), position=[obs.joints.lift_m, obs.joints.reach_m, obs.joints.gripper_m])
         js.header.stamp = head
         self.pub_joints.publish(js)
