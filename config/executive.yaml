@@ -35,7 +35,7 @@ wait_s: 2.0                     # in wait, before planning again
 # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
 # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
 staging_fallbacks_m: [0.65, 1.0, 1.2]
-viewpoint:                      # a full turn found no trolley while someone stood in view: look from aside
+viewpoint:                      # a full turn found no trolley while someone (or a pillar) hid the floor: look from aside
   cluster_link_m: 0.35          # points closer than this belong to one occluder
   min_points: 3                 # smaller clusters are noise
   max_width_m: 2.5              # wider clusters are walls or furniture the map lacks, not a person
@@ -46,6 +46,7 @@ viewpoint:                      # a full turn found no trolley while someone sto
   sight_clearance_m: 0.35       # the new line of sight passes the occluder's edge by this
   pose_clearance_m: 0.6         # a viewpoint keeps this far from the map and from depth points
   visited_m: 1.0                # a viewpoint this close to one already used is not offered again
+  seen_range_m: 8.0             # floor this close to an earlier full turn's spot, in its line of sight, counts as seen
 max_viewpoints: 2               # looks from aside before "no trolley left" (per trolley found)
 
 # refine at the staging pose, then dock

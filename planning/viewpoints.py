@@ -3,8 +3,9 @@
 A person between the robot and a trolley can hide the whole trolley: a scan from one spot then
 sees nothing, and concluding "no trolley left" from it would be wrong. Depth says where the
 view was blocked: points the map does not explain (people, bags, unknown furniture) within a few
-metres. For each such occluder, nearest first, a viewpoint a step to the side of the robot's line
-of sight to it sees the floor behind it. Viewpoints are poses in the map, clear of the map and
+metres. The map's pillars hide what stands behind them the same way, unless an earlier scan's
+spot had that floor in its line of sight (:func:`pillar_occluders`). For each occluder, nearest
+first, a viewpoint a step to the side of the robot's line of sight to it sees the floor behind it. Viewpoints are poses in the map, clear of the map and
 of the remembered obstacles, facing the hidden region; the executive drives there and scans
 again before it decides.
 """
@@ -34,6 +35,7 @@ class ViewpointConfig:
     sight_clearance_m: float = 0.35  # the new line of sight passes the occluder's edge by this
     pose_clearance_m: float = 0.6  # a viewpoint keeps this far from the map and from depth points
     visited_m: float = 1.0  # a viewpoint this close to one already used is not offered again
+    seen_range_m: float = 8.0  # floor this close to an earlier scan's spot, in its line of sight, counts as seen
 
 
 @dataclass(frozen=True)
@@ -43,6 +45,7 @@ class Occluder:
     centre: tuple[float, float]
     half_width_m: float
     range_m: float
+    what: str = "something"  # in words, for the event's detail
 
 
 def occluders(points_map: np.ndarray, robot: Pose2, cfg: ViewpointConfig = ViewpointConfig()) -> list[Occluder]:
@@ -81,6 +84,37 @@ def occluders(points_map: np.ndarray, robot: Pose2, cfg: ViewpointConfig = Viewp
     return sorted(out, key=lambda o: o.range_m)
 
 
+def pillar_occluders(world: WorldMap, robot: Pose2, scanned_from: list[Pose2], cfg: ViewpointConfig = ViewpointConfig()) -> list[Occluder]:
+    """The map's pillars within ``occluder_range_m`` of ``robot`` whose hidden floor (where a
+    trolley could stand behind them) no spot in ``scanned_from`` (earlier full turns, map) saw:
+    within ``seen_range_m`` of it with no pillar on the line of sight. Nearest first."""
+    pillars = [(np.array(p.xy_m, float), p.radius_m) for p in world.scene.pillars]
+    here = np.array([robot.x, robot.y])
+    lo, hi = cfg.occluder_range_m
+    out = []
+    for c, radius in pillars:
+        rng = float(np.hypot(*(c - here)))
+        if not lo <= rng <= hi:
+            continue
+        occ = Occluder((float(c[0]), float(c[1])), radius, rng, f"the pillar at ({c[0]:.1f}, {c[1]:.1f})")
+        hidden = _hidden_floor(occ, here, world, cfg)
+        if hidden is None:
+            continue
+        seen = any(math.hypot(hidden[0] - s.x, hidden[1] - s.y) <= cfg.seen_range_m and all(_segment_distance(np.array([s.x, s.y]), hidden, q) > r for q, r in pillars) for s in scanned_from)
+        if not seen:
+            out.append(occ)
+    return sorted(out, key=lambda o: o.range_m)
+
+
+def _hidden_floor(occ: Occluder, here: np.ndarray, world: WorldMap, cfg: ViewpointConfig) -> np.ndarray | None:
+    """The middle of the floor behind ``occ`` (seen from ``here``) where a trolley fits, or None."""
+    c = np.array(occ.centre)
+    u = (c - here) / max(occ.range_m, 1e-9)
+    behind = c + u * (occ.half_width_m + np.arange(0.5, cfg.hidden_depth_m + 1e-9, 0.25))[:, None]
+    room = behind[world.clearance(behind) >= cfg.trolley_room_m]
+    return room.mean(axis=0) if len(room) else None  # none: a wall, or outside the hall
+
+
 def _segment_distance(a: np.ndarray, b: np.ndarray, p: np.ndarray) -> float:
     ab = b - a
     s = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0))
@@ -105,11 +139,9 @@ def viewpoints(robot: Pose2, occluding: list[Occluder], world: WorldMap, points_
         c = np.array(occ.centre)
         u = (c - here) / max(occ.range_m, 1e-9)
         n = np.array([-u[1], u[0]])
-        behind = c + u * (occ.half_width_m + np.arange(0.5, cfg.hidden_depth_m + 1e-9, 0.25))[:, None]
-        room = behind[world.clearance(behind) >= cfg.trolley_room_m]
-        if not len(room):
+        hidden = _hidden_floor(occ, here, world, cfg)
+        if hidden is None:
             continue  # behind it is a wall or outside the hall: no trolley can stand there
-        hidden = room.mean(axis=0)
         found = None
         for step in cfg.side_steps_m:
             for side in (1.0, -1.0):

@@ -170,6 +170,7 @@ def _run_suite_file(run_suite_file, args: argparse.Namespace, model: Path | None
         backend=args.backend,
         address=args.address,
         cpus_per_scenario=args.cpus_per_scenario,
+        grid_yaws=args.grid_yaws,
     )
 
 
@@ -698,6 +699,7 @@ def build_parser() -> argparse.ArgumentParser:
     scr.add_argument("--address", default=None, help="with --backend ray: a running cluster ('auto', or ray://HOST:PORT); default: a local Ray of --workers CPUs")
     scr.add_argument("--cpus-per-scenario", type=_number(0.0), default=None, help="CPUs (and onnxruntime threads) per scenario (default: cores // workers)")
     scr.add_argument("--repeats", type=_whole(1), default=1, help="run each scenario with this many seeds; the report gives the success rate's 95 %% interval and the errors' spread (default: 1)")
+    scr.add_argument("--grid-yaws", type=_whole(1), default=None, metavar="K", help="run a grid suite stratified: K of its yaws per direction and distance (paper_grid: 4 gives 140 of 420)")
     scr.set_defaults(func=_cmd_scenarios_run)
     sw = sc_sub.add_parser("sweep", help="several suites (and generated ones) x repeats as one run: one scheduler, one progress bar with an ETA, one report across them")
     sw.add_argument("files", nargs="*", metavar="FILE", help="suite names or YAML paths")

@@ -87,6 +87,7 @@ class MissionContext:
     # -- search and recovery --------------------------------------------------------------------
     viewpoint: Pose2 | None = None  # where the next search looks from
     viewpoints_used: list[Pose2] = field(default_factory=list)
+    scan_spots: list[Pose2] = field(default_factory=list)  # where each full turn was made (map)
     look_at: np.ndarray | None = None  # a remembered point blocking the goal, to turn to
     step_away_from: Pose2 | None = None  # a trolley estimate whose box takes in the robot
 

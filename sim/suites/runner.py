@@ -333,16 +333,24 @@ def run_suite_file(
     backend: str = "process",
     address: str | None = None,
     cpus_per_scenario: float | None = None,
+    grid_yaws: int | None = None,
 ) -> dict:
     """Load a suite, run the selected scenarios (resuming), write the report into ``out``.
 
     The report covers the selected scenarios; bars are checked only on a full run (a subset's
-    figures say little about the suite).
+    figures say little about the suite). ``grid_yaws`` runs a grid suite stratified: that many
+    of its trolley yaws at each direction and distance (``GridConfig.yaws_per_cell``), all
+    directions, distances and yaws still present; the bars are checked on it, and the report's
+    note says it was stratified.
     """
     from trolleybot.sim.suites.report import write_report
     from trolleybot.sim.suites.scenarios import expand, load_suite
 
     suite = load_suite(name_or_path)
+    if grid_yaws is not None:
+        if suite.grid is None:
+            raise ValueError(f"suite '{suite.name}' has no grid to stratify (--grid-yaws)")
+        suite = dataclasses.replace(suite, grid=dataclasses.replace(suite.grid, yaws_per_cell=grid_yaws))
     scenarios = expand(suite)
     picked = select(scenarios, only, suite.ci if ci else None, limit)
     if not picked:
@@ -353,5 +361,6 @@ def run_suite_file(
     results = run_suite(picked, out, workers, model, fresh, progress, realism, backend, address, cpus_per_scenario)
     full = len(picked) == len(scenarios) * repeats
     where = f"{workers} workers" if backend == "process" else f"Ray at {address}" if address else f"a local Ray of {workers} workers"
-    note = f"This run: {len(picked) // repeats} of {len(scenarios)} scenarios x {repeats} seeds, {where}, {time.perf_counter() - t0:.0f} s wall."
+    part = f" (stratified: {grid_yaws} of {len(suite.grid.trolley_yaws_deg)} trolley yaws at each direction and distance)" if grid_yaws is not None else ""
+    note = f"This run: {len(picked) // repeats} of {len(scenarios)} scenarios{part} x {repeats} seeds, {where}, {time.perf_counter() - t0:.0f} s wall."
     return write_report(out, suite.name, suite.description, list(results.values()), suite.bars.as_dict() if full else None, note)

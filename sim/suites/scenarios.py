@@ -58,6 +58,9 @@ class GridConfig:
     Directions are measured from the robot's heading at the start, counter-clockwise; trolley
     yaws are in the map frame. ``in_view_only`` keeps the placements whose trolley shows at
     least 4 of its 6 keypoints in the first image, as the paper's test points do.
+    ``yaws_per_cell`` (unset: all) runs only that many of the yaws at each direction and
+    distance, evenly spaced and shifted by one from cell to cell, so that a stratified part of
+    the grid still has every direction, every distance and every yaw.
     """
 
     robot_start: Pose2Config
@@ -67,6 +70,20 @@ class GridConfig:
     in_view_only: bool = True
     state: Literal["idle", "occupied"] = "idle"
     variants: tuple[str, ...] = ("steel_blue",)  # cycled over the grid's direction, distance and yaw indices
+    yaws_per_cell: int | None = quantity("1", default=None, ge=1)
+
+    def __post_init__(self) -> None:
+        n = len(self.trolley_yaws_deg)
+        if self.yaws_per_cell is not None and (self.yaws_per_cell > n or n % self.yaws_per_cell):
+            raise ConfigError(f"must divide the number of trolley yaws ({n})", key="grid.yaws_per_cell", value=self.yaws_per_cell)
+
+    def yaw_indices(self, cell: int) -> range:
+        """Which of ``trolley_yaws_deg`` the ``cell``-th direction-distance cell runs."""
+        n = len(self.trolley_yaws_deg)
+        if self.yaws_per_cell is None:
+            return range(n)
+        step = n // self.yaws_per_cell
+        return range(cell % step, n, step)
 
 
 @dataclass(frozen=True)
@@ -191,7 +208,8 @@ def _grid(suite: SuiteConfig) -> list[Scenario]:
         for j, dist in enumerate(g.distances_m):
             a = robot.yaw + math.radians(direction)
             xy = cam_xy + dist * np.array([math.cos(a), math.sin(a)])
-            for k, yaw in enumerate(g.trolley_yaws_deg):
+            for k in g.yaw_indices(i * len(g.distances_m) + j):
+                yaw = g.trolley_yaws_deg[k]
                 trolley = Pose2(float(xy[0]), float(xy[1]), math.radians(yaw))
                 if g.in_view_only and keypoints_in_view(robot, trolley, camera) < 4:
                     continue

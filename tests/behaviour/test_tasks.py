@@ -264,3 +264,21 @@ def test_back_off_retracts_then_reverses_to_the_staging_distance():
         assert not ctx.retry and robot.joints[1] == m.reach_range_m[0]
         back = start.inverse().compose(ctx.pose)
         assert abs(back.x + ctx.cfg.back_off_m) < ctx.cfg.back_off_tolerance_m and abs(back.y) < 0.01
+
+
+def test_a_search_drives_to_a_viewpoint_only_when_it_can_turn_there_within_the_time_limit():
+    limit = _context(State.SEARCH).machine.cfg.timeouts_s["search"]
+    # a near viewpoint: it drives there, then turns
+    ctx = _context(State.SEARCH)
+    ctx.viewpoint = near = Pose2(-4.0, -1.8, -math.pi / 2)
+    robot = _Robot(ctx, START)
+    events = robot.run(Observe(), int(limit / DT))
+    assert events and events[0][0] < limit
+    assert math.hypot(ctx.pose.x - near.x, ctx.pose.y - near.y) < 0.2
+    # one farther than the limit leaves time to drive to and still turn: it turns where it stands
+    ctx = _context(State.SEARCH)
+    ctx.viewpoint = Pose2(8.5, 5.0, 0.0)
+    robot = _Robot(ctx, START)
+    events = robot.run(Observe(), int(limit / DT))
+    assert [e[1] for e in events] == ["none_left"] and events[0][0] < limit
+    assert math.hypot(ctx.pose.x - START.x, ctx.pose.y - START.y) < 0.05

@@ -64,3 +64,20 @@ def test_no_viewpoint_when_behind_the_occluder_is_a_wall():
     pts = _person(8.6, 0.0, (6.0, 0.0))  # the hall's wall is at x = 10: nothing can stand behind
     occ = occluders(pts, robot, ViewpointConfig())
     assert len(occ) == 1 and viewpoints(robot, occ, WORLD, pts, []) == []
+
+
+def test_a_pillar_hides_the_floor_behind_it_until_an_earlier_scan_saw_that_floor():
+    from trolleybot.planning.viewpoints import pillar_occluders
+
+    robot = Pose2(-5.5, 3.0, 0.0)  # the pillar at (-3, 3) 2.5 m ahead, a trolley could stand behind it
+    (occ,) = pillar_occluders(WORLD, robot, [])
+    assert occ.centre == (-3.0, 3.0) and abs(occ.range_m - 2.5) < 1e-9 and "pillar" in occ.what
+    (view, which), *_ = viewpoints(robot, [occ], WORLD, np.zeros((0, 2)), [])
+    assert which == occ and _segment_distance((view.x, view.y), (-1.15, 3.0), (-3.0, 3.0)) > 0.35 + 0.3  # sees past it
+    # a scan made from where that floor was in plain sight: nothing is hidden any more
+    assert pillar_occluders(WORLD, robot, [Pose2(-2.0, 0.0, 0.0)]) == []
+    # one made behind the same pillar on the same line, or too far away, saw nothing of it
+    assert len(pillar_occluders(WORLD, robot, [Pose2(-9.0, 3.0, 0.0)])) == 1
+    assert len(pillar_occluders(WORLD, robot, [Pose2(9.5, -6.5, 0.0)])) == 1
+    # beyond the occluder range a pillar is not an occluder at all
+    assert pillar_occluders(WORLD, Pose2(-9.5, -6.5, 0.0), []) == []

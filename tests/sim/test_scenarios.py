@@ -369,3 +369,28 @@ def test_selection_by_name_and_ci():
     with pytest.raises(ValueError, match="no such scenarios"):
         select(scenarios, only=["nope"])
     assert len(select(scenarios, limit=4)) == 4
+
+
+def test_a_stratified_grid_keeps_every_direction_distance_and_yaw_with_the_full_grids_scenes():
+    suite = load_suite("paper_grid")
+    every = {sc.name: sc for sc in expand(suite)}
+    third = expand(dataclasses.replace(suite, grid=dataclasses.replace(suite.grid, yaws_per_cell=4)))
+    g = suite.grid
+    assert len(third) == 140
+    cells = {}
+    for sc in third:
+        cells.setdefault(sc.grid[:2], []).append(sc.grid[2])
+        assert sc.scene == every[sc.name].scene  # the same placement, variant included
+    assert set(cells) == {(d, r) for d in g.directions_deg for r in g.distances_m}
+    assert all(len(y) == 4 and len(set(b - a for a, b in zip(sorted(y), sorted(y)[1:], strict=False))) == 1 for y in cells.values())  # evenly spaced
+    assert {y for ys in cells.values() for y in ys} == set(g.trolley_yaws_deg)
+    for bad in (5, 13):
+        with pytest.raises(ConfigError, match="yaws_per_cell"):
+            dataclasses.replace(suite.grid, yaws_per_cell=bad)
+
+
+def test_grid_yaws_on_a_suite_without_a_grid_is_refused_before_anything_runs(tmp_path, capsys):
+    from trolleybot.cli import main
+
+    assert main(["scenarios", "run", "clutter", "--grid-yaws", "4", "--out", str(tmp_path)]) == 2
+    assert "no grid to stratify" in capsys.readouterr().err and not any(tmp_path.iterdir())
