@@ -75,7 +75,14 @@ def code_digests() -> tuple[str, str]:
     package = Path(trolleybot.__file__).resolve().parent
     areas = [Path(str(resources.files(f"trolleybot.{a}"))) for a in ("perception", "planning", "control", "behaviour", "sim")]
     code = hashlib.sha256("".join(_tree_hash(p, "*.py") for p in [package, *areas]).encode()).hexdigest()
-    return code, _tree_hash(Path(str(resources.files("trolleybot.config_files"))), "*.yaml")
+    return code, config_digest()
+
+
+def config_digest() -> str:
+    """sha256 of the shipped configs (``*.yaml``) as they are on disk now."""
+    from importlib import resources
+
+    return _tree_hash(Path(str(resources.files("trolleybot.config_files"))), "*.yaml")
 
 
 def current(model: Path | None = None, realism: str = MISSION_REALISM) -> Provenance:

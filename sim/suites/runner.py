@@ -23,7 +23,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from trolleybot.report import atomic_path, write_json
-from trolleybot.sim.suites.provenance import Provenance, WorkerMismatch, check_resume, code_digests, current, scenario_hash
+from trolleybot.sim.suites.provenance import Provenance, WorkerMismatch, check_resume, code_digests, config_digest, current, scenario_hash
 from trolleybot.sim.suites.scenarios import Scenario
 from trolleybot.sim.twin.realism import MISSION_REALISM
 
@@ -94,7 +94,9 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
     from trolleybot.sim.missions.mission import run_mission  # in the worker: keeps the parent light
 
     if provenance is not None:
-        mine = dict(zip(("code_sha256", "config_sha256"), _loaded_digests(), strict=True))
+        # code as this process imported it; configs as they are now: a mission reads them anew
+        # for each scenario, so an edit since the command started would otherwise run unnoticed
+        mine = {"code_sha256": _loaded_digests()[0], "config_sha256": config_digest()}
         differs = [{"code_sha256": "code", "config_sha256": "configs"}[key] for key, digest in mine.items() if provenance.get(key) != digest]
         if differs:
             digests = "; ".join(f"{key} {mine[key][:12]} here, {str(provenance.get(key))[:12]} in the command" for key in mine)
@@ -123,7 +125,8 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
 @functools.cache
 def _loaded_digests() -> tuple[str, str]:
     """This process's code and config digests, taken once: what it loaded, not what a later
-    edit left on disk (a long-lived worker runs the code it imported)."""
+    edit left on disk (a long-lived worker runs the code it imported; its configs are checked
+    as they are on disk, per scenario)."""
     return code_digests()
 
 

@@ -316,6 +316,11 @@ def test_a_worker_with_other_code_runs_nothing_and_the_suite_stops_naming_it(tmp
     out = runner.run_scenario(scenarios[0], provenance={**prov, "code_sha256": "0" * 64})
     assert set(out) == {"mismatch"} and "runs other trolleybot code than the command" in out["mismatch"]
     assert runner.run_scenario(scenarios[0], provenance={**prov, "config_sha256": "1" * 64})["mismatch"].count("configs") == 1
+    # configs edited on disk after the worker loaded its code (a mission reads them per scenario): refused too
+    runner._loaded_digests()
+    monkeypatch.setattr(runner, "config_digest", lambda: "2" * 64)
+    assert "other trolleybot configs" in runner.run_scenario(scenarios[0], provenance=prov)["mismatch"]
+    monkeypatch.undo()
     # a suite whose command started with other code than its (spawned) worker has: it stops at once
     other = dataclasses.replace(current(), code_sha256="0" * 64)
     monkeypatch.setattr(runner, "current", lambda *a, **k: other)
