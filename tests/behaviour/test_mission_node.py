@@ -9,6 +9,7 @@ import sys
 import time
 
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 rclpy = pytest.importorskip("rclpy")
 
@@ -26,7 +27,7 @@ def test_a_goal_waits_for_odometry_a_second_is_rejected_and_a_cancel_before_the_
 
     from trolleybot.behaviour.node import MissionNode
 
-    os.environ["ROS_DOMAIN_ID"] = str(81 + os.getpid() % 10)
+    os.environ["ROS_DOMAIN_ID"] = str(ros_domain.next_domain())
     rclpy.init()
     mission = MissionNode()
     client = rclpy.create_node("mission_client")
@@ -98,7 +99,7 @@ def test_the_map_markers_are_the_maps_fixed_bodies_at_their_places():
 @pytest.mark.sim
 @pytest.mark.slow
 def test_ros_launch_starts_every_node_and_sigterm_leaves_none_running():
-    env = {**os.environ, "ROS_DOMAIN_ID": str(91 + os.getpid() % 10), "PYTHONUNBUFFERED": "1"}
+    env = {**os.environ, "ROS_DOMAIN_ID": str(ros_domain.next_domain()), "PYTHONUNBUFFERED": "1"}
     command = [sys.executable, "-m", "trolleybot.cli", "ros", "launch", "--twin", "--scene", "one_trolley"]
     proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     lines = []
@@ -123,7 +124,7 @@ def test_malformed_robot_messages_are_counted_skipped_and_the_robot_told_to_stan
     from trolleybot.behaviour.node import MissionNode
     from trolleybot.control.node import PathFollowerNode
 
-    os.environ["ROS_DOMAIN_ID"] = str(91 + os.getpid() % 9)
+    os.environ["ROS_DOMAIN_ID"] = str(ros_domain.next_domain())
     rclpy.init()
     try:
         mission, follower = MissionNode(), PathFollowerNode()

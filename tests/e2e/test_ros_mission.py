@@ -14,6 +14,7 @@ import re
 import time
 
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 rclpy = pytest.importorskip("rclpy")
 pytest.importorskip("trolleybot_interfaces", reason="build the interfaces first: bash tools/build_ros_interfaces.sh")
@@ -112,7 +113,7 @@ class _Client:
 
 
 def test_a_collect_trolleys_goal_delivers_the_trolley_with_feedback_typed_trolleys_and_tf():
-    c = _Client(61 + os.getpid() % 20)
+    c = _Client(ros_domain.next_domain())
     killed = False
     try:
         handle = c.send(count=0)
@@ -151,7 +152,7 @@ def test_a_collect_trolleys_goal_delivers_the_trolley_with_feedback_typed_trolle
 def test_a_goal_cancelled_on_the_approach_stops_the_robot_and_ends_cancelled():
     import foxglove_client  # tests/foxglove_client.py
 
-    c = _Client(41 + os.getpid() % 20, live=True)
+    c = _Client(ros_domain.next_domain(), live=True)
     try:
         handle = c.send(count=1)
         assert c.spin_until(lambda: any(f.state == "approach" for f in c.feedback), 600), c.log.getvalue()[-3000:]

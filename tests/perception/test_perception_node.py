@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 rclpy = pytest.importorskip("rclpy")
 
@@ -78,7 +79,7 @@ def test_poses_from_the_twin_a_malformed_frame_is_skipped_and_a_killed_node_come
     from sensor_msgs.msg import Image
     from trolleybot_interfaces.msg import TrolleyArray
 
-    domain = str(21 + os.getpid() % 20)
+    domain = str(ros_domain.next_domain())
     env = {"ROS_DOMAIN_ID": domain}
     os.environ["ROS_DOMAIN_ID"] = domain
     log = io.StringIO()

@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 rclpy = pytest.importorskip("rclpy")
 
@@ -26,7 +27,7 @@ def test_a_planned_path_is_served_and_followed_by_the_twin():
     from trolleybot.control.node import PathFollowerNode
     from trolleybot.planning.node import PlannerNode, pose2_from_msg, pose_stamped
 
-    domain = str(41 + os.getpid() % 20)
+    domain = str(ros_domain.next_domain())
     os.environ["ROS_DOMAIN_ID"] = domain
     bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", "scene:=one_trolley"], env={**os.environ}, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     rclpy.init()

@@ -10,6 +10,7 @@ import sys
 import time
 
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 rclpy = pytest.importorskip("rclpy")
 
@@ -26,7 +27,7 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     from trolleybot.frames import yaw_from_quaternion
     from trolleybot.settings import load_scene
 
-    domain = str(1 + os.getpid() % 20)  # 1-20: apart from the other DDS tests (Linux-safe ids are 0-101)
+    domain = str(ros_domain.next_domain())
     env = {**os.environ, "ROS_DOMAIN_ID": domain, "PYTHONUNBUFFERED": "1"}
     bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", "scene:=default"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     os.environ["ROS_DOMAIN_ID"] = domain
@@ -91,7 +92,7 @@ def test_a_non_finite_command_stops_the_robot_and_is_counted():
 
     from trolleybot.sim.twin.node import TwinBridge
 
-    os.environ["ROS_DOMAIN_ID"] = str(61 + os.getpid() % 9)
+    os.environ["ROS_DOMAIN_ID"] = str(ros_domain.next_domain())
     rclpy.init()
     try:
         node = TwinBridge()  # not configured: no twin (its renderer and rclpy share a process badly); the callbacks alone

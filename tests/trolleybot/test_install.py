@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 import trolleybot
 
@@ -209,7 +210,7 @@ def test_a_plain_install_imports_and_launches_the_same_from_the_repository_root(
     area_modules = [f for f in info["modules"] if "/trolleybot/" in f and not f.endswith("trolleybot/__init__.py")]
     assert area_modules and all(is_inside(f, site) for f in area_modules), [f for f in area_modules if not is_inside(f, site)]
 
-    env = clean_env(ROS_DOMAIN_ID=str(81 + os.getpid() % 10), PYTHONUNBUFFERED="1")
+    env = clean_env(ROS_DOMAIN_ID=str(ros_domain.next_domain()), PYTHONUNBUFFERED="1")
     proc = subprocess.Popen(
         [str(python), "-m", "trolleybot.cli", "ros", "launch", "--twin", "--scene", "one_trolley"],
         cwd=source, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,

@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 
 import pytest
+import ros_domain  # tests/ros_domain.py
 import yaml
 
 from trolleybot.config import config_path
@@ -60,7 +61,7 @@ def test_a_node_takes_its_values_from_a_params_file(tmp_path):
 
     params = tmp_path / "params.yaml"
     params.write_text("mission:\n  ros__parameters:\n    view_rate_hz: 5.0\n    scene: one_trolley\n")
-    os.environ["ROS_DOMAIN_ID"] = str(71 + os.getpid() % 9)
+    os.environ["ROS_DOMAIN_ID"] = str(ros_domain.next_domain())
     rclpy.init(args=["--ros-args", "--params-file", str(params)])
     try:
         node = MissionNode()

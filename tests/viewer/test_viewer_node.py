@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 import pytest
+import ros_domain  # tests/ros_domain.py
 
 pytest.importorskip("foxglove", reason="the live extra: pip install 'trolleybot[live]'")
 pytest.importorskip("websockets.sync.client")
@@ -49,7 +50,7 @@ def test_a_foxglove_client_receives_the_graphs_topics_as_ros_messages():
     from trolleybot.node import TF_STATIC_QOS, tf_message, transform
     from trolleybot.viewer.node import LiveView
 
-    os.environ["ROS_DOMAIN_ID"] = str(60 + os.getpid() % 9)
+    os.environ["ROS_DOMAIN_ID"] = str(ros_domain.next_domain())
     rclpy.init()
     executor = MultiThreadedExecutor()
     try:
