@@ -20,8 +20,9 @@ from trolleybot.sim.suites.scenarios import expand, load_suite  # noqa: E402
 
 pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
-# two short docks of the paper's grid: 3 m straight ahead, the trolley square and turned 30 deg
-NAMES = ("dir000_d03.0_yaw000", "dir000_d03.0_yaw030")
+# the shortest dock of the paper's grid: 3 m straight ahead, the trolley square (one scenario
+# keeps the test's cost at three missions: the pool's, Ray's killed one and its retry)
+NAMES = ("dir000_d03.0_yaw000",)
 
 
 def _scenarios():
@@ -64,14 +65,12 @@ def test_ray_gives_the_process_pools_outcomes_and_a_killed_worker_loses_nothing(
     for name in NAMES:
         assert (tmp_path / "ray" / "runs" / name / RESULT).is_file()
         a, b = pool[name], ray[name]
-        if b["reason"].startswith("error: worker lost"):  # Ray gave up on it: reported, with the reason
-            continue
+        assert not b["reason"].startswith("error: worker lost"), "Ray did not retry the killed scenario"
         assert (a["success"], a["reason"], a["trolley"]) == (b["success"], b["reason"], b["trolley"]), name
         if a["dock_error"] is not None:
             ea, eb = a["dock_error"], b["dock_error"]
             assert abs(ea["lateral_m"] - eb["lateral_m"]) <= 0.002 and abs(ea["longitudinal_m"] - eb["longitudinal_m"]) <= 0.002, name
             assert abs(ea["yaw_deg"] - eb["yaw_deg"]) <= 0.2, name
-    assert sum(r["reason"].startswith("error: worker lost") for r in ray.values()) <= 1
 
 
 def test_no_cluster_to_join_is_a_backend_error(monkeypatch):
