@@ -100,7 +100,9 @@ def pillar_occluders(world: WorldMap, robot: Pose2, scanned_from: list[Pose2], c
         hidden = _hidden_floor(occ, here, world, cfg)
         if hidden is None:
             continue
-        seen = any(math.hypot(hidden[0] - s.x, hidden[1] - s.y) <= cfg.seen_range_m and all(_segment_distance(np.array([s.x, s.y]), hidden, q) > r for q, r in pillars) for s in scanned_from)
+        seen = any(
+            math.hypot(hidden[0] - s.x, hidden[1] - s.y) <= cfg.seen_range_m and all(_segment_distance(np.array([s.x, s.y]), hidden, q) > r for q, r in pillars) for s in scanned_from
+        )
         if not seen:
             out.append(occ)
     return sorted(out, key=lambda o: o.range_m)

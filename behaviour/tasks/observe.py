@@ -41,7 +41,6 @@ class Observe(Task):
         self.phase = ObservePhase.LOOK
         self.scan = Scan(0.0)
         self.arrival = Arrival()
-        self.go_until = math.inf  # s, sim time: a drive to a viewpoint must end by then
 
     def enter(self, ctx: MissionContext, robot: RobotState) -> None:
         self.phase = ObservePhase.LOOK
@@ -49,7 +48,6 @@ class Observe(Task):
         self.scan = Scan(robot.t)
         ctx.world.start_scan()
         ctx.controller.stop()
-        self.go_until = robot.t + self._drive_budget_s(ctx)
         if ctx.machine.state == State.SEARCH and ctx.viewpoint is not None:
             self._start_go(ctx, robot)
 
@@ -117,7 +115,7 @@ class Observe(Task):
         except PlanningError:
             return  # the place to look from is out of reach: look from here
         traj = time_parameterise(path.poses, ctx.cfg.approach_limits, ctx.dt)
-        if robot.t + traj.duration_s + ctx.cfg.arrive_extra_s > self.go_until:
+        if traj.duration_s + ctx.cfg.arrive_extra_s > self._drive_budget_s(ctx):
             return  # too far to drive there and still turn within the time limit: look from here
         ctx.follow(traj, goal, robot.t)
         ctx.last_pose, ctx.last_t = ctx.pose, robot.t

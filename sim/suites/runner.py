@@ -96,7 +96,7 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
     if provenance is not None:
         # code as this process imported it; configs as they are now: a mission reads them anew
         # for each scenario, so an edit since the command started would otherwise run unnoticed
-        mine = {"code_sha256": _loaded_digests()[0], "config_sha256": config_digest()}
+        mine = {"code_sha256": _loaded_code_digest(), "config_sha256": config_digest()}
         differs = [{"code_sha256": "code", "config_sha256": "configs"}[key] for key, digest in mine.items() if provenance.get(key) != digest]
         if differs:
             digests = "; ".join(f"{key} {mine[key][:12]} here, {str(provenance.get(key))[:12]} in the command" for key in mine)
@@ -123,11 +123,11 @@ def run_scenario(sc: Scenario, model: Path | dict[str, bytes] | None = None, thr
 
 
 @functools.cache
-def _loaded_digests() -> tuple[str, str]:
-    """This process's code and config digests, taken once: what it loaded, not what a later
-    edit left on disk (a long-lived worker runs the code it imported; its configs are checked
-    as they are on disk, per scenario)."""
-    return code_digests()
+def _loaded_code_digest() -> str:
+    """This process's code digest, taken once: what it loaded, not what a later edit left on
+    disk (a long-lived worker runs the code it imported; its configs are checked as they are on
+    disk, per scenario)."""
+    return code_digests()[0]
 
 
 def failed_result(sc: Scenario, reason: str, wall_s: float = 0.0) -> dict:

@@ -317,7 +317,7 @@ def test_a_worker_with_other_code_runs_nothing_and_the_suite_stops_naming_it(tmp
     assert set(out) == {"mismatch"} and "runs other trolleybot code than the command" in out["mismatch"]
     assert runner.run_scenario(scenarios[0], provenance={**prov, "config_sha256": "1" * 64})["mismatch"].count("configs") == 1
     # configs edited on disk after the worker loaded its code (a mission reads them per scenario): refused too
-    runner._loaded_digests()
+    runner._loaded_code_digest()
     monkeypatch.setattr(runner, "config_digest", lambda: "2" * 64)
     assert "other trolleybot configs" in runner.run_scenario(scenarios[0], provenance=prov)["mismatch"]
     monkeypatch.undo()
