@@ -67,9 +67,10 @@ class TrolleyDock:
     def take_fits(self, t: float, percept: Percept, keep: list[int], pose: Pose2, target: Pose2, odometry_m: float) -> None:
         """The detections of the target among ``keep`` (within ``target_match_m`` of ``target``,
         map): the last sighting, and each rear-plane fit with both panel edges seen, taken from far
-        enough for depth, with the robot's ``pose`` and odometry path length ``odometry_m``."""
-        cam_x = self.robot_cfg.camera_mount.x_m
-        face = -self.trolley_cfg.panel_rear_face_x_m()
+        enough for depth, with the robot's ``pose`` and odometry path length ``odometry_m``; where
+        no detection gave such a fit, the percept's ``cue_fit`` (the panel fitted where the target
+        was expected) stands in."""
+        added = False
         for k in keep:
             p = percept.poses[k]
             in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
@@ -78,13 +79,28 @@ class TrolleyDock:
             self.seen_t, self.seen_pose = t, in_map
             fit = percept.rear_plane[k] if k < len(percept.rear_plane) else None
             if fit is not None and fit.used and fit.lateral_from_plane:
-                if math.hypot(in_map.x - target.x, in_map.y - target.y) > self.cfg.refine_match_m:
-                    continue
-                if math.hypot(p.x_m - cam_x, p.y_m) - face < self.cfg.dock_refresh_min_m:
-                    continue
-                self.fits.add(in_map, pose, odometry_m)
+                added = self._add_fit(p, in_map, pose, target, odometry_m) or added
             elif fit is not None:
                 self.rear_reason = fit.reason or "the panel's edges were not both seen"
+        cued = percept.cue_fit
+        if not added and cued is not None and cued.lateral_from_plane:
+            # no detection gave the panel (close in, the handle is out of view): the fit made
+            # where the target was expected counts as a sighting and a fit alike
+            p = cued.pose
+            in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
+            if self._add_fit(p, in_map, pose, target, odometry_m):
+                self.seen_t, self.seen_pose = t, in_map
+
+    def _add_fit(self, p, in_map: Pose2, pose: Pose2, target: Pose2, odometry_m: float) -> bool:
+        """Add the fit ``p`` (base_link; ``in_map`` in the map) if it is of the target and was
+        taken from far enough for depth; whether it was."""
+        if math.hypot(in_map.x - target.x, in_map.y - target.y) > self.cfg.refine_match_m:
+            return False
+        cam_x = self.robot_cfg.camera_mount.x_m
+        if math.hypot(p.x_m - cam_x, p.y_m) + self.trolley_cfg.panel_rear_face_x_m() < self.cfg.dock_refresh_min_m:
+            return False
+        self.fits.add(in_map, pose, odometry_m)
+        return True
 
     def docked(self, err: Pose2) -> bool:
         """Whether the robot's error ``err`` in the dock pose's frame is within the dock tolerances."""

@@ -126,6 +126,16 @@ class MissionExecutive:
             return "every_frame"
         return "coarse"
 
+    def panel_cue(self, odom: Pose2) -> Pose2 | None:
+        """Where the target trolley stands seen from the robot at odometry ``odom`` (base_link),
+        while the robot refines or docks on it facing it; else None. Perception fits the rear
+        panel there when the network finds no trolley (``Perception.process``'s ``cue``): close
+        in, the handle and wheels leave the image half a metre before the panel does."""
+        ctx = self.ctx
+        if ctx.target is None or ctx.carrying or self.state not in (State.REFINE, State.DOCK) or self._active.phase is RefinePhase.SCAN:
+            return None
+        return ctx.world.pose_in_map(odom).inverse().compose(ctx.target)
+
     def _scanning(self) -> bool:
         """Whether the robot is turning in place to match its depth to the map."""
         phase = self._active.phase

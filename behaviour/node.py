@@ -14,7 +14,9 @@ carries the error code (``mission_result.py``) and each trolley's outcome. One g
 
 In: ``odom``, ``joint_states``, ``manipulator/grasp_state``, ``trolleybot/perception/trolleys``
 (TrolleyArray) and ``.../obstacles`` (PointCloud2, see ``perception/percept_wire.py``). Out:
-``cmd_vel``, ``manipulator/command``, ``trolleybot/perception/mode`` (the network's duty), the
+``cmd_vel``, ``manipulator/command``, ``trolleybot/perception/mode`` (the network's duty),
+``trolleybot/perception/cue`` (PoseStamped in base_link, each control period while refining or
+docking: where the target stands, for the panel fit when the network no longer finds it), the
 mission state on ``trolleybot/mission/state`` (latched), each transition as JSON on
 ``trolleybot/mission/event``, ``diagnostics``, ``map -> odom`` on ``/tf``, the map it plans in
 as markers on ``trolleybot/mission/map`` (latched: walls, pillars, benches, corral), and at
@@ -47,7 +49,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile
 from rclpy.task import Future
 from rclpy.time import Time
 from sensor_msgs.msg import JointState, PointCloud2
-from std_msgs.msg import String
+from std_msgs.msg import Header, String
 from tf2_msgs.msg import TFMessage
 from trolleybot_interfaces.action import CollectTrolleys
 from trolleybot_interfaces.msg import Trolley, TrolleyArray, TrolleyOutcome
@@ -109,6 +111,7 @@ class MissionNode(Node):
         self.pub_cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
         self.pub_joints = self.create_publisher(JointState, "manipulator/command", 10)
         self.pub_mode = self.create_publisher(String, "trolleybot/perception/mode", 10)
+        self.pub_cue = self.create_publisher(PoseStamped, "trolleybot/perception/cue", 10)
         latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.pub_state = self.create_publisher(String, "trolleybot/mission/state", latched)
         self.pub_event = self.create_publisher(String, "trolleybot/mission/event", 50)
@@ -318,6 +321,9 @@ class MissionNode(Node):
         if mode != self._mode:
             self._mode = mode
             self.pub_mode.publish(String(data=mode))
+        cue = ex.panel_cue(self.odom[1])
+        if cue is not None:  # where the target stands now, for the panel fit without a detection
+            self.pub_cue.publish(PoseStamped(header=Header(stamp=msg.header.stamp, frame_id="base_link"), pose=pose_msg(cue)))
         self._report(msg.header.stamp)
 
     def _carried_to_now(self, percept: Percept) -> Percept | None:

@@ -50,7 +50,8 @@ class TrolleyPose:
     x_m, y_m : position of the trolley origin in base_link, metres
     yaw_rad : heading of the trolley's x axis in base_link, radians in (-pi, pi]
     covariance : (3, 3) over (x, y, yaw), m^2 and rad^2
-    method : ``"umcp"``, ``"epnp"`` or ``"rear_plane"``
+    method : ``"umcp"``, ``"epnp"``, ``"rear_plane"`` or ``"rear_plane_cue"`` (a panel fit with no
+        detection, ``Percept.cue_fit``)
     keypoints_used : how many keypoints the estimate rests on
     score : the detection's score
     """

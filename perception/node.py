@@ -4,6 +4,9 @@ Owns the onnxruntime session (configure .. cleanup). Takes the colour image and 
 (sensor QoS), pairs them by stamp and runs ``Perception.process`` on each pair: the network at
 ``network_period_s`` of image time, or on every frame while ``trolleybot/perception/mode`` says
 ``every_frame`` (refine, dock), or not at all under ``off`` (a trolley held: nothing to see).
+While the mission node publishes ``trolleybot/perception/cue`` (PoseStamped in base_link: where
+its target stands), a frame whose detections give no fit of that panel has it fitted there; the
+cue nearest the frame's stamp is used if within ``cue_max_age_s``.
 
 Out: ``trolleybot/perception/trolleys`` (``trolleybot_interfaces/TrolleyArray`` in base_link,
 published for frames the network ran on), ``trolleybot/perception/detections`` (the same frames'
@@ -18,10 +21,11 @@ with the next frame.
 from __future__ import annotations
 
 import time
+from collections import deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point
+from geometry_msgs.msg import Point, PoseStamped
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Image, PointCloud2
@@ -31,7 +35,7 @@ from trolleybot_interfaces.msg import Trolley, TrolleyArray
 from visualization_msgs.msg import ImageMarker
 
 from trolleybot.camera_model import PinholeCamera
-from trolleybot.frames import invert_transform, rotation_y, transform_from
+from trolleybot.frames import Pose2, invert_transform, rotation_y, transform_from, yaw_from_quaternion
 from trolleybot.node import BASE, CAMERA, OPTICAL, TF_STATIC_QOS, cloud, spin, tf_message, transform
 from trolleybot.perception.detector import Detector, ImageError
 from trolleybot.perception.image_wire import decode_colour, decode_depth
@@ -96,6 +100,7 @@ class PerceptionNode(LifecycleNode):
         self.declare_parameter("threads", 2)
         self.declare_parameter("network_period_s", 0.2)
         self.declare_parameter("autostart", True)
+        self.declare_parameter("cue_max_age_s", 0.3)
         self.perception: Perception | None = None
         self.pub_tf_static = self.create_publisher(TFMessage, "/tf_static", TF_STATIC_QOS)
         if self.get_parameter("autostart").value:
@@ -128,6 +133,9 @@ class PerceptionNode(LifecycleNode):
         self.create_subscription(Image, "camera/color/image_raw", self._on_colour, qos_profile_sensor_data)
         self.create_subscription(Image, "camera/aligned_depth_to_color/image_raw", self._on_depth, qos_profile_sensor_data)
         self.create_subscription(String, "trolleybot/perception/mode", self._on_mode, 10)
+        self.cue_max_age_s = float(self.get_parameter("cue_max_age_s").value)
+        self._cues: deque[tuple[float, Pose2]] = deque(maxlen=64)  # (stamp s, target in base_link)
+        self.create_subscription(PoseStamped, "trolleybot/perception/cue", self._on_cue, 10)
         self.get_logger().info(f"model {detector.model.path} loaded")
         return TransitionCallbackReturn.SUCCESS
 
@@ -145,6 +153,19 @@ class PerceptionNode(LifecycleNode):
             self.get_logger().warn(f"perception mode must be one of {list(MODES)}, got {msg.data!r}: kept {self.mode}")
             return
         self.mode = msg.data
+
+    def _on_cue(self, msg: PoseStamped) -> None:
+        p, q = msg.pose.position, msg.pose.orientation
+        values = (p.x, p.y, q.z, q.w)
+        if msg.header.frame_id != "base_link" or not all(np.isfinite(values)) or (q.z, q.w) == (0.0, 0.0):
+            self.get_logger().warn(f"a cue must be a finite pose in base_link, got {values} in {msg.header.frame_id!r}: ignored")
+            return
+        self._cues.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, Pose2(float(p.x), float(p.y), yaw_from_quaternion(q.x, q.y, q.z, q.w))))
+
+    def _cue_at(self, t: float) -> Pose2 | None:
+        """The cue stamped nearest ``t``, if within ``cue_max_age_s``."""
+        best = min(self._cues, key=lambda c: abs(c[0] - t), default=None)
+        return best[1] if best is not None and abs(best[0] - t) <= self.cue_max_age_s else None
 
     def _on_colour(self, msg: Image) -> None:
         try:
@@ -178,7 +199,7 @@ class PerceptionNode(LifecycleNode):
         detect = self.mode == "every_frame" or (self.mode == "coarse" and t - self._net_t >= self.period_s - 1e-6)
         t0 = time.perf_counter()
         try:
-            percept = self.perception.process(t, rgb, depth, detect=detect)
+            percept = self.perception.process(t, rgb, depth, detect=detect, cue=self._cue_at(t) if detect else None)
         except ImageError as e:
             self._reject(str(e))
             return

@@ -20,7 +20,7 @@ from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.perception.rear_plane import FACING_AWAY, NO_DEPTH, RearPlaneResult
 
-METHODS = ("umcp", "epnp", "rear_plane")
+METHODS = ("umcp", "epnp", "rear_plane", "rear_plane_cue")  # the last: ``Percept.cue_fit``, sent as the last trolley
 # refusal reasons of ``refine_rear_plane``, told apart by a phrase of each: (phrase, what arrives)
 _REASONS = (
     ("beyond", "the trolley is beyond the rear-plane range"),
@@ -66,13 +66,19 @@ def _reason_code(reason: str) -> int:
 
 
 def trolleys_to_records(percept: Percept) -> np.ndarray:
-    """``(N,)`` records of :data:`TROLLEY_FIELDS`, one per pose of ``percept`` (base_link)."""
-    out = np.zeros(len(percept.poses), TROLLEY_FIELDS)
-    for i, p in enumerate(percept.poses):
+    """``(N,)`` records of :data:`TROLLEY_FIELDS`, one per pose of ``percept`` (base_link), and
+    last its ``cue_fit`` if any (method ``rear_plane_cue``)."""
+    poses = list(percept.poses)
+    rear = [percept.rear_plane[i] if i < len(percept.rear_plane) else None for i in range(len(poses))]
+    if percept.cue_fit is not None:
+        poses.append(percept.cue_fit.pose)
+        rear.append(percept.cue_fit)
+    out = np.zeros(len(poses), TROLLEY_FIELDS)
+    for i, p in enumerate(poses):
         c = p.covariance
         out[i] = (p.x_m, p.y_m, p.yaw_rad, c[0, 0], c[0, 1], c[1, 1], c[0, 2], c[1, 2], c[2, 2], p.score, METHODS.index(p.method), p.keypoints_used, 0, 0, 0, 0, 0)
-        if i < len(percept.rear_plane) and percept.rear_plane[i] is not None:
-            r = percept.rear_plane[i]
+        if rear[i] is not None:
+            r = rear[i]
             out[i]["rear_tried"], out[i]["rear_used"], out[i]["rear_lateral"] = 1, float(r.used), float(r.lateral_from_plane)
             out[i]["rear_reason"], out[i]["rear_inlier_ratio"] = _reason_code(r.reason), r.inlier_ratio
     return out
@@ -165,14 +171,17 @@ def percept_from_records(t: float, trolleys: np.ndarray | None, obstacles: np.nd
                 raise WireError(f"trolleys: field '{name}' holds codes outside 0..{len(table) - 1}")
     if obstacles is not None:
         obstacles = _checked(obstacles, OBSTACLE_FIELDS, "obstacles")
-    poses, rear = [], []
+    poses, rear, cue_fit = [], [], None
     for r in trolleys if trolleys is not None else ():
         cov = np.array([[r["cov_xx"], r["cov_xy"], r["cov_xyaw"]], [r["cov_xy"], r["cov_yy"], r["cov_yyaw"]], [r["cov_xyaw"], r["cov_yyaw"], r["cov_yawyaw"]]], float)
         pose = TrolleyPose(float(r["x"]), float(r["y"]), float(r["yaw"]), cov, METHODS[int(r["method"])], int(r["keypoints_used"]), float(r["score"]))
+        fit = RearPlaneResult(pose, bool(r["rear_used"]), REAR_REASONS[int(r["rear_reason"])], float(r["rear_inlier_ratio"]), 0, bool(r["rear_lateral"])) if r["rear_tried"] else None
+        if pose.method == "rear_plane_cue":
+            if fit is None or not fit.used:
+                raise WireError("trolleys: a cued panel fit (method rear_plane_cue) that is not a used rear-plane fit")
+            cue_fit = fit
+            continue
         poses.append(pose)
-        if r["rear_tried"]:
-            rear.append(RearPlaneResult(pose, bool(r["rear_used"]), REAR_REASONS[int(r["rear_reason"])], float(r["rear_inlier_ratio"]), 0, bool(r["rear_lateral"])))
-        else:
-            rear.append(None)
+        rear.append(fit)
     pts = np.column_stack((obstacles["x"], obstacles["y"])).astype(float) if obstacles is not None and len(obstacles) else np.zeros((0, 2))
-    return Percept(t, tuple(poses), (), pts, tuple(rear), trolleys is not None)
+    return Percept(t, tuple(poses), (), pts, tuple(rear), trolleys is not None, cue_fit=cue_fit)

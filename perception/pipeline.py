@@ -18,7 +18,12 @@ from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector, ImageError
 from trolleybot.perception.localise import TrolleyPose, localise
 from trolleybot.perception.obstacles import ObstacleConfig, depth_obstacles
-from trolleybot.perception.rear_plane import RearPlaneConfig, RearPlaneResult, check_depth, refine_rear_plane
+from trolleybot.perception.rear_plane import RearPlaneConfig, RearPlaneResult, check_depth, refine_on_cue, refine_rear_plane
+
+# the spread given to a cue (the executive's target estimate): enough that it decides nothing
+# the fit does not confirm
+CUE_COVARIANCE = np.diag([0.05**2, 0.05**2, math.radians(3.0) ** 2])
+CUE_MATCH_M = 0.3  # a detection's panel fit this close to the cue is the cued trolley's
 
 
 @dataclass(frozen=True)
@@ -34,6 +39,9 @@ class Percept:
     rear_plane : per pose, its rear-plane result (``used``, ``reason``, ``lateral_from_plane``)
     network : whether the network ran on this frame (else only obstacles were computed)
     timings_ms : stage -> milliseconds
+    cue_fit : the rear-plane fit where the executive expected its target (``process``'s ``cue``),
+        made when no detection's fit found that panel; None when there was no cue, when a
+        detection's fit had the panel, or when the panel was not found there (always ``used``)
     """
 
     t: float
@@ -43,6 +51,7 @@ class Percept:
     rear_plane: tuple[RearPlaneResult, ...] = ()
     network: bool = True
     timings_ms: dict[str, float] = field(default_factory=dict)
+    cue_fit: RearPlaneResult | None = None
 
 
 class Perception:
@@ -54,8 +63,13 @@ class Perception:
         self.rear_cfg = rear_plane
         self.obstacle_cfg = obstacles
 
-    def process(self, t: float, rgb: np.ndarray, depth: np.ndarray, detect: bool = True) -> Percept:
+    def process(self, t: float, rgb: np.ndarray, depth: np.ndarray, detect: bool = True, cue: Pose2 | None = None) -> Percept:
         """Perceive one RGB-D frame; ``detect=False`` skips the network (obstacles only).
+
+        ``cue`` is where the executive expects the trolley it docks to (base_link at the frame's
+        time): when the network runs but no detection's rear-plane fit finds that panel (docking,
+        the handle and wheels leave the image well before the panel does), the panel is fitted
+        where the cue puts it (``Percept.cue_fit``).
 
         Raises
         ------
@@ -88,8 +102,16 @@ class Perception:
                 poses.append(r.pose)
                 dets.append(d)
                 reasons.append(r)
+        cue_fit = None
+        if detect and cue is not None and not any(r.used and r.lateral_from_plane and math.hypot(r.pose.x_m - cue.x, r.pose.y_m - cue.y) < CUE_MATCH_M for r in reasons):
+            t1 = time.perf_counter()
+            guess = TrolleyPose(cue.x, cue.y, cue.yaw, CUE_COVARIANCE, "rear_plane_cue", 0, 0.0)
+            r = refine_on_cue(depth, guess, self.camera, cfg=self.rear_cfg)
+            timings["rear_plane_cue"] = (time.perf_counter() - t1) * 1e3
+            if r.used:
+                cue_fit = replace(r, pose=replace(r.pose, method="rear_plane_cue"))
         timings["total"] = (time.perf_counter() - t0) * 1e3
-        return Percept(t, tuple(poses), tuple(dets), obstacles, tuple(reasons), detect, timings)
+        return Percept(t, tuple(poses), tuple(dets), obstacles, tuple(reasons), detect, timings, cue_fit)
 
 
 def percept_moved(percept: Percept, then2now: Pose2) -> Percept:
@@ -109,4 +131,9 @@ def percept_moved(percept: Percept, then2now: Pose2) -> Percept:
         poses.append(replace(p, x_m=q.x, y_m=q.y, yaw_rad=q.yaw, covariance=rot @ p.covariance @ rot.T))
     rear = tuple(replace(r, pose=poses[i]) if r is not None and i < len(poses) else r for i, r in enumerate(percept.rear_plane))
     obstacles = then2now.transform_points(percept.obstacles) if len(percept.obstacles) else percept.obstacles
-    return replace(percept, poses=tuple(poses), obstacles=obstacles, rear_plane=rear)
+    cue_fit = percept.cue_fit
+    if cue_fit is not None:
+        p = cue_fit.pose
+        q = then2now.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
+        cue_fit = replace(cue_fit, pose=replace(p, x_m=q.x, y_m=q.y, yaw_rad=q.yaw, covariance=rot @ p.covariance @ rot.T))
+    return replace(percept, poses=tuple(poses), obstacles=obstacles, rear_plane=rear, cue_fit=cue_fit)

@@ -1,4 +1,5 @@
-"""`refine_rear_plane(depth, detection, pose)`: the trolley's rear panel in the depth image.
+"""`refine_rear_plane(depth, detection, pose)`: the trolley's rear panel in the depth image
+(and `refine_on_cue(depth, pose)`: the same where the trolley is expected but not detected).
 
 At docking range the keypoint pose is good to a few centimetres; the rear panel (a flat board
 across the back of the trolley, ``config/trolley.yaml``) gives distance and yaw to millimetres and
@@ -154,35 +155,79 @@ def refine_rear_plane(
     The panel region comes from the pose; a keypoint pose 20-30 cm off puts it partly beside
     the panel, so the fit is repeated on the region of its own result (up to ``cfg.passes``
     times) until it moves less than ``cfg.converged_m``. The keypoint yaw stays the reference
-    for the plausibility check on every pass.
+    for the plausibility check on every pass. Depth is taken only inside the detection's box.
+    """
+    check_depth(depth, camera)
+    return _refine(depth, np.asarray(detection.box, np.float64), pose, camera, trolley or default_trolley(), cfg, flip=True)
+
+
+def refine_on_cue(
+    depth: np.ndarray,
+    cue: TrolleyPose,
+    camera: PinholeCamera,
+    trolley: TrolleyConfig | None = None,
+    cfg: RearPlaneConfig = RearPlaneConfig(),
+) -> RearPlaneResult:
+    """Fit the rear panel of a trolley expected at ``cue`` (base_link), with no detection.
+
+    Docking, the camera comes so close that the trolley's handle and wheels leave the image and
+    the network stops finding it, while the panel still fills the middle of the view for another
+    half metre. The executive knows where its target stands (from the earlier fits); the fit is
+    made on the region that pose predicts, as :func:`refine_rear_plane` makes it on a detection's,
+    with the same acceptance tests (the cue's yaw is the reference). The depth searched is the
+    image box of the panel region, so nothing beside the expected trolley enters the fit.
     """
     check_depth(depth, camera)
     trolley = trolley or default_trolley()
-    x0, y0, x1, y1 = (int(v) for v in np.round(detection.box))
+    box = panel_box(cue, camera, trolley, cfg)
+    if box is None:
+        return RearPlaneResult(cue, False, "the expected panel is not in the image", 0.0, 0)
+    return _refine(depth, box, cue, camera, trolley, cfg, flip=False)
+
+
+def panel_box(pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, cfg: RearPlaneConfig) -> np.ndarray | None:
+    """The image box ``(4,)`` xyxy (pixels, clipped to the image) of the panel region of a trolley
+    at ``pose`` (base_link): the whole panel height, ``cfg.widen`` times its width; None when a
+    corner is behind the camera or the box misses the image."""
+    corners = _to_base(pose, panel_corners(trolley, 0.0, cfg.widen))
+    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
+    if not in_front.all():
+        return None
+    x0, y0 = np.clip(uv.min(0), 0, (camera.width, camera.height))
+    x1, y1 = np.clip(uv.max(0), 0, (camera.width, camera.height))
+    if x1 - x0 < 1 or y1 - y0 < 1:
+        return None
+    return np.array([x0, y0, x1, y1], np.float64)
+
+
+def _refine(depth: np.ndarray, box: np.ndarray, pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, cfg: RearPlaneConfig, flip: bool) -> RearPlaneResult:
+    """The refinement of :func:`refine_rear_plane` on depth inside ``box`` (xyxy pixels); ``flip``
+    tries the half-turned yaw when the panel seems to face away."""
+    x0, y0, x1, y1 = (int(v) for v in np.round(box))
     in_box = depth[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)]
     if not np.isfinite(in_box).any():
         return RearPlaneResult(pose, False, NO_DEPTH, 0.0, 0)
     keypoint_pose = pose
-    result = _refine_once(depth, detection, pose, pose, camera, trolley, cfg)
+    result = _refine_once(depth, box, pose, pose, camera, trolley, cfg)
     if result.plane_pose is not None:
         # a plane far from the keypoint yaw, seen on a region predicted with that (wrong) yaw,
         # rarely spans the whole panel: look again where the plane says the panel is, and take
         # it only if the panel's whole width is there
-        again = _refine_once(depth, detection, result.plane_pose, pose, camera, trolley, cfg)
+        again = _refine_once(depth, box, result.plane_pose, pose, camera, trolley, cfg)
         if again.used and again.lateral_from_plane:
             result = again
-    if not result.used and result.reason == FACING_AWAY:
+    if flip and not result.used and result.reason == FACING_AWAY:
         # the network's yaw is sometimes half a turn off (front and rear look alike from afar):
         # a panel that fits with the flipped yaw settles which side we are looking at
         flipped = replace(pose, yaw_rad=math.atan2(-math.sin(pose.yaw_rad), -math.cos(pose.yaw_rad)))
-        again = _refine_once(depth, detection, flipped, flipped, camera, trolley, cfg)
+        again = _refine_once(depth, box, flipped, flipped, camera, trolley, cfg)
         if not again.used:
             return result
         result, pose = again, flipped
     for _ in range(cfg.passes - 1):
         if not result.used:
             break
-        again = _refine_once(depth, detection, result.pose, pose, camera, trolley, cfg)
+        again = _refine_once(depth, box, result.pose, pose, camera, trolley, cfg)
         if not again.used:
             break
         moved = float(np.hypot(again.pose.x_m - result.pose.x_m, again.pose.y_m - result.pose.y_m))
@@ -199,7 +244,7 @@ def refine_rear_plane(
 
 def _refine_once(
     depth: np.ndarray,
-    detection: Detection,
+    box: np.ndarray,
     pose: TrolleyPose,
     keypoint_pose: TrolleyPose,
     camera: PinholeCamera,
@@ -225,7 +270,7 @@ def _refine_once(
         return keep("the panel is behind the camera")
     mask = np.zeros(depth.shape, np.uint8)
     cv2.fillConvexPoly(mask, np.round(uv).astype(np.int32), 1)
-    x0, y0, x1, y1 = (int(v) for v in np.round(detection.box))
+    x0, y0, x1, y1 = (int(v) for v in np.round(box))
     box_mask = np.zeros_like(mask)
     box_mask[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)] = 1
     rows, cols = np.nonzero(mask & box_mask)

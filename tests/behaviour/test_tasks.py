@@ -8,6 +8,7 @@ manipulator follows its targets exactly.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -167,6 +168,31 @@ def test_refine_refuses_fits_from_too_close_and_fits_of_another_trolley():
     ctx.pose = ctx.dock.dock_pose(TROLLEY_AT)  # the panel a few cm from the lens: depth is too near
     ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT), [0], ctx.pose, ctx.target, ctx.odometry_m)
     assert len(ctx.dock.fits) == 1
+
+
+def test_with_no_detection_the_cued_panel_fit_stands_in_down_to_the_depth_limit():
+    ctx, robot = _at_staging()
+    Refine().enter(ctx, robot.state())
+    empty = Percept(robot.t, (), (), np.zeros((0, 2)), (), True)
+
+    def cued(at: Pose2, pose: Pose2) -> Percept:
+        seen = pose.inverse().compose(at)
+        fit_pose = TrolleyPose(seen.x, seen.y, seen.yaw, np.diag([0.003**2, 0.005**2, 1e-5]), "rear_plane_cue", 0, 0.0)
+        return replace(empty, cue_fit=RearPlaneResult(fit_pose, True, "", 0.9, 800, lateral_from_plane=True))
+
+    ctx.dock.take_fits(robot.t, empty, [], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 0
+    seen_t = ctx.dock.seen_t
+    ctx.dock.take_fits(robot.t + 0.1, cued(TROLLEY_AT, ctx.pose), [], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 1 and ctx.dock.seen_t == robot.t + 0.1 > seen_t  # a fit and a sighting
+    ctx.dock.take_fits(robot.t, cued(Pose2(0.0, 0.8, 0.0), ctx.pose), [], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 1  # a panel beyond refine_match_m of the target is another's
+    both = replace(_fit_percept(ctx, robot.t, TROLLEY_AT), cue_fit=cued(TROLLEY_AT, ctx.pose).cue_fit)
+    ctx.dock.take_fits(robot.t, both, [0], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 2  # the detection's fit; the cued one is not taken twice
+    ctx.pose = ctx.dock.dock_pose(TROLLEY_AT)  # docked: the panel too near for depth
+    ctx.dock.take_fits(robot.t, cued(TROLLEY_AT, ctx.pose), [], ctx.pose, ctx.target, ctx.odometry_m)
+    assert len(ctx.dock.fits) == 2
 
 
 def test_refine_without_fits_stages_again_from_the_keypoint_pose_or_reports_the_target_lost():

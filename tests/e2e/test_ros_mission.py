@@ -144,6 +144,8 @@ def test_a_collect_trolleys_goal_delivers_the_trolley_with_feedback_typed_trolle
     seen = [t for m in c.detections for t in m.trolleys]
     assert seen and all(m.header.frame_id == "base_link" for m in c.detections)
     assert any(t.method == t.METHOD_REAR_PLANE and t.rear_used for t in seen)
+    # close in, the panel fitted where the mission node's cue put it (the network no longer finds the trolley)
+    assert any(t.method == t.METHOD_REAR_PLANE_CUE and t.rear_used for t in seen), "no cued panel fit crossed"
     assert any(m.trolleys and m.header.frame_id == "map" and m.trolleys[0].track_id > 0 for m in c.tracks)
     assert c.chain("camera_color_optical_frame") == ["camera_color_optical_frame", "camera_link", "base_link", "odom", "map"]
     assert all(code is not None for code in codes.values())

@@ -66,3 +66,31 @@ def test_a_late_percept_is_carried_to_where_the_robot_is_now():
     assert moved.rear_plane[0].pose == q and moved.rear_plane[0].used
     same = percept_moved(p, Pose2(0.0, 0.0, 0.0))
     assert np.allclose([same.poses[0].x_m, same.poses[0].y_m], [2.0, 0.0])
+
+
+def test_a_cued_panel_fit_travels_as_the_last_trolley_and_is_carried_with_the_robot():
+    import math
+
+    import pytest
+
+    from trolleybot.frames import Pose2
+    from trolleybot.perception.percept_wire import WireError
+    from trolleybot.perception.pipeline import percept_moved
+
+    seen = _pose(1.2)
+    cued = _pose(0.9, "rear_plane_cue")
+    p = Percept(2.0, (seen,), (), np.zeros((0, 2)), (RearPlaneResult(seen, False, FACING_AWAY, 0.0, 0),), True, cue_fit=RearPlaneResult(cued, True, "", 0.88, 900, True))
+    records = trolleys_to_records(p)
+    assert len(records) == 2 and records[-1]["method"] == 3
+    back = percept_from_records(2.0, records, None)
+    assert len(back.poses) == 1 and back.poses[0].method == "umcp" and len(back.rear_plane) == 1
+    got = back.cue_fit
+    assert got is not None and got.used and got.lateral_from_plane and got.pose.method == "rear_plane_cue"
+    assert np.isclose(got.pose.x_m, 0.9) and np.allclose(got.pose.covariance, cued.covariance, atol=1e-7)
+    assert percept_from_records(2.0, trolleys_to_records(Percept(2.0, (seen,), (), np.zeros((0, 2)))), None).cue_fit is None
+    bad = records.copy()
+    bad[-1]["rear_used"] = 0  # a cued fit is sent only when used: anything else is not a percept
+    with pytest.raises(WireError, match="rear_plane_cue"):
+        percept_from_records(2.0, bad, None)
+    moved = percept_moved(back, Pose2(0.5, 0.0, math.pi / 2).inverse())
+    assert np.allclose([moved.cue_fit.pose.x_m, moved.cue_fit.pose.y_m], [-0.5, -0.4]) and moved.cue_fit.used

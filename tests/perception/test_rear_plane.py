@@ -11,7 +11,8 @@ import pytest
 from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, ImageError
 from trolleybot.perception.localise import TrolleyPose
-from trolleybot.perception.rear_plane import check_depth, refine_rear_plane
+from trolleybot.perception.pipeline import Perception
+from trolleybot.perception.rear_plane import check_depth, refine_on_cue, refine_rear_plane
 from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene, load_trolley
 
 pytestmark = pytest.mark.sim
@@ -149,3 +150,43 @@ def test_a_partial_fit_far_from_the_keypoint_yaw_is_refused(twin):
     image, det, truth = _view(twin, 0.35, 0.12, 0.0)
     result = refine_rear_plane(image.depth, det, _pose(truth, dyaw_deg=35.0), twin.camera_model)
     assert not result.used and "keypoint yaw" in result.reason, result
+
+
+class _Blind:
+    """A detector that finds nothing: the network with the handle and wheels out of view."""
+
+    def detect(self, image, stages=None):
+        return []
+
+
+def test_close_in_the_panel_is_fitted_where_the_cue_puts_it_with_no_detection(twin):
+    # 0.5 m from the lens the handle is above the image and the network finds no trolley; the
+    # executive's estimate of where it stands, a few cm and degrees off, is enough to fit the panel
+    image, _, truth = _view(twin, 0.5, 0.03, 4.0)
+    cue = Pose2(truth.x + 0.04, truth.y - 0.03, truth.yaw + math.radians(3.0))
+    guess = TrolleyPose(cue.x, cue.y, cue.yaw, np.diag([0.05**2, 0.05**2, 0.05**2]), "rear_plane_cue", 0, 0.0)
+    result = refine_on_cue(image.depth, guess, twin.camera_model)
+    assert result.used and result.lateral_from_plane, result.reason
+    p = result.pose
+    assert math.hypot(p.x_m - truth.x, p.y_m - truth.y) < 0.02
+    assert abs(math.degrees(math.atan2(math.sin(p.yaw_rad - truth.yaw), math.cos(p.yaw_rad - truth.yaw)))) < 1.0
+    perception = Perception(_Blind(), twin.camera_model)
+    seen = perception.process(0.0, image.rgb, image.depth, cue=cue)
+    assert seen.poses == () and seen.cue_fit is not None and seen.cue_fit.pose.method == "rear_plane_cue"
+    assert math.hypot(seen.cue_fit.pose.x_m - truth.x, seen.cue_fit.pose.y_m - truth.y) < 0.02
+    assert perception.process(0.0, image.rgb, image.depth).cue_fit is None  # no cue, no fit
+    assert perception.process(0.0, image.rgb, image.depth, detect=False, cue=cue).cue_fit is None  # the network's frames only
+
+
+def test_a_cue_where_no_panel_stands_gives_no_fit(twin):
+    # the trolley was taken away, or the estimate is of something else: a cue beside the
+    # trolley, or the same cue over empty depth, fits nothing
+    image, _, truth = _view(twin, 0.8, 0.0, 0.0)
+    for dy in (0.6, -0.6):
+        guess = _pose(Pose2(truth.x, truth.y + dy, truth.yaw))
+        result = refine_on_cue(image.depth, guess, twin.camera_model)
+        assert not result.used, (dy, result.pose)
+    empty = refine_on_cue(np.full_like(image.depth, np.nan), _pose(truth), twin.camera_model)
+    assert not empty.used and "valid depth" in empty.reason
+    behind = refine_on_cue(image.depth, _pose(Pose2(-2.0, 0.0, 0.0)), twin.camera_model)
+    assert not behind.used

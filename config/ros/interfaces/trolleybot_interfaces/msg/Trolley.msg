@@ -5,6 +5,8 @@
 uint8 METHOD_UMCP = 0         # the network's keypoints and yaw through the keypoint geometry
 uint8 METHOD_EPNP = 1         # EPnP on the visible keypoints
 uint8 METHOD_REAR_PLANE = 2   # the pose refined on the rear plane from depth
+uint8 METHOD_REAR_PLANE_CUE = 3  # the rear plane fitted where the executive expects its target,
+                                 # with no detection (docking, close in); last in its array
 
 uint32 track_id               # the executive's track; 0 for a detection of one frame
 # Pose of the trolley frame in the header's frame (of the TrolleyArray that carries it). The
