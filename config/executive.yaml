@@ -109,19 +109,19 @@ world:
   map_explained_m: 0.15           # depth points this close to map structure are the map
   body_depth_m: 0.25              # what depth sees of a person is their front; the rest is this deep behind it
   memory:
-    cell_m: 0.15
+    cell_m: 0.10                  # a finer grid inflates less: 15 cm cells (0.12 m discs) closed a 0.3 m gap beside a person
     # a cell not seen again this long is forgotten: longer than a refine at the staging pose
     # (10-15 s facing the trolley) plus the approach that saw the people beside it
     memory_s: 45.0
     # a cell seen over this long is something standing; one seen for less is someone walking
-    # through it (a 0.45 m wide person at 0.8 m/s covers a 15 cm cell for about 0.75 s) ...
+    # through it (a 0.45 m wide person at 0.8 m/s covers a 10 cm cell for about 0.7 s) ...
     standing_s: 1.0
     passing_s: 2.0                # ... and is forgotten this soon
     view_half_angle_deg: 24.0     # within the image's 27.5 deg half width, less its edges
     view_range_m: [0.7, 3.6]      # where depth sees the floor (obstacles to 4 m)
     clear_before_m: 0.3           # a cell this much nearer than depth's nearest return on its bearing is free
     bearing_bin_deg: 1.5
-  depth_cell_radius_m: 0.12      # a remembered memory cell is a disc this wide in the planning map (half the cell diagonal, 0.106 m, and a little)
+  depth_cell_radius_m: 0.075     # a remembered memory cell is a disc this wide in the planning map (half the cell diagonal, 0.071 m, and a little)
   trolley_points_margin_m: 0.15   # depth points this far around a trolley's box are the trolley's (its pose is not exact)
   held_points_margin_m: 0.05      # and around the held trolley, whose place on the robot is known
   held_track_match_m: 0.8         # a track this close to the held trolley's spot is that trolley (its id may have changed)

@@ -28,7 +28,7 @@ from trolleybot.frames import Pose2
 class ObstacleMemoryConfig:
     """Grid and forgetting rules (metres, seconds, degrees)."""
 
-    cell_m: float = 0.15
+    cell_m: float = 0.10
     # a cell not seen again this long is forgotten: longer than a refine at the staging pose
     # (10-15 s facing the trolley) plus the approach that saw the people beside it
     memory_s: float = 45.0

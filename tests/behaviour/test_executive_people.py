@@ -157,3 +157,27 @@ def test_no_step_away_into_someone():
     for k in range(20):
         cmd = ex.step(_robot(0.35 + 0.05 * k, Pose2(0.0, 0.0, 0.0)), None)
         assert cmd.v == 0.0
+
+
+def test_someone_standing_0_3_m_behind_the_staging_pose_leaves_it_free_wherever_the_grid_falls():
+    # a person (shoulders and arms 0.58 m wide, 0.22 m deep) seen face on from the start, 0.3 m
+    # behind the robot's footprint at the staging pose and overlapping its side by 5 cm: the
+    # body behind the seen front, the memory's grid and the planner's margin must not close the
+    # gap, wherever the memory's cell edges fall (the scene shifted across a cell)
+    for dx in np.arange(0.0, 0.15, 0.025):
+        for dy in (0.0, 0.05, 0.1):
+            ex = _executive()
+            at = Pose2(TROLLEY_AT.x + dx, TROLLEY_AT.y + dy, 0.0)
+            ex.ctx.target = at
+            default = staging_pose(at, ROBOT, TROLLEY, PLANNING)
+            back, side = default.x - ROBOT.base.length_m / 2, default.y + ROBOT.base.width_m / 2
+            centre = (back - 0.3 - 0.11, side - 0.05 + 0.29)
+            front = np.array([[centre[0] - 0.11, centre[1] + d] for d in np.linspace(-0.29, 0.29, 15)])
+            start = Pose2(-4.0, 0.0, 0.0)
+            seen = start.inverse().transform_points(front)
+            for k in range(15):  # 1.5 s of frames: someone standing
+                t = 0.1 * k
+                ex.step(_robot(t, Pose2(0.0, 0.0, 0.0)), Percept(t, (), (), seen, (), False))
+            assert len(ex.ctx.world.remembered_points())
+            _, goal = Plan()._make_plan(ex.ctx, start)
+            assert math.hypot(goal.x - default.x, goal.y - default.y) < 1e-9, (dx, dy, goal)
