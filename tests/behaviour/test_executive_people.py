@@ -16,6 +16,7 @@ from trolleybot.behaviour.tasks.plan import Plan
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
+from trolleybot.planning.footprint import robot_footprint
 from trolleybot.planning.poses import dock_pose, staging_pose
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
 
@@ -179,5 +180,6 @@ def test_someone_standing_0_3_m_behind_the_staging_pose_leaves_it_free_wherever_
                 t = 0.1 * k
                 ex.step(_robot(t, Pose2(0.0, 0.0, 0.0)), Percept(t, (), (), seen, (), False))
             assert len(ex.ctx.world.remembered_points())
-            _, goal = Plan()._make_plan(ex.ctx, start)
-            assert math.hypot(goal.x - default.x, goal.y - default.y) < 1e-9, (dx, dy, goal)
+            # what the plan to staging checks first (no path search: OMPL's time limit is wall time)
+            planner = ex.ctx.planner(ex.ctx.world.planning_map(ex.ctx.target_id, True, None))
+            assert planner.is_free(default, robot_footprint(ROBOT)), (dx, dy)
