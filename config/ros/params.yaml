@@ -18,6 +18,7 @@ perception:
     threads: 2                    # onnxruntime intra-op threads
     network_period_s: 0.2         # the network's period while the mission asks for "coarse" (image time)
     autostart: true
+    cue_max_age_s: 0.3            # the mission's cue (where its target stands) nearest a frame, used within this many s of it
 mission:
   ros__parameters:
     scene: default                # the map: hall, furniture, corral (its trolleys and people are not read)
