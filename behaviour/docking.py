@@ -17,6 +17,7 @@ from trolleybot.behaviour.dock_fits import DockFits
 from trolleybot.behaviour.executive_config import ExecutiveConfig
 from trolleybot.control.collision import SweepChecker, line_to
 from trolleybot.frames import Pose2
+from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.planning.poses import dock_pose, staging_pose
 from trolleybot.planning.world_model import WorldModel
@@ -91,7 +92,7 @@ class TrolleyDock:
             if self._add_fit(p, in_map, pose, target, odometry_m):
                 self.seen_t, self.seen_pose = t, in_map
 
-    def _add_fit(self, p, in_map: Pose2, pose: Pose2, target: Pose2, odometry_m: float) -> bool:
+    def _add_fit(self, p: TrolleyPose, in_map: Pose2, pose: Pose2, target: Pose2, odometry_m: float) -> bool:
         """Add the fit ``p`` (base_link; ``in_map`` in the map) if it is of the target and was
         taken from far enough for depth; whether it was."""
         if math.hypot(in_map.x - target.x, in_map.y - target.y) > self.cfg.refine_match_m:

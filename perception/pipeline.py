@@ -108,8 +108,7 @@ class Perception:
             guess = TrolleyPose(cue.x, cue.y, cue.yaw, CUE_COVARIANCE, "rear_plane_cue", 0, 0.0)
             r = refine_on_cue(depth, guess, self.camera, cfg=self.rear_cfg)
             timings["rear_plane_cue"] = (time.perf_counter() - t1) * 1e3
-            if r.used:
-                cue_fit = replace(r, pose=replace(r.pose, method="rear_plane_cue"))
+            cue_fit = r if r.used else None
         timings["total"] = (time.perf_counter() - t0) * 1e3
         return Percept(t, tuple(poses), tuple(dets), obstacles, tuple(reasons), detect, timings, cue_fit)
 
@@ -125,15 +124,13 @@ def percept_moved(percept: Percept, then2now: Pose2) -> Percept:
     """
     c, s = math.cos(then2now.yaw), math.sin(then2now.yaw)
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    poses = []
-    for p in percept.poses:
+
+    def moved(p: TrolleyPose) -> TrolleyPose:
         q = then2now.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
-        poses.append(replace(p, x_m=q.x, y_m=q.y, yaw_rad=q.yaw, covariance=rot @ p.covariance @ rot.T))
+        return replace(p, x_m=q.x, y_m=q.y, yaw_rad=q.yaw, covariance=rot @ p.covariance @ rot.T)
+
+    poses = [moved(p) for p in percept.poses]
     rear = tuple(replace(r, pose=poses[i]) if r is not None and i < len(poses) else r for i, r in enumerate(percept.rear_plane))
     obstacles = then2now.transform_points(percept.obstacles) if len(percept.obstacles) else percept.obstacles
-    cue_fit = percept.cue_fit
-    if cue_fit is not None:
-        p = cue_fit.pose
-        q = then2now.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
-        cue_fit = replace(cue_fit, pose=replace(p, x_m=q.x, y_m=q.y, yaw_rad=q.yaw, covariance=rot @ p.covariance @ rot.T))
+    cue_fit = None if percept.cue_fit is None else replace(percept.cue_fit, pose=moved(percept.cue_fit.pose))
     return replace(percept, poses=tuple(poses), obstacles=obstacles, rear_plane=rear, cue_fit=cue_fit)

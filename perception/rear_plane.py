@@ -105,6 +105,14 @@ def _to_base(pose: TrolleyPose, pts: np.ndarray) -> np.ndarray:
     return out
 
 
+def _panel_uv(pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, shrink_height: float, widen: float) -> np.ndarray | None:
+    """Pixels ``(4, 2)`` of the panel region's corners (``panel_corners``) of a trolley at
+    ``pose`` (base_link); None when a corner is behind the camera."""
+    corners = _to_base(pose, panel_corners(trolley, shrink_height, widen))
+    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
+    return uv if in_front.all() else None
+
+
 def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np.ndarray] | None:
     """RANSAC for a near-vertical plane through ``points (N, 3)``; returns its unit normal and the
     inlier mask, or None."""
@@ -182,16 +190,16 @@ def refine_on_cue(
     box = panel_box(cue, camera, trolley, cfg)
     if box is None:
         return RearPlaneResult(cue, False, "the expected panel is not in the image", 0.0, 0)
-    return _refine(depth, box, cue, camera, trolley, cfg, flip=False)
+    result = _refine(depth, box, cue, camera, trolley, cfg, flip=False)
+    return replace(result, pose=replace(result.pose, method="rear_plane_cue")) if result.used else result
 
 
 def panel_box(pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, cfg: RearPlaneConfig) -> np.ndarray | None:
     """The image box ``(4,)`` xyxy (pixels, clipped to the image) of the panel region of a trolley
     at ``pose`` (base_link): the whole panel height, ``cfg.widen`` times its width; None when a
     corner is behind the camera or the box misses the image."""
-    corners = _to_base(pose, panel_corners(trolley, 0.0, cfg.widen))
-    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
-    if not in_front.all():
+    uv = _panel_uv(pose, camera, trolley, 0.0, cfg.widen)
+    if uv is None:
         return None
     x0, y0 = np.clip(uv.min(0), 0, (camera.width, camera.height))
     x1, y1 = np.clip(uv.max(0), 0, (camera.width, camera.height))
@@ -264,9 +272,8 @@ def _refine_once(
     heading = np.array([math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)])
     if heading @ (pose.xy - cam_xy) <= 0.2 * rng_m:
         return keep(FACING_AWAY)
-    corners = _to_base(pose, panel_corners(trolley, cfg.shrink_height, cfg.widen))
-    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
-    if not in_front.all():
+    uv = _panel_uv(pose, camera, trolley, cfg.shrink_height, cfg.widen)
+    if uv is None:
         return keep("the panel is behind the camera")
     mask = np.zeros(depth.shape, np.uint8)
     cv2.fillConvexPoly(mask, np.round(uv).astype(np.int32), 1)

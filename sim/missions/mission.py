@@ -127,7 +127,8 @@ def run_mission(
                             dropped += 1
                         else:
                             try:
-                                fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=mission.wants_network(obs.t), cue=mission.panel_cue(obs.odom))
+                                detect = mission.wants_network(obs.t)
+                                fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=detect, cue=mission.panel_cue(obs.odom) if detect else None)
                                 frames += 1
                                 if "inference" in fresh.timings_ms:
                                     net_ms.append(fresh.timings_ms["total"])
