@@ -193,22 +193,33 @@ class Planner:
             st.setX(p.x)
             st.setY(p.y)
             st.setYaw(_so2(p.yaw))
-        pdef = ob.ProblemDefinition(si)
-        pdef.setStartAndGoalStates(s, g, 1e-3)
-        planner = {"rrt_connect": og.RRTConnect, "bit_star": og.BITstar, "prm_star": og.PRMstar}[self.cfg.planner](si)
-        planner.setProblemDefinition(pdef)
-        planner.setup()
         limit = time_limit_s if time_limit_s is not None else self.cfg.time_limit_s
-        status = planner.solve(limit)
-        if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
-            raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint ({status.asString()})")
-        path = pdef.getSolutionPath()
-        if self.cfg.simplify_time_s > 0:
-            og.PathSimplifier(si).simplify(path, self.cfg.simplify_time_s)
-        # the space's path length (Reeds-Shepp: along the curves; SE(2): with a yaw term) sets the
-        # number of waypoints, so they come out at about the configured spacing or closer
-        path.interpolate(max(2, math.ceil(path.length() / self.cfg.waypoint_spacing_m) + 1))
-        poses = np.array([[path.getState(i).getX(), path.getState(i).getY(), path.getState(i).getYaw()] for i in range(path.getStateCount())])
+        deadline = time.perf_counter() + limit
+        make = {"rrt_connect": og.RRTConnect, "bit_star": og.BITstar, "prm_star": og.PRMstar}[self.cfg.planner]
+        while True:
+            pdef = ob.ProblemDefinition(si)
+            pdef.setStartAndGoalStates(s, g, 1e-3)
+            planner = make(si)
+            planner.setProblemDefinition(pdef)
+            planner.setup()
+            status = planner.solve(max(deadline - time.perf_counter(), 1e-6))
+            if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+                raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint ({status.asString()})")
+            path = pdef.getSolutionPath()
+            if self.cfg.simplify_time_s > 0:
+                og.PathSimplifier(si).simplify(path, self.cfg.simplify_time_s)
+            # the space's path length (Reeds-Shepp: along the curves; SE(2): with a yaw term) sets
+            # the number of waypoints, so they come out at about the configured spacing or closer
+            path.interpolate(max(2, math.ceil(path.length() / self.cfg.waypoint_spacing_m) + 1))
+            poses = np.array([[path.getState(i).getX(), path.getState(i).getY(), path.getState(i).getYaw()] for i in range(path.getStateCount())])
+            # OMPL checks motions at discrete states (every ~2.5 cm); a waypoint between two of them
+            # can graze the margin by a few mm where shortcutting pulled the path tight (about 1 plan
+            # in 60 past a pillar with the trolley's footprint). The controller follows the
+            # waypoints, so each must clear the margin: such a plan is made again, in the time left.
+            if all(self.is_free(Pose2(*p), footprint) for p in poses):
+                break
+            if time.perf_counter() >= deadline:
+                raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint whose every waypoint clears the {margin:.2f} m margin")
         planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
         return Path(poses, planar, time.perf_counter() - t0, footprint.name)
 
