@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -91,7 +92,8 @@ class ScenarioConfig:
     """One scenario as written; the first trolley is the one the robot should dock to.
 
     ``target_yaws_deg`` repeats the scenario with the first trolley at each of these yaws (map
-    frame); ``seeds`` repeats it with seeds 0 .. seeds-1 (sensor noise, people's timing).
+    frame); ``seeds`` repeats it ``seeds`` times (``<name>_s<k>``), each run with a seed of its own
+    (:func:`scenario_seed`: sensor noise, camera mounting error, floor, people's timing).
     """
 
     name: str
@@ -150,6 +152,16 @@ class Scenario:
     max_sim_s: float
     grid: tuple[float, float, float] | None = None
     repeat_of: str | None = None  # a repeat with another seed (``--repeats``): the scenario it repeats
+
+
+def scenario_seed(suite: str, name: str) -> int:
+    """The seed of the run named ``name`` in ``suite``: a hash of the two, the same on every machine.
+
+    Each run draws its own camera mounting error, wheel and floor friction, sensor noise and people's
+    timing from it. With one seed for every run (as suites had before), every run of a suite shared
+    one mounting error, and the suite's figures measured that error, not the spread of them.
+    """
+    return zlib.crc32(f"{suite}/{name}".encode()) & 0x7FFFFFFF
 
 
 def suite_names() -> list[str]:
@@ -219,7 +231,7 @@ def _grid(suite: SuiteConfig) -> list[Scenario]:
                 variant = g.variants[(i + j + k) % len(g.variants)]
                 placement = TrolleyPlacement(Pose2Config((float(xy[0]), float(xy[1])), float(yaw)), g.state, variant)
                 scene = _scene(suite, name, g.robot_start, [placement])
-                out.append(Scenario(suite.name, name, scene, Faults(), 0, suite.max_sim_s, (float(direction), float(dist), float(yaw))))
+                out.append(Scenario(suite.name, name, scene, Faults(), scenario_seed(suite.name, name), suite.max_sim_s, (float(direction), float(dist), float(yaw))))
     return out
 
 
@@ -232,10 +244,10 @@ def _listed(suite: SuiteConfig) -> list[Scenario]:
             if yaw is not None:
                 first = trolleys[0]
                 trolleys[0] = dataclasses.replace(first, pose=Pose2Config(first.pose.xy_m, float(yaw)))
-            for seed in range(sc.seeds):
-                name = sc.name + (f"_yaw{yaw:03.0f}" if yaw is not None else "") + (f"_s{seed}" if sc.seeds > 1 else "")
+            for k in range(sc.seeds):
+                name = sc.name + (f"_yaw{yaw:03.0f}" if yaw is not None else "") + (f"_s{k}" if sc.seeds > 1 else "")
                 scene = _scene(suite, name, sc.robot_start, trolleys, sc.people, sc.pillars)
-                out.append(Scenario(suite.name, name, scene, sc.faults, seed, suite.max_sim_s))
+                out.append(Scenario(suite.name, name, scene, sc.faults, scenario_seed(suite.name, name), suite.max_sim_s))
     return out
 
 

@@ -57,7 +57,7 @@ class SimRobot:
         joints = joint_indices(client, body)
         self.left, self.right = joints["left_wheel_joint"], joints["right_wheel_joint"]
         self.lift, self.reach = joints["lift_joint"], joints["reach_joint"]
-        self.fingers = (joints["finger_left_joint"], joints["finger_right_joint"])
+        self.fingers = (joints["finger_upper_joint"], joints["finger_lower_joint"])
         self.camera_link = joints["camera_joint"]
         self.grasp_link = joints["grasp_point_joint"]
         # commanded twist after rate limiting

@@ -14,7 +14,7 @@ from trolleybot.frames import Pose2, transform_points, yaw_from_rotation
 from trolleybot.settings import TrolleyConfig
 from trolleybot.sim.twin.bullet import base_frame, joint_indices, load_urdf_text
 from trolleybot.sim.twin.trolley_build import TrolleyBuild
-from trolleybot.sim.twin.urdf import GRASP_BAR_MASS_KG, Shape, trolley_urdf
+from trolleybot.sim.twin.urdf import FINGER_WIDTH_M, GRASP_BAR_MASS_KG, Shape, trolley_urdf
 
 LUGGAGE_COLOURS = (
     (0.10, 0.10, 0.12, 1.0),
@@ -114,6 +114,22 @@ class SimTrolley:
     def frame(self) -> np.ndarray:
         """``(4, 4)`` trolley frame in world."""
         return base_frame(self.client, self.body)
+
+    def grip_distance(self, point: np.ndarray) -> float:
+        """Distance (m) from ``point`` (3,) (world) to where a gripper can close on the grasp bar.
+
+        The bar is a tube across the trolley (along its y axis, ``2 * handle_half_width_m`` long,
+        centred on ``grasp_feature_m``); fingers closing around it hold wherever along it they
+        land, as long as their width stays on the tube. So this is the distance to the bar's axis
+        segment shortened by half a finger at each end, not to its centre: a grip 1 cm left of the
+        centre sits on the tube as well as one on it.
+        """
+        local = transform_points(np.linalg.inv(self.frame()), np.asarray(point, float)[None])[0]
+        centre = np.asarray(self.build.grasp_feature_m, float)
+        half = max(self.build.handle_half_width_m - FINGER_WIDTH_M / 2, 0.0)
+        offset = local - centre
+        offset[1] = max(abs(offset[1]) - half, 0.0)
+        return float(np.linalg.norm(offset))
 
     def truth(self) -> TrolleyTruth:
         frame = self.frame()

@@ -358,11 +358,12 @@ class Twin:
             ep.grasp = "closing"
         if ep.grasp != "closing" or ep.robot.joint_states().gripper_m > ep.robot.targets.gripper_m + 0.002:
             return
-        # Fingers closed: the grasp holds only on a trolley's grasp feature within tolerance.
+        # Fingers closed: the grasp holds only on a trolley's grasp bar, the tip within tolerance
+        # of the bar's axis and on its length.
         tip = ep.robot.grasp_point()
         best, best_d = None, math.inf
         for t in ep.trolleys:
-            d = float(np.linalg.norm(t.truth().grasp_feature_in_world - tip))
+            d = t.grip_distance(tip)
             if d < best_d:
                 best, best_d = t, d
         if best is None or best_d > m.grasp_tolerance_m:

@@ -100,6 +100,9 @@ def joint(
     return text + "</joint>"
 
 
+FINGER_WIDTH_M = 0.03  # of the gripper's jaws, across the robot (along the grasp bar)
+
+
 def robot_urdf(cfg: RobotConfig) -> str:
     """URDF of the collection robot. base_link sits on the floor at the centre of the axle."""
     b, w, c, m = cfg.base, cfg.wheels, cfg.casters, cfg.manipulator
@@ -148,12 +151,14 @@ def robot_urdf(cfg: RobotConfig) -> str:
     parts.append(joint("lift_joint", "prismatic", "base_link", "lift_carriage", (front, 0.0, 0.0), (0, 0, 1), (lift_lo, lift_hi), damping=5.0))
     parts.append(link("reach_arm", [Shape("box", (arm_len, 0.05, 0.04), (-arm_len / 2, 0.0, 0.0), rgba=grey)], 0.5))
     parts.append(joint("reach_joint", "prismatic", "lift_carriage", "reach_arm", (0.0, 0.0, 0.0), (1, 0, 0), (reach_lo, reach_hi), damping=5.0))
-    finger = Shape("box", (m.finger_length_m, 0.01, 0.03), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark)
+    # Two jaws close from above and below around the grasp bar, a tube across the trolley: they
+    # hold wherever along the tube they land (the twin's grasp test is the distance to its axis).
+    finger = Shape("box", (m.finger_length_m, FINGER_WIDTH_M, 0.01), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark)
     gap = m.gripper_open_m
-    for side, sign in (("left", 1.0), ("right", -1.0)):
+    for side, sign in (("upper", 1.0), ("lower", -1.0)):
         parts.append(link(f"finger_{side}", [finger], 0.05))
         parts.append(
-            joint(f"finger_{side}_joint", "prismatic", "reach_arm", f"finger_{side}", (0.0, 0.0, 0.0), (0, sign, 0), (0.0, gap / 2), damping=1.0)
+            joint(f"finger_{side}_joint", "prismatic", "reach_arm", f"finger_{side}", (0.0, 0.0, 0.0), (0, 0, sign), (0.0, gap / 2), damping=1.0)
         )
     parts.append(link("grasp_point", [], 0.01))
     parts.append(joint("grasp_point_joint", "fixed", "reach_arm", "grasp_point", (m.finger_length_m, 0.0, 0.0)))

@@ -33,10 +33,10 @@ def overfit(tiny_dataset):
     split = full.subset(ok[:8])
     model = build_model("umcp", HW)
     loss_fn = UMCPLoss(model)
-    opt = torch.optim.AdamW(model.parameters(), lr=3e-3, weight_decay=0.0)
+    opt = torch.optim.AdamW(model.parameters(), lr=4e-3, weight_decay=0.0)
     batch = make_batch(split, np.arange(len(split)), TargetSpec("observation", "kl", 3.0), None)
     losses = []
-    for _ in range(120):
+    for _ in range(70):
         model.train()
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=resolve_bf16(None)):
             out = model(batch["images"])
@@ -45,7 +45,7 @@ def overfit(tiny_dataset):
         loss.backward()
         opt.step()
         losses.append(float(loss.detach()))
-    # 120 steps are too few for BN running averages: recompute them on the batch
+    # 70 steps are too few for BN running averages: recompute them on the batch
     for m in model.modules():
         if isinstance(m, torch.nn.BatchNorm2d):
             m.reset_running_stats()

@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from trolleybot.cli import main
@@ -20,7 +21,7 @@ from trolleybot.settings import load_planning, load_scene, load_trolley
 from trolleybot.sim.suites.provenance import ProvenanceMismatch, current, scenario_hash
 from trolleybot.sim.suites.report import reason_key, summarise, wilson_interval, write_report
 from trolleybot.sim.suites.runner import RESULT, _reason, load_results, repeated, result_from_report, result_problem, run_suite, select
-from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, suite_names
+from trolleybot.sim.suites.scenarios import expand, keypoints_in_view, load_suite, scenario_seed, suite_names
 
 SUITES = ["clutter", "faults", "occlusion", "paper_grid"]
 
@@ -87,13 +88,25 @@ def test_keypoints_in_view_ahead_behind_and_beside():
     assert keypoints_in_view(robot, Pose2(0.0, 5.0, 0.0)) == 0
 
 
+def test_every_run_of_every_suite_draws_a_seed_of_its_own_the_same_on_every_machine():
+    from trolleybot.sim.twin.realism import load_realism, mount_error
+
+    runs = [sc for name in suite_names() for sc in expand(load_suite(name))]
+    assert len({sc.seed for sc in runs}) == len(runs)
+    assert scenario_seed("faults", "odometry_drift_left_yaw120") == 1475589622  # crc32, not Python's salted hash()
+    # so each run has its own camera mounting error, not one shared by the whole suite
+    mount = load_realism("d435i").mount_error
+    offsets = [mount_error(mount, sc.seed)[:3, 3] for sc in runs[:20]]
+    assert len({tuple(np.round(o, 6)) for o in offsets}) == 20
+
+
 def test_listed_scenarios_repeat_over_target_yaws_and_seeds():
     occ = expand(load_suite("occlusion"))
     walking = [s for s in occ if s.name.startswith("walking_across_")]
     assert [s.scene.trolleys[0].pose.yaw_deg for s in walking] == [0, 60, 120, 180, 240, 300]
     clutter = expand(load_suite("clutter"))
     pair = [s for s in clutter if s.name.startswith("pair_side_by_side_s")]
-    assert [s.seed for s in pair] == [0, 1]
+    assert [s.seed for s in pair] == [scenario_seed("clutter", "pair_side_by_side_s0"), scenario_seed("clutter", "pair_side_by_side_s1")]
     faults = {s.name: s for s in expand(load_suite("faults"))}
     assert faults["odometry_drift_right_yaw000"].faults.odometry_scale == (1.0, 1.02)
     assert faults["nudged_trolley_yaw120"].faults.nudge.dyaw_deg == 25.0

@@ -209,9 +209,10 @@ def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
     """Dock the robot behind a trolley (placed by ground truth), grasp, pull it, release."""
     m = twin.robot_cfg.manipulator
     trolley_x, gz, reach = _docking_geometry(twin)
-    # short of the bar: overshooting it drives the arm into the bar (a collision, tested below)
-    for offset, expect in ((0.0, "holding"), (-(m.grasp_tolerance_m + 0.02), "refused")):
-        twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+    # short of the bar: overshooting it drives the arm into the bar (a collision, tested below);
+    # 4 cm left of the bar's centre is still on the bar, a tube across the trolley
+    for offset, across, expect in ((0.0, 0.0, "holding"), (0.0, 0.04, "holding"), (-(m.grasp_tolerance_m + 0.02), 0.0, "refused")):
+        twin.reset(0, scene_with(trolleys=[(trolley_x, across, 0.0)]))
         obs = twin.step(Command(joints=JointTargets(gz, reach + offset, m.gripper_open_m)))
         for _ in range(60):
             obs = twin.step(Command())
@@ -238,6 +239,25 @@ def test_grasp_holds_within_tolerance_and_is_refused_outside(twin):
             assert twin.truth().held_trolley is None
             assert moved < 0.02
     assert twin.truth().collisions == ()
+
+
+def test_the_grip_distance_is_to_the_bar_s_axis_on_its_length_not_to_its_centre(twin):
+    from trolleybot.sim.twin.urdf import FINGER_WIDTH_M
+
+    twin.reset(0, scene_with(trolleys=[(2.0, 1.0, 90.0)]))
+    trolley = twin._episode().trolleys[0]
+    frame = trolley.frame()
+    bar = np.array(twin.trolley_cfg.grasp_feature_m)
+    end = twin.trolley_cfg.handle_half_width_m - FINGER_WIDTH_M / 2  # the fingers' width stays on the tube
+
+    def world(dx, dy, dz):
+        return (frame @ np.r_[bar + (dx, dy, dz), 1.0])[:3]
+
+    assert trolley.grip_distance(world(0.0, 0.0, 0.0)) == pytest.approx(0.0, abs=1e-6)
+    assert trolley.grip_distance(world(0.0, 0.1, 0.0)) == pytest.approx(0.0, abs=1e-6)
+    assert trolley.grip_distance(world(0.01, -0.2, 0.0)) == pytest.approx(0.01, abs=1e-6)
+    assert trolley.grip_distance(world(0.0, end + 0.03, 0.0)) == pytest.approx(0.03, abs=1e-6)
+    assert trolley.grip_distance(world(0.0, 0.0, -0.02)) == pytest.approx(0.02, abs=1e-6)
 
 
 def test_an_arm_driven_into_the_grasp_bar_is_a_manipulator_collision(twin):
