@@ -202,11 +202,14 @@ class WorldModel:
                     near, best = tr, d
         return near
 
-    def trolley_obstacles(self, target_id: int | None, with_target: bool, held_at: Pose2 | None) -> tuple[list[Rect | Disc], list[Pose2]]:
+    def trolley_obstacles(self, target_id: int | None, with_target: bool, held_at: Pose2 | None, clear_of: np.ndarray | None = None, clear_m: float = 0.0) -> tuple[list[Rect | Disc], list[Pose2]]:
         """Tracked and delivered trolleys as obstacles (grown by their uncertainty), and their poses.
 
         The target is left out unless ``with_target`` (its pose is still returned: its depth
-        points are the trolley's); so is the trolley held by the robot at ``held_at``."""
+        points are the trolley's); so is the trolley held by the robot at ``held_at``.
+        ``clear_of`` (N, 2) (map) are points no trolley can cover: the robot's own footprint where
+        it stands. A track's growth stops ``clear_m`` short of them (see :func:`_growth_clear_of`).
+        """
         obstacles: list[Rect | Disc] = []
         rects = []
         held = held_at.compose(Pose2(self.held_x_m, 0.0, 0.0)) if held_at is not None else None
@@ -223,6 +226,8 @@ class WorldModel:
             # a trolley is where the track says within its uncertainty: keep clear of all of it
             sigma = math.sqrt(float(np.linalg.eigvalsh(tr.covariance[:2, :2]).max()))
             grow = float(np.clip(2.0 * sigma, self.cfg.trolley_inflate_m[0], self.cfg.trolley_inflate_m[1]))
+            if clear_of is not None and len(clear_of):
+                grow = _growth_clear_of(p, self.trolley_cfg.length_m, self.trolley_cfg.width_m, grow, clear_of, clear_m)
             label = f"tracked trolley {tr.id} at ({p.x:.2f}, {p.y:.2f}) +- {grow:.2f} m"
             obstacles.append(Rect(p, self.trolley_cfg.length_m + 2 * grow, self.trolley_cfg.width_m + 2 * grow, label))
         for k, d in enumerate(self.delivered):
@@ -257,10 +262,10 @@ class WorldModel:
         or at ``also``): people, mostly."""
         return self.unexplained(self.remembered_points(), self.trolley_obstacles(target_id, True, held_at)[1] + list(also), held_at)
 
-    def planning_map(self, target_id: int | None, with_target: bool, held_at: Pose2 | None) -> WorldMap:
+    def planning_map(self, target_id: int | None, with_target: bool, held_at: Pose2 | None, clear_of: np.ndarray | None = None, clear_m: float = 0.0) -> WorldMap:
         """The map plus trolleys from the tracker and the remembered depth obstacles (one disc
-        per memory cell)."""
-        obstacles, rects = self.trolley_obstacles(target_id, with_target, held_at)
+        per memory cell); ``clear_of`` and ``clear_m`` as in :meth:`trolley_obstacles`."""
+        obstacles, rects = self.trolley_obstacles(target_id, with_target, held_at, clear_of, clear_m)
         pts = self.unexplained(self.remembered_points(), rects, held_at)
         cell = self.cfg.memory.cell_m
         cells = np.unique(np.round(pts / cell).astype(int), axis=0) * cell if len(pts) else np.zeros((0, 2))
@@ -291,3 +296,27 @@ class WorldModel:
         fix = result.map_from_odom.compose(self.start.inverse())
         self.start = result.map_from_odom
         return fix
+
+
+def _growth_clear_of(pose: Pose2, length_m: float, width_m: float, grow_m: float, points: np.ndarray, clear_m: float) -> float:
+    """The largest growth (m), at most ``grow_m``, of the trolley box at ``pose`` that stays more
+    than ``clear_m`` from ``points`` (N, 2), all in the map.
+
+    The growth stands for where the trolley may be, not where it is; the robot standing at
+    ``points`` untouched says it is not there. Without this cut a start inside only the grown part
+    of a box (the robot beside a trolley whose estimate is loose, ``+- 0.45 m`` at most) left every
+    plan "start occupied". Where the points come within ``clear_m`` of the box itself, no growth
+    clears them and the full one is kept: the estimate is off, and the robot steps away
+    (``behaviour/tasks/wait.py``).
+    """
+
+    def clears(g: float) -> bool:
+        return bool(Rect(pose, length_m + 2 * g, width_m + 2 * g).distance(points).min() > clear_m)
+
+    if clears(grow_m) or not clears(0.0):
+        return grow_m
+    lo, hi = 0.0, grow_m  # clears(lo), not clears(hi)
+    for _ in range(12):  # to grow_m / 4096: well under a millimetre
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if clears(mid) else (lo, mid)
+    return lo

@@ -41,11 +41,12 @@ class Plan(Task):
             slot = ctx.slots[ctx.slots_used]
             goal = release_pose(slot, ctx.robot_cfg, ctx.trolley_cfg, ctx.plan_cfg)
             finish = slot.inverse().compose(corral_entry(ctx.scene)).x * -1 + ctx.cfg.corral_run_in_m
-            planner = ctx.planner(ctx.world.planning_map(ctx.target_id, False, ctx.held_at()))
             footprint = transport_footprint(ctx.robot_cfg, ctx.trolley_cfg, ctx.plan_cfg.dock_gap_m)
+            planner = ctx.planner(ctx.world.planning_map(ctx.target_id, False, ctx.held_at(), footprint.in_map(pose), self._clear_m(ctx)))
             path = planner.plan(pose, goal, footprint, straight_finish_m=finish, turning_radius_m=ctx.cfg.transport_turning_radius_m)
             return time_parameterise(path.poses, ctx.cfg.transport_limits, ctx.dt), goal
-        planner = ctx.planner(ctx.world.planning_map(ctx.target_id, True, ctx.held_at()))
+        # no trolley stands where the robot stands: the tracks' uncertainty boxes stop short of it
+        planner = ctx.planner(ctx.world.planning_map(ctx.target_id, True, ctx.held_at(), robot_footprint(ctx.robot_cfg).in_map(pose), self._clear_m(ctx)))
         try:
             path, goal = self._plan_to_staging(ctx, planner, pose, ctx.target)
         except GoalOccupied:
@@ -61,6 +62,12 @@ class Plan(Task):
             path, goal = self._plan_to_staging(ctx, planner, pose, flipped)
             ctx.target = flipped
         return time_parameterise(path.poses, ctx.cfg.approach_limits, ctx.dt), goal
+
+    @staticmethod
+    def _clear_m(ctx: MissionContext) -> float:
+        """How far a track's growth stays from the robot: the planning margin, and a cell of the
+        map's distance field, whose grid reads distances up to a cell short."""
+        return ctx.plan_cfg.clearance_margin_m + ctx.world.static_map.cfg.resolution_m
 
     @staticmethod
     def _plan_to_staging(ctx: MissionContext, planner: Planner, pose: Pose2, trolley: Pose2):

@@ -11,6 +11,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from trolleybot.behaviour.executive import MissionExecutive, RobotCommand, RobotState
 from trolleybot.behaviour.state_machine import State
@@ -19,12 +20,14 @@ from trolleybot.behaviour.tasks.context import MissionContext, TrolleyOutcome
 from trolleybot.behaviour.tasks.dock import Dock
 from trolleybot.behaviour.tasks.grasp import Grasp, GraspPhase
 from trolleybot.behaviour.tasks.observe import Observe
+from trolleybot.behaviour.tasks.plan import Plan
 from trolleybot.behaviour.tasks.refine import Refine
 from trolleybot.behaviour.tasks.release import Release
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
 from trolleybot.perception.rear_plane import RearPlaneResult
+from trolleybot.planning.footprint import robot_footprint
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
 
 ROBOT, TROLLEY, PLANNING = load_robot(), load_trolley(), load_planning()
@@ -79,6 +82,43 @@ def _confirmed_trolleys(ctx: MissionContext, trolleys: list[tuple[Pose2, float]]
         poses.append(TrolleyPose(seen.x, seen.y, seen.yaw, np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, score))
     for k in range(3):
         ctx.world.tracker.update(0.1 * k, poses, ctx.world.start.inverse().compose(START))
+
+
+# -- plan --------------------------------------------------------------------------------------
+
+
+def _loose_neighbour(ctx: MissionContext, at: Pose2) -> None:
+    """The target at ``TROLLEY_AT`` tracked tightly, and a trolley at ``at`` (map) whose track is
+    loose (keypoint poses +- 0.4 m, as from close by with the wheels out of view)."""
+    tight, loose = np.diag([0.05**2, 0.05**2, 0.01]), np.diag([0.4**2, 0.4**2, 0.05])
+    poses = [TrolleyPose(*START.inverse().compose(p).as_array(), cov, "umcp", 6, 0.9) for p, cov in ((TROLLEY_AT, tight), (at, loose))]
+    for k in range(3):
+        ctx.world.tracker.update(0.1 * k, poses, ctx.world.start.inverse().compose(START))
+    ctx.target = TROLLEY_AT
+    ctx.target_track()
+
+
+@pytest.mark.parametrize("gap_m, planned", [(0.2, True), (0.05, False)])
+def test_a_start_inside_only_a_loose_estimate_s_growth_is_planned_from_one_on_its_box_is_not(gap_m, planned):
+    """The robot stands ``gap_m`` beside a neighbour whose track grows it by up to 0.45 m: the
+    robot's own body says the trolley is not there, so the growth stops short of the robot; closer
+    than the planning margin (0.12 m) to the box itself, the estimate is off: step away instead."""
+    neighbour = Pose2(-2.0, 1.5, 0.0)
+    robot = Pose2(-2.0, neighbour.y - TROLLEY.width_m / 2 - gap_m - ROBOT.base.width_m / 2, 0.0)
+    ctx = _context(State.PLAN)
+    _loose_neighbour(ctx, neighbour)
+    fp = robot_footprint(ROBOT)
+    grown = ctx.planner(ctx.world.planning_map(ctx.target_id, True, None))
+    assert not grown.is_free(robot, fp)  # the full growth takes in the robot (what used to stop every plan)
+    events = _Robot(ctx, robot).run(Plan(), 1)
+    if planned:
+        assert [e[1] for e in events] == ["planned"], events
+        cut = ctx.planner(ctx.world.planning_map(ctx.target_id, True, None, fp.in_map(robot), Plan._clear_m(ctx)))
+        # the growth is cut on the robot's account only: the box still covers the neighbour's own footprint and more
+        assert cut.is_free(robot, fp) and not cut.is_free(neighbour.compose(Pose2(0.0, -TROLLEY.width_m / 2 - 0.1, 0.0)), fp)
+    else:
+        assert [e[1] for e in events] == ["no_path"] and "start" in events[0][2]
+        assert ctx.step_away_from is not None
 
 
 # -- observe -----------------------------------------------------------------------------------
