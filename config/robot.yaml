@@ -22,6 +22,14 @@ limits:
   alpha_max_rad_s2: 2.5
 odometry:
   wheel_sigma_m_per_sqrt_m: 0.002
+# The camera IMU's yaw rate. BMI055 datasheet: noise 0.014 deg/s/sqrt(Hz), zero-rate offset up to
+# +-1 deg/s (the robot estimates it standing still), offset drift ~0.015 deg/s per kelvin, and
+# sensitivity +-1 % before the IMU calibration the camera stores (a few tenths of a percent after).
+gyro:
+  noise_rad_s_per_sqrt_hz: 2.4e-4
+  bias_rad_s: 0.0175
+  bias_walk_rad_s_per_sqrt_s: 3.0e-5
+  scale_error: 0.003
 camera_mount:      # RealSense D435i-like, at 0.57 m, level
   x_m: 0.20
   y_m: 0.0

@@ -179,8 +179,9 @@ def _signal_group(proc: subprocess.Popen, sig: int) -> None:
 
 
 def node_graph(twin: bool, scene: str = "default", autostart: bool = False, model: str = "", params_file: str | None = None, live_port: int | None = None) -> list[ProcessSpec]:
-    """The trolleybot node graph: perception and mission, the twin bridge with ``twin``, and with
-    ``live_port`` the Foxglove live view serving the graph on that port.
+    """The trolleybot node graph: odometry (wheels and gyro), perception and mission, the twin
+    bridge with ``twin``, and with ``live_port`` the Foxglove live view serving the graph on that
+    port.
 
     Every node reads ``params_file`` (``--ros-args --params-file``; default the shipped
     ``config/ros/params.yaml``), then ``scene``, ``autostart`` and ``model`` on top of it. Every
@@ -206,6 +207,7 @@ def node_graph(twin: bool, scene: str = "default", autostart: bool = False, mode
     specs = []
     if twin:
         specs.append(node("twin_bridge", "trolleybot.sim.twin.node", f"scene:={scene}"))
+    specs.append(node("odometry", "trolleybot.planning.odometry.node"))  # wheel/odom and imu -> odom
     specs.append(node("perception", "trolleybot.perception.node", *((f"model:={model}",) if model else ())))
     specs.append(node("mission", "trolleybot.behaviour.node", f"scene:={scene}", f"autostart:={'true' if autostart else 'false'}"))
     if live_port is not None:

@@ -81,6 +81,21 @@ class OdometryConfig:
 
 
 @dataclass(frozen=True)
+class GyroConfig:
+    """The yaw-rate gyro of the camera's IMU (a D435i carries a Bosch BMI055).
+
+    Each run draws a zero-rate offset within ``bias_rad_s`` and a scale error within
+    ``scale_error``; the offset then wanders as a random walk. The robot does not know them: it
+    estimates the offset while it stands still (``control/odometry_fusion.py``).
+    """
+
+    noise_rad_s_per_sqrt_hz: float = quantity("rad/s/sqrt(Hz)", ge=0)
+    bias_rad_s: float = quantity("rad/s", ge=0)
+    bias_walk_rad_s_per_sqrt_s: float = quantity("rad/s/sqrt(s)", ge=0)
+    scale_error: float = quantity("1", ge=0, le=0.1)
+
+
+@dataclass(frozen=True)
 class CameraMount:
     """Pose of camera_link in base_link (x forward, z up); pitch positive looks down."""
 
@@ -126,6 +141,7 @@ class RobotConfig:
     casters: CasterConfig
     limits: DriveLimits
     odometry: OdometryConfig
+    gyro: GyroConfig
     camera_mount: CameraMount
     manipulator: ManipulatorConfig
 

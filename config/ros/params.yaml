@@ -12,6 +12,9 @@ twin_bridge:
     max_real_time_factor: 1.0     # lockstep never faster than this times real time (0: unbounded)
     autostart: true               # configure and activate at start
     realism: d435i                # how kind the twin is (config/realism.yaml): ideal | d435i
+odometry:
+  ros__parameters:
+    use_gyro: true                # heading from the camera IMU's gyro (config/odometry.yaml); false: from the wheels
 perception:
   ros__parameters:
     model: ""                     # ONNX model with its card beside it; "": the shipped models/umcp.onnx

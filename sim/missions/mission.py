@@ -26,6 +26,7 @@ from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detector, ImageError, default_model
 from trolleybot.perception.perceive import annotate, to_json
 from trolleybot.perception.pipeline import Percept, Perception
+from trolleybot.planning.odometry import WheelGyroOdometry, load_odometry
 from trolleybot.planning.planner import seed_planners
 from trolleybot.planning.poses import dock_pose, slot_holding
 from trolleybot.report import report_header, write_image, write_json
@@ -93,6 +94,8 @@ def run_mission(
     seed_planners(seed)
     with Twin(realism=realism) as twin:
         obs = twin.reset(seed, scene)
+        odometry = WheelGyroOdometry(load_odometry())  # the robot's odometry: wheel travel, the gyro's heading
+        odom = odometry.update(obs.t, obs.odom, obs.odom_twist, obs.gyro_z)
         in_flight = PerceptQueue(twin.realism.perception_latency_s)
         to_motors = CommandQueue(twin.realism.command_latency_steps, Command(0.0, 0.0))
         if faults.odometry_scale != (1.0, 1.0):
@@ -128,20 +131,20 @@ def run_mission(
                         else:
                             try:
                                 detect = mission.wants_network(obs.t)
-                                fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=detect, cue=mission.panel_cue(obs.odom) if detect else None)
+                                fresh = perception.process(obs.t, obs.image.rgb, obs.image.depth, detect=detect, cue=mission.panel_cue(odom) if detect else None)
                                 frames += 1
                                 if "inference" in fresh.timings_ms:
                                     net_ms.append(fresh.timings_ms["total"])
                                 shown = fresh
                                 if fresh.network:
                                     net_frame, net_percept = obs.image, fresh  # what a snapshot shows: a frame and what the network saw in it
-                                in_flight.push(fresh, obs.odom)
+                                in_flight.push(fresh, odom)
                             except ImageError as e:  # a bad frame is skipped and counted, never acted on
                                 rejected += 1
                                 print(f"\nmission: frame at t={obs.t:.2f} s rejected: {e}", file=sys.stderr)
-                    percept = in_flight.pop(obs.t, obs.odom)
+                    percept = in_flight.pop(obs.t, odom)
                     j = obs.joints
-                    robot = RobotState(obs.t, obs.odom, obs.odom_twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
+                    robot = RobotState(obs.t, odom, odometry.twist, (j.lift_m, j.reach_m, j.gripper_m), obs.grasp)
                     t_step = time.perf_counter()
                     cmd = mission.step(robot, percept)
                     step_ms.append((1e3 * (time.perf_counter() - t_step), percept is not None))
@@ -157,19 +160,20 @@ def run_mission(
                     twin.camera_enabled = mission.wants_frames()  # the twin renders only frames of use
                     frame = obs.image
                     obs = twin.step(to_motors.pass_on(Command(cmd.v, cmd.omega, joints)))
+                    odom = odometry.update(obs.t, obs.odom, obs.odom_twist, obs.gyro_z)
                     truth = twin.truth()
                     if viewer is not None:
-                        viewer.publish(obs.t, frame.rgb if frame is not None else None, shown if shown is not None and shown.network else None, truth, seen, mission.pose_in_map(obs.odom))
+                        viewer.publish(obs.t, frame.rgb if frame is not None else None, shown if shown is not None and shown.network else None, truth, seen, mission.pose_in_map(odom))
                     if recorder is not None:
                         recorder.ground_truth(obs.t, truth.robot)
                     gt_path.append(truth.robot.as_array())
-                    odom_path.append(start.compose(obs.odom).as_array())
+                    odom_path.append(start.compose(odom).as_array())
                     for i, p in enumerate(truth.people):
                         people_paths[i].append((p.x, p.y))
                     inject(twin, seen, faults, fs, obs.t)
                     # events of this step: progress line, records, snapshots
                     for ev in seen.events[seen_events:]:
-                        err = truth.robot.inverse().compose(mission.pose_in_map(obs.odom))
+                        err = truth.robot.inverse().compose(mission.pose_in_map(odom))
                         localisation_error.append({"t": round(ev.t, 2), "event": ev.event, "position_m": round(math.hypot(err.x, err.y), 3), "yaw_deg": round(math.degrees(err.yaw), 2)})
                         if recorder is not None:
                             recorder.event(ev.t, ev.as_dict())
@@ -248,6 +252,7 @@ def run_mission(
             "collisions": [{"t": c.t, "kind": c.kind, "body": c.body, "point_m": list(c.point_m), "mover": c.mover} for c in truth.collisions],
             "odometry_error_m": math.hypot(*(np.array(odom_path[-1][:2]) - np.array(gt_path[-1][:2]))) if gt_path else 0.0,
             "odometry_yaw_error_deg": abs(math.degrees(math.atan2(math.sin(odom_path[-1][2] - gt_path[-1][2]), math.cos(odom_path[-1][2] - gt_path[-1][2])))) if gt_path else 0.0,
+            "gyro_offset_deg_s": round(math.degrees(odometry.offset_rad_s), 4) if odometry.offset_known else None,  # as the robot last took it, standing
             "sim_time_s": obs.t,
             "wall_time_s": wall,
             "perception": {

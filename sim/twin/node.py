@@ -1,21 +1,23 @@
 """``twin_bridge``: the digital twin as a robot on ROS 2 (lifecycle node).
 
 Publishes what the robot's drivers would: colour and aligned depth images with their
-camera_info (sensor QoS), wheel odometry, joint states and the grasp switch; takes body twists on
-``cmd_vel`` and manipulator targets. Frames follow DESIGN.md section 4 (``odom -> base_link``;
-images in ``camera_color_optical_frame``); stamps are sim time.
+camera_info (sensor QoS), wheel odometry, the camera IMU's yaw rate, joint states and the grasp
+switch; takes body twists on ``cmd_vel`` and manipulator targets. The ``odometry`` node
+(``planning/odometry/node.py``) fuses the wheels with the gyro into ``odom`` and
+``odom -> base_link``, as on the robot. Frames follow DESIGN.md section 4 (images in
+``camera_color_optical_frame``); stamps are sim time.
 
 Stepping: in ``lockstep`` mode (the default, for tests and missions on a busy machine) the twin
 advances one control period when the ``cmd_vel`` answering the latest odometry arrives (its
-stamp echoes that odometry's), or after ``command_timeout_s`` of wall time without one, with a
+stamp echoes that wheel odometry's, which the fused ``odom`` carries on), or after ``command_timeout_s`` of wall time without one, with a
 zero twist: a missing controller stops the robot; and never faster than
 ``max_real_time_factor`` times real time, so perception's latency in sim time stays what it is on
 the robot. In ``realtime`` mode it steps on a wall-clock
 timer at the control rate, with the last command (zeroed after the timeout).
 
 Topics (see README for the table): ``camera/color/image_raw``, ``camera/color/camera_info``,
-``camera/aligned_depth_to_color/image_raw``, ``odom``, ``joint_states``,
-``manipulator/grasp_state`` out, and ``odom -> base_link`` on ``/tf`` (a base driver's job);
+``camera/aligned_depth_to_color/image_raw``, ``wheel/odom``, ``imu``, ``joint_states``,
+``manipulator/grasp_state`` out;
 for viewers only, the twin's ground truth: ``twin/truth/pose`` (the robot, PoseStamped in map)
 and ``twin/truth/markers`` (trolleys, people and robot), each camera frame; no robot node reads them;
 ``cmd_vel`` (TwistStamped), ``manipulator/command`` (JointState: lift, reach, gripper positions)
@@ -33,13 +35,12 @@ from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
-from sensor_msgs.msg import CameraInfo, Image, JointState
+from sensor_msgs.msg import CameraInfo, Image, Imu, JointState
 from std_msgs.msg import String
-from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
 from trolleybot.config import ConfigError
-from trolleybot.node import BASE, MAP, ODOM, TF_QOS, marker, pose_msg, spin, tf_message, transform
+from trolleybot.node import BASE, MAP, marker, pose_msg, spin
 from trolleybot.perception.image_wire import encode_colour, encode_depth
 from trolleybot.settings import load_mission
 from trolleybot.sim.twin.robot import JointTargets
@@ -105,8 +106,8 @@ class TwinBridge(LifecycleNode):
         self.pub_rgb = self.create_lifecycle_publisher(Image, "camera/color/image_raw", qos_profile_sensor_data)
         self.pub_info = self.create_lifecycle_publisher(CameraInfo, "camera/color/camera_info", qos_profile_sensor_data)
         self.pub_depth = self.create_lifecycle_publisher(Image, "camera/aligned_depth_to_color/image_raw", qos_profile_sensor_data)
-        self.pub_odom = self.create_lifecycle_publisher(Odometry, "odom", 10)
-        self.pub_tf = self.create_lifecycle_publisher(TFMessage, "/tf", TF_QOS)
+        self.pub_odom = self.create_lifecycle_publisher(Odometry, "wheel/odom", 10)
+        self.pub_imu = self.create_lifecycle_publisher(Imu, "imu", 50)
         self.pub_joints = self.create_lifecycle_publisher(JointState, "joint_states", 10)
         self.pub_grasp = self.create_lifecycle_publisher(String, "manipulator/grasp_state", 10)
         self.pub_diag = self.create_lifecycle_publisher(DiagnosticArray, "diagnostics", 10)
@@ -204,14 +205,18 @@ class TwinBridge(LifecycleNode):
         js.header.stamp = head
         self.pub_joints.publish(js)
         self.pub_grasp.publish(String(data=obs.grasp))
+        imu = Imu()
+        imu.header.stamp, imu.header.frame_id = head, BASE
+        imu.angular_velocity.z = obs.gyro_z
+        imu.orientation_covariance[0] = -1.0  # no orientation estimate (REP-145)
+        self.pub_imu.publish(imu)
         odom = Odometry()
         odom.header.stamp, odom.header.frame_id, odom.child_frame_id = head, "odom", "base_link"
         odom.pose.pose.position.x, odom.pose.pose.position.y = obs.odom.x, obs.odom.y
         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(obs.odom.yaw / 2), math.cos(obs.odom.yaw / 2)
         odom.twist.twist.linear.x, odom.twist.twist.angular.z = obs.odom_twist
         self._published_t = t
-        self.pub_tf.publish(tf_message(transform(ODOM, BASE, obs.odom, head)))
-        self.pub_odom.publish(odom)  # last: a controller answering it finds the frames already out
+        self.pub_odom.publish(odom)  # last: the odometry node fuses it with the IMU message before it
         if len(self._step_ms) >= 100:
             self._diagnose(head)
 

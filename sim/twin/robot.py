@@ -64,6 +64,12 @@ class SimRobot:
         self.v = 0.0
         self.omega = 0.0
         self.targets = JointTargets(cfg.manipulator.lift_range_m[0], cfg.manipulator.reach_range_m[0], cfg.manipulator.gripper_open_m)
+        # the gyro's own generator: its offset and scale for the run, then its noise
+        g = cfg.gyro
+        self._gyro_rng = np.random.default_rng(rng.integers(2**63))
+        self.gyro_bias = float(self._gyro_rng.uniform(-g.bias_rad_s, g.bias_rad_s))
+        self.gyro_scale = 1.0 + float(self._gyro_rng.uniform(-g.scale_error, g.scale_error))
+        self.gyro_z = 0.0
         self._setup_dynamics()
         self.reset_odometry()
         for j in (self.lift, self.reach, *self.fingers):
@@ -98,6 +104,7 @@ class SimRobot:
         self.odom = Pose2(0.0, 0.0, 0.0)
         self.odom_twist = (0.0, 0.0)
         self._wheel_angles = self._read_wheel_angles()
+        self._true_yaw = self.pose().yaw
         self.wheel_scale = np.ones(2)  # measured / true travel per wheel (a radius error: a fault)
 
     def _read_wheel_angles(self) -> np.ndarray:
@@ -158,6 +165,17 @@ class SimRobot:
         mid = self.odom.yaw + dyaw / 2
         self.odom = Pose2(self.odom.x + ds * math.cos(mid), self.odom.y + ds * math.sin(mid), float(wrap_angle(self.odom.yaw + dyaw)))
         self.odom_twist = (ds / dt, dyaw / dt)
+        self._update_gyro(dt)
+
+    def _update_gyro(self, dt: float) -> None:
+        """The gyro's yaw rate (rad/s) averaged over the last control step: the body's true turn,
+        scaled, plus the wandering offset and white noise of the sensor's density."""
+        g = self.cfg.gyro
+        yaw = self.pose().yaw
+        rate = float(wrap_angle(yaw - self._true_yaw)) / dt
+        self._true_yaw = yaw
+        self.gyro_bias += g.bias_walk_rad_s_per_sqrt_s * math.sqrt(dt) * float(self._gyro_rng.normal())
+        self.gyro_z = self.gyro_scale * rate + self.gyro_bias + g.noise_rad_s_per_sqrt_hz / math.sqrt(dt) * float(self._gyro_rng.normal())
 
     def pose(self) -> Pose2:
         """Ground-truth base_link pose in world (for labels, metrics and tests only)."""

@@ -90,6 +90,9 @@ class Observation:
         nothing within tolerance).
     image
         The camera frame exposed during this step, or None (the camera runs slower than control).
+    gyro_z
+        The IMU's yaw rate (rad/s, base_link z) averaged over the control period: the true turn
+        with the gyro's offset, scale error and noise (``GyroConfig``).
     """
 
     t: float
@@ -98,6 +101,7 @@ class Observation:
     joints: JointStates
     grasp: GraspState
     image: RgbdImage | None
+    gyro_z: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -326,7 +330,7 @@ class Twin:
         ep = self._episode()
         image = self.render() if render else None
         r = ep.robot
-        return Observation(ep.t, r.odom, r.odom_twist, r.joint_states(), ep.grasp, image)
+        return Observation(ep.t, r.odom, r.odom_twist, r.joint_states(), ep.grasp, image, r.gyro_z)
 
     def render(self, camera: PinholeCamera | None = None) -> RgbdImage:
         """Render the robot's camera now; ``camera`` overrides the camera model for this frame."""

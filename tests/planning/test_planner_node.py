@@ -26,6 +26,7 @@ def test_a_planned_path_is_served_and_followed_by_the_twin():
 
     from trolleybot.control.node import PathFollowerNode
     from trolleybot.planning.node import PlannerNode, pose2_from_msg, pose_stamped
+    from trolleybot.planning.odometry.node import OdometryNode
 
     domain = str(ros_domain.next_domain())
     os.environ["ROS_DOMAIN_ID"] = domain
@@ -33,9 +34,10 @@ def test_a_planned_path_is_served_and_followed_by_the_twin():
     rclpy.init()
     planner = PlannerNode()  # the default scene's map: the one_trolley scene is the same hall
     follower = PathFollowerNode()
+    odometry = OdometryNode()  # the bridge's wheel odometry and IMU -> odom, which the follower tracks on
     client = rclpy.create_node("plan_client")
     ex = SingleThreadedExecutor()
-    for n in (planner, follower, client):
+    for n in (planner, follower, odometry, client):
         ex.add_node(n)
     status, odom = [], []
     client.create_subscription(String, "path_follower/status", lambda m: status.append(m.data), 10)
@@ -74,7 +76,7 @@ def test_a_planned_path_is_served_and_followed_by_the_twin():
         ex.spin_until_future_complete(fut, timeout_sec=20)
         assert fut.result().plan.poses == []
     finally:
-        for n in (planner, follower, client):
+        for n in (planner, follower, odometry, client):
             n.destroy_node()
         rclpy.shutdown()
         bridge.send_signal(2)

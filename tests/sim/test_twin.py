@@ -134,6 +134,40 @@ def test_odometry_drift_stays_within_its_noise_model():
     assert max(yaw_errs) > 0.5 * sigma * math.sqrt(2 * 2.4) / track
 
 
+def test_the_gyro_reads_the_true_turn_and_keeps_a_long_wheel_s_drive_straight(twin):
+    """One wheel reads 1 % long: wheel odometry bends a straight 5 m drive by ~8 deg; wheel
+    travel with the gyro's heading (its offset taken standing first) stays within its noise."""
+    from trolleybot.planning.odometry import OdometryFusionConfig, WheelGyroOdometry
+
+    twin.reset(0, scene_with())
+    twin.set_odometry_scale(1.01, 1.0)
+    g = twin.robot_cfg.gyro
+    fused, wheels = WheelGyroOdometry(), WheelGyroOdometry(OdometryFusionConfig(use_gyro=False))
+    obs = twin.step(Command())
+    start = twin.truth().robot
+    rates, turns = [], []
+    for k in range(round(12.0 / twin.control_dt)):  # 2 s standing, an eighth of a turn, ~5 m ahead
+        before = twin.truth().robot.yaw
+        cmd = Command(0.0, 0.0) if k < 40 else Command(0.0, 0.785) if k < 60 else Command(0.7, 0.0) if k < 204 else Command()
+        obs = twin.step(cmd)
+        for odo in (fused, wheels):
+            odo.update(obs.t, obs.odom, obs.odom_twist, obs.gyro_z)
+        rates.append(obs.gyro_z)
+        turns.append(float(wrap_angle(twin.truth().robot.yaw - before)) / twin.control_dt)
+    # the gyro reads the body's turn, scaled within its error, plus its offset and noise
+    true_turn = np.array(turns)
+    offset = np.mean(np.array(rates)[:40])
+    assert abs(offset) <= g.bias_rad_s + 1e-3
+    assert np.std(np.array(rates)[:40] - true_turn[:40]) < 3 * g.noise_rad_s_per_sqrt_hz / math.sqrt(twin.control_dt)
+    assert abs(np.sum(np.array(rates) - offset) - np.sum(true_turn)) * twin.control_dt < g.scale_error * abs(np.sum(true_turn)) * twin.control_dt + math.radians(0.3)
+    end = twin.truth().robot
+    true_turned = float(wrap_angle(end.yaw - start.yaw))
+    assert abs(math.degrees(float(wrap_angle(wheels.pose.yaw - true_turned)))) > 6.0
+    assert abs(math.degrees(float(wrap_angle(fused.pose.yaw - true_turned)))) < 0.5
+    true_rel = start.inverse().compose(end)
+    assert math.hypot(fused.pose.x - true_rel.x, fused.pose.y - true_rel.y) < 0.1 < math.hypot(wheels.pose.x - true_rel.x, wheels.pose.y - true_rel.y)
+
+
 def test_people_walk_their_waypoints(twin):
     scene = dataclasses.replace(
         scene_with(),

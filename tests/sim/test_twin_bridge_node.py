@@ -21,7 +21,7 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     from geometry_msgs.msg import PoseStamped, TwistStamped
     from nav_msgs.msg import Odometry
     from rclpy.qos import qos_profile_sensor_data
-    from sensor_msgs.msg import CameraInfo, Image
+    from sensor_msgs.msg import CameraInfo, Image, Imu
     from visualization_msgs.msg import MarkerArray
 
     from trolleybot.frames import yaw_from_quaternion
@@ -30,10 +30,12 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     domain = str(ros_domain.next_domain())
     env = {**os.environ, "ROS_DOMAIN_ID": domain, "PYTHONUNBUFFERED": "1"}
     bridge = subprocess.Popen([sys.executable, "-m", "trolleybot.sim.twin.node", "--ros-args", "-p", "scene:=default"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # the robot's odometry node: the bridge's wheel odometry and IMU in, odom out
+    fusion = subprocess.Popen([sys.executable, "-m", "trolleybot.planning.odometry.node"], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     os.environ["ROS_DOMAIN_ID"] = domain
     rclpy.init()
     node = rclpy.create_node("bridge_test")
-    got = {"odom": [], "rgb": [], "depth": [], "info": [], "true_pose": [], "truth": []}
+    got = {"odom": [], "wheel": [], "imu": [], "rgb": [], "depth": [], "info": [], "true_pose": [], "truth": []}
     pub = node.create_publisher(TwistStamped, "cmd_vel", 10)
 
     def on_odom(msg: Odometry) -> None:
@@ -45,6 +47,8 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
         pub.publish(cmd)
 
     node.create_subscription(Odometry, "odom", on_odom, 10)
+    node.create_subscription(Odometry, "wheel/odom", lambda m: got["wheel"].append(m), 10)
+    node.create_subscription(Imu, "imu", lambda m: got["imu"].append(m), 50)
     node.create_subscription(Image, "camera/color/image_raw", lambda m: got["rgb"].append(m), qos_profile_sensor_data)
     node.create_subscription(Image, "camera/aligned_depth_to_color/image_raw", lambda m: got["depth"].append(m), qos_profile_sensor_data)
     node.create_subscription(CameraInfo, "camera/color/camera_info", lambda m: got["info"].append(m), qos_profile_sensor_data)
@@ -57,16 +61,25 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
         while time.monotonic() - t0 < 120 and not (got["odom"] and got["odom"][-1].header.stamp.sec >= 3 and len(got["rgb"]) >= 10):
             rclpy.spin_once(node, timeout_sec=0.1)
             assert bridge.poll() is None, bridge.stdout.read()
+            assert fusion.poll() is None, fusion.stdout.read()
     finally:
         node.destroy_node()
         rclpy.shutdown()
-        bridge.send_signal(2)
-        try:
-            out, _ = bridge.communicate(timeout=20)
-        except subprocess.TimeoutExpired:
-            bridge.kill()
-            out, _ = bridge.communicate()
+        outs = []
+        for proc in (bridge, fusion):
+            proc.send_signal(2)
+            try:
+                outs.append(proc.communicate(timeout=20)[0])
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                outs.append(proc.communicate()[0])
+        out = "\n".join(outs)
     assert got["odom"], out
+    # each fused odometry answers a wheel message of the same stamp, with the IMU's rate of that period
+    wheel_stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in got["wheel"]}
+    assert all((m.header.stamp.sec, m.header.stamp.nanosec) in wheel_stamps for m in got["odom"])
+    assert len(got["imu"]) >= len(got["odom"]) - 2 and all(math.isfinite(m.angular_velocity.z) for m in got["imu"])
+    assert got["imu"][0].orientation_covariance[0] == -1.0
     last = got["odom"][-1]
     assert last.header.stamp.sec >= 3 and last.header.frame_id == "odom" and last.child_frame_id == "base_link"
     # 2 s at 0.3 m/s, less the ramp up and down

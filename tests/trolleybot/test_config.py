@@ -18,6 +18,7 @@ import yaml
 from trolleybot.behaviour.executive import ExecutiveConfig, load_executive
 from trolleybot.config import ConfigError, config_path, from_mapping, load
 from trolleybot.control.mpc import ControlConfig, load_control
+from trolleybot.planning.odometry import OdometryFusionConfig
 from trolleybot.settings import (
     KEYPOINT_NAMES,
     CameraConfig,
@@ -44,6 +45,7 @@ CLASSES = {
     "executive.yaml": ExecutiveConfig,
     "control.yaml": ControlConfig,
     "realism.yaml": RealismConfig,
+    "odometry.yaml": OdometryFusionConfig,
 }
 
 Mutation = Callable[[dict], Any]

@@ -15,7 +15,7 @@ from trolleybot.config import config_path
 from trolleybot.launch import node_graph
 
 ROOT = Path(__file__).resolve().parents[2]
-NODE_FILES = ["sim/twin/node.py", "perception/node.py", "behaviour/node.py", "planning/node.py", "control/node.py", "viewer/node.py"]
+NODE_FILES = ["sim/twin/node.py", "perception/node.py", "behaviour/node.py", "planning/node.py", "planning/odometry/node.py", "control/node.py", "viewer/node.py"]
 
 
 def _declared(path: Path) -> tuple[str, dict]:
