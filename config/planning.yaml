@@ -10,3 +10,4 @@ simplify_time_s: 0.05        # path shortcutting after the first solution
 waypoint_spacing_m: 0.05     # spacing of the interpolated path handed to control
 corral_slot_gap_m: 0.35      # between parked trolleys and from the rails: room for odometry drift on the blind, trolley-held entry (2 lanes x 2 rows here)
 start_escape_m: 0.6           # a start inside the clearance margin (odometry drift, a nudge) is left straight back or forward, up to this far, before planning
+max_reverse_m: 0.3           # the camera looks ahead: a reverse stretch longer than this is driven forward, turned in place at its ends (robot alone; a held trolley's footprint is not front-back symmetric)

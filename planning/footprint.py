@@ -33,6 +33,15 @@ class Footprint:
         """The points ``(N, 2)`` in the map for the robot at ``pose``."""
         return pose.transform_points(self.points)
 
+    @property
+    def front_back_symmetric(self) -> bool:
+        """Whether turned half a circle about base_link it covers the same ground (the robot
+        alone; not with a trolley held in front)."""
+        pts = self.points
+        flipped = -pts
+        d = np.hypot(pts[:, None, 0] - flipped[None, :, 0], pts[:, None, 1] - flipped[None, :, 1]).min(axis=1)
+        return bool(d.max() < 1e-6)
+
     def __add__(self, other: Footprint) -> Footprint:
         return Footprint(f"{self.name}+{other.name}", np.vstack((self.points, other.points)), min(self.half_width_m, other.half_width_m))
 

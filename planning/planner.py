@@ -217,11 +217,54 @@ class Planner:
             # in 60 past a pillar with the trolley's footprint). The controller follows the
             # waypoints, so each must clear the margin: such a plan is made again, in the time left.
             if all(self.is_free(Pose2(*p), footprint) for p in poses):
+                if self.cfg.max_reverse_m is not None and footprint.front_back_symmetric:
+                    poses = self._forward(poses, footprint, self.cfg.max_reverse_m)
                 break
             if time.perf_counter() >= deadline:
                 raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint whose every waypoint clears the {margin:.2f} m margin")
         planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
         return Path(poses, planar, time.perf_counter() - t0, footprint.name)
+
+    def _forward(self, poses: np.ndarray, footprint: Footprint, max_reverse_m: float) -> np.ndarray:
+        """``poses (N, 3)`` with each reverse stretch longer than ``max_reverse_m`` driven forward:
+        the robot turns half a circle in place at its start, drives it facing the way it goes and
+        turns back at its end. Same places, same footprint (it is front-back symmetric), but the
+        camera sees where the robot goes: Reeds-Shepp paths reverse as readily as they go forward
+        (over half of 60 random plans in the default hall reversed more than 1 m), and a person
+        who steps in behind a reversing robot is out of its view. A stretch whose turns in place
+        would touch something (either way round) stays in reverse."""
+        d = np.diff(poses[:, :2], axis=0)
+        along = np.einsum("ij,ij->i", d, np.column_stack((np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2]))))
+        back = along < 0.0
+        out = [poses[:1]]
+        i = 0
+        while i < len(along):
+            j = i
+            while j < len(along) and back[j] == back[i]:
+                j += 1
+            run = poses[i : j + 1]
+            if back[i] and float(np.sum(np.hypot(*np.diff(run[:, :2], axis=0).T))) > max_reverse_m:
+                ahead = run.copy()
+                ahead[:, 2] = np.arctan2(np.sin(run[:, 2] + math.pi), np.cos(run[:, 2] + math.pi))
+                turn_in, turn_out = self._turn(run[0], math.pi, footprint), self._turn(ahead[-1], math.pi, footprint)
+                if turn_in is not None and turn_out is not None:
+                    out += [turn_in[1:], ahead[1:], turn_out[1:]]
+                    i = j
+                    continue
+            out.append(run[1:])
+            i = j
+        return np.vstack(out)
+
+    def _turn(self, pose: np.ndarray, angle: float, footprint: Footprint, step: float = math.radians(5.0)) -> np.ndarray | None:
+        """Poses ``(K, 3)`` of a turn in place by ``angle`` (rad, either way round; the first that
+        touches nothing) from ``pose (3,)``, every ``step``; None if both ways touch something."""
+        n = max(2, math.ceil(abs(angle) / step) + 1)
+        for sign in (1.0, -1.0):
+            yaws = pose[2] + sign * np.linspace(0.0, abs(angle), n)
+            turn = np.column_stack((np.full(n, pose[0]), np.full(n, pose[1]), np.arctan2(np.sin(yaws), np.cos(yaws))))
+            if all(self.is_free(Pose2(*p), footprint) for p in turn[1:]):
+                return turn
+        return None
 
     def _connected(self, start: Pose2, goal: Pose2, footprint: Footprint) -> bool:
         """Flood fill of the cells where a disc of the footprint's narrowest half width fits.

@@ -136,7 +136,8 @@ def time_parameterise(poses: np.ndarray, limits: ProfileLimits, dt: float) -> Tr
     t0 = 0.0
     for piece, direction in split_segments(poses):
         if direction == 0:
-            dyaw = float(_wrap(piece[-1, 2] - piece[0, 2]))
+            # the turn its poses make, step by step: a half turn goes the way round they go
+            dyaw = float(np.sum(_wrap(np.diff(piece[:, 2]))))
             s, ds = _rest_to_rest(abs(dyaw), limits.omega_max_rad_s, limits.alpha_max_rad_s2, limits.jerk_angular_rad_s3, dt)
             yaw = piece[0, 2] + math.copysign(1.0, dyaw) * s
             p = np.column_stack((np.full_like(s, piece[0, 0]), np.full_like(s, piece[0, 1]), yaw))

@@ -411,6 +411,7 @@ class PlanningConfig:
     waypoint_spacing_m: float = quantity("m", gt=0)
     corral_slot_gap_m: float = quantity("m", ge=0)
     start_escape_m: float = quantity("m", ge=0)  # a start inside the margin is left along a straight line this long at most
+    max_reverse_m: float | None = quantity("m", default=None, ge=0)  # longer reverse stretches are driven forward, turned in place at their ends (None: as planned)
 
     def __post_init__(self) -> None:
         if self.state_space not in ("se2", "reeds_shepp"):

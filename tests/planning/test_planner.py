@@ -8,10 +8,12 @@ import math
 import numpy as np
 import pytest
 
+from trolleybot.control.mpc import load_control
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import rectangle, robot_footprint, transport_footprint
 from trolleybot.planning.planner import GoalOccupied, NoPathFound, Planner, PlannerTimedOut, StartOccupied
 from trolleybot.planning.poses import corral_slots, dock_pose, staging_pose
+from trolleybot.planning.profile import time_parameterise
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
 from trolleybot.settings import PillarConfig, load_planning, load_robot, load_scene, load_trolley
 
@@ -92,6 +94,52 @@ def test_transport_footprint_keeps_the_trolley_off_a_pillar_the_robot_alone_clea
     for x, y, yaw in path.poses:
         pts = Pose2(x, y, yaw).transform_points(loaded.points)
         assert np.all(np.hypot(pts[:, 0], pts[:, 1]) > 0.3 + CFG.clearance_margin_m)
+
+
+def _longest_reverse(poses: np.ndarray) -> float:
+    d = np.diff(poses[:, :2], axis=0)
+    along = np.einsum("ij,ij->i", d, np.column_stack((np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2]))))
+    run = best = 0.0
+    for a in along:
+        run = run - a if a < 0 else 0.0
+        best = max(best, run)
+    return best
+
+
+def test_a_long_reverse_stretch_is_driven_forward_with_a_half_turn_in_place_at_each_end():
+    world = WorldMap(load_scene("default"))
+    planner = Planner(world, CFG)
+    fp = robot_footprint(ROBOT)
+    # 2 m straight back along x, facing +x: the camera would look away from where the robot goes
+    back = np.column_stack((np.linspace(0.0, -2.0, 41), np.zeros(41), np.zeros(41)))
+    poses = planner._forward(back, fp, 0.3)
+    assert _longest_reverse(back) == pytest.approx(2.0) and _longest_reverse(poses) < 1e-9
+    assert np.allclose(poses[0], back[0]) and np.allclose(poses[-1], back[-1])  # same ends, same heading at the end
+    turns = np.hypot(*np.diff(poses[:, :2], axis=0).T) < 1e-9
+    assert turns.sum() >= 2 * 36  # two half turns in 5 deg steps
+    driven = poses[1:][~turns]
+    assert np.allclose(np.abs(driven[:, 2]), math.pi)  # facing -x, the way it goes
+    assert all(planner.is_free(Pose2(*p), fp) for p in poses)
+    # short stretches stay as planned; so does one in a corridor too narrow to turn round in
+    assert np.array_equal(planner._forward(back[:5], fp, 0.3), back[:5])
+    half = ROBOT.base.width_m / 2 + CFG.clearance_margin_m + 0.04  # the robot fits (a map cell to spare), turning it does not
+    walls = [Rect(Pose2(-1.0, side * (half + 0.1), 0.0), 4.0, 0.2, "corridor wall") for side in (1.0, -1.0)]
+    narrow = Planner(WorldMap(load_scene("default"), walls), CFG)
+    assert all(narrow.is_free(Pose2(*p), fp) for p in back) and narrow._turn(back[0], math.pi, fp) is None
+    assert np.array_equal(narrow._forward(back, fp, 0.3), back)
+
+
+def test_plans_for_the_robot_reverse_no_more_than_the_configured_stretch_and_transport_plans_keep_reverse():
+    world = WorldMap(load_scene("default"))
+    planner = Planner(world, CFG)
+    fp = robot_footprint(ROBOT)
+    for start, goal in ((Pose2(-7.5, 0.0, math.pi), Pose2(3.0, 0.0, 0.0)), (Pose2(0.0, -4.0, math.pi / 2), Pose2(-6.0, -4.5, math.pi / 2))):
+        path = planner.plan(start, goal, fp)
+        assert _longest_reverse(path.poses) <= CFG.max_reverse_m + 1e-6
+        assert all(planner.is_free(Pose2(*p), fp) for p in path.poses)
+        traj = time_parameterise(path.poses, load_control().follow_limits, 0.05)
+        assert np.all(traj.v >= -1e-9)  # the reference never reverses
+    assert not transport_footprint(ROBOT, TROLLEY, CFG.dock_gap_m).front_back_symmetric  # turned about, it would sweep other ground
 
 
 def test_footprint_points_outline_the_rectangle_densely():
