@@ -101,15 +101,24 @@ def test_the_map_markers_are_the_maps_fixed_bodies_at_their_places():
 def test_ros_launch_starts_every_node_and_sigterm_leaves_none_running():
     env = {**os.environ, "ROS_DOMAIN_ID": str(ros_domain.next_domain()), "PYTHONUNBUFFERED": "1"}
     command = [sys.executable, "-m", "trolleybot.cli", "ros", "launch", "--twin", "--scene", "one_trolley"]
+    from trolleybot.launch import node_graph
+
     proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     lines = []
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 60 and not any("twin ready" in x for x in lines):
-        lines.append(proc.stdout.readline())
-    pids = [int(x.split("pid ")[1].rstrip(")\n")) for x in lines if "[launch] started" in x]
-    assert len(pids) == 3 and any("[twin_bridge]" in x and "twin ready" in x for x in lines), "".join(lines)
-    proc.send_signal(signal.SIGTERM)
-    out, _ = proc.communicate(timeout=60)
+    try:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 60 and not any("twin ready" in x for x in lines):
+            lines.append(proc.stdout.readline())
+        pids = [int(x.split("pid ")[1].rstrip(")\n")) for x in lines if "[launch] started" in x]
+    finally:  # whatever the checks below say, the graph is stopped: a failed check must not leave it running
+        proc.send_signal(signal.SIGTERM)
+        try:
+            out, _ = proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            out, _ = proc.communicate()
+    names = {s.name for s in node_graph(twin=True, scene="one_trolley")}
+    assert len(pids) == len(names) and any("[twin_bridge]" in x and "twin ready" in x for x in lines), "".join(lines)
     assert proc.returncode == 0, out
     for pid in pids:
         with pytest.raises(ProcessLookupError):
