@@ -79,8 +79,9 @@ def test_the_bridge_publishes_the_robot_topics_and_drives_on_cmd_vel():
     wheel_stamps = {(m.header.stamp.sec, m.header.stamp.nanosec) for m in got["wheel"]}
     # (this client's subscriptions match at their own times, and keep-last queues may drop under load:
     # compare on the fused messages whose wheel message it also received, nearly all of them)
-    matched = [(m.header.stamp.sec, m.header.stamp.nanosec) in wheel_stamps for m in got["odom"]]
-    assert sum(matched) >= 0.9 * len(matched), (sum(matched), len(matched))
+    first = min(wheel_stamps)
+    matched = [(m.header.stamp.sec, m.header.stamp.nanosec) in wheel_stamps for m in got["odom"] if (m.header.stamp.sec, m.header.stamp.nanosec) >= first]
+    assert matched and sum(matched) >= 0.9 * len(matched), (sum(matched), len(matched))
     assert len(got["imu"]) >= len(got["odom"]) - 2 and all(math.isfinite(m.angular_velocity.z) for m in got["imu"])
     assert got["imu"][0].orientation_covariance[0] == -1.0
     last = got["odom"][-1]
