@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from trolleybot.frames import Pose2
+from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.planning.footprint import Footprint
 from trolleybot.planning.world import WorldMap
 from trolleybot.settings import PlanningConfig
@@ -245,7 +245,7 @@ class Planner:
             run = poses[i : j + 1]
             if back[i] and float(np.sum(np.hypot(*np.diff(run[:, :2], axis=0).T))) > max_reverse_m:
                 ahead = run.copy()
-                ahead[:, 2] = np.arctan2(np.sin(run[:, 2] + math.pi), np.cos(run[:, 2] + math.pi))
+                ahead[:, 2] = wrap_angle(run[:, 2] + math.pi)
                 turn_in, turn_out = self._turn(run[0], math.pi, footprint), self._turn(ahead[-1], math.pi, footprint)
                 if turn_in is not None and turn_out is not None:
                     out += [turn_in[1:], ahead[1:], turn_out[1:]]
@@ -261,7 +261,7 @@ class Planner:
         n = max(2, math.ceil(abs(angle) / step) + 1)
         for sign in (1.0, -1.0):
             yaws = pose[2] + sign * np.linspace(0.0, abs(angle), n)
-            turn = np.column_stack((np.full(n, pose[0]), np.full(n, pose[1]), np.arctan2(np.sin(yaws), np.cos(yaws))))
+            turn = np.column_stack((np.full(n, pose[0]), np.full(n, pose[1]), wrap_angle(yaws)))
             if all(self.is_free(Pose2(*p), footprint) for p in turn[1:]):
                 return turn
         return None
