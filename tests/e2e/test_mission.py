@@ -107,7 +107,7 @@ def test_a_person_stepping_into_the_path_stops_the_robot_until_the_way_is_clear(
     faults = Faults(person=PersonInPath(index=0, after_s=2.0, ahead_m=1.3, hold_s=5.0))
     report = run_mission(tmp_path, _scene((-2.0, -1.0), people=(bystander,)), seed=3, max_sim_s=150, faults=faults, progress=False, stop_event="held")
     events = _events(report)
-    assert "path_blocked" in events and "wait_over" in events
+    assert "path_blocked" in events and "wait_over" in events and "held" in events, report["events"]
     assert events.index("path_blocked") < events.index("held")
     assert report["collisions"] == []
     _within_bars(report["trolleys"][0]["dock_error"])
