@@ -35,6 +35,11 @@ wait_s: 2.0                     # in wait, before planning again
 # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
 # tried in this order: someone standing just behind it leaves room nearer or farther on the axis
 staging_fallbacks_m: [0.65, 1.0, 1.2]
+# a staging pose from which refine got no rear-plane fit (the trolley hidden, or its front taken
+# for its rear) is not planned again for that trolley: its other end first (unless the panel was
+# seen), then the distances above. Keypoint estimates of one trolley from afar scatter by up to
+# 0.6 m (measured in occlusion/standing_beside_line), so they count as one within this:
+same_trolley_m: 1.0
 viewpoint:                      # a full turn found no trolley while someone (or a pillar) hid the floor: look from aside
   cluster_link_m: 0.35          # points closer than this belong to one occluder
   min_points: 3                 # smaller clusters are noise

@@ -74,6 +74,8 @@ class MissionContext:
     target: Pose2 | None = None  # best estimate of the trolley's pose
     target_from_panel: bool = False  # the pose comes from rear-plane fits: its rear is known
     restages: int = 0  # staging poses planned again from a refined pose
+    staged_for: tuple[Pose2, float] | None = None  # the plan's (trolley hypothesis, staging distance m) behind it
+    blind_stagings: list[tuple[Pose2, float]] = field(default_factory=list)  # the same, where refine got no rear-plane fit
     staging_scanned: bool = False  # the target's staging scan is done
     retry: bool = False  # a dock or grasp failed: back off and dock again
     slots_used: int = 0
@@ -112,6 +114,27 @@ class MissionContext:
     def follow_line(self, line: np.ndarray, t: float) -> None:
         """Track the straight ``line (K, 3)`` at back-off limits."""
         self.follow(time_parameterise(line, self.cfg.back_off_limits, self.dt), Pose2(*line[-1]), t)
+
+    @property
+    def staging_m(self) -> float | None:
+        """Robot front to trolley rear at the planned staging pose, m (None: planning.yaml's)."""
+        return None if self.staged_for is None else self.staged_for[1]
+
+    def mark_blind(self) -> None:
+        """Refine got no rear-plane fit from the planned staging pose: plan the next elsewhere."""
+        if self.staged_for is not None:
+            self.blind_stagings.append(self.staged_for)
+
+    def is_blind(self, trolley: Pose2, distance_m: float | None = None, either_end: bool = False) -> bool:
+        """Whether refine got no fit from ``distance_m`` (None: any distance) behind this trolley
+        hypothesis before: the same trolley (estimates within ``same_trolley_m``), the same end
+        (within 90 deg; ``either_end``: either) and the same distance."""
+        return any(
+            math.hypot(t.x - trolley.x, t.y - trolley.y) < self.cfg.same_trolley_m
+            and (either_end or abs(float(wrap_angle(t.yaw - trolley.yaw))) < math.pi / 2)
+            and (distance_m is None or math.isclose(d, distance_m, abs_tol=1e-3))
+            for t, d in self.blind_stagings
+        )
 
     def planner(self, world: WorldMap) -> Planner:
         return Planner(world, self.plan_cfg)

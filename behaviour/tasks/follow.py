@@ -44,14 +44,15 @@ class Follow(Task):
         if tr is None:
             return ""
         seen = ctx.world.track_pose(tr)
-        if tr.method != "rear_plane" and abs(float(wrap_angle(seen.yaw - ctx.target.yaw))) > math.pi / 2:
-            # keep our front/rear hypothesis (see plan.py) until the panel says otherwise
+        if abs(float(wrap_angle(seen.yaw - ctx.target.yaw))) > math.pi / 2 and (tr.method != "rear_plane" or ctx.is_blind(seen)):
+            # keep our front/rear hypothesis (see plan.py) until the panel says otherwise, unless
+            # the panel is said to be at an end where refine found none
             seen = Pose2(seen.x, seen.y, float(wrap_angle(seen.yaw + math.pi)))
         ctx.target = seen
-        goal = ctx.dock.staging_pose(ctx.target)
+        goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
         shift = math.hypot(goal.x - ctx.plan_goal.x, goal.y - ctx.plan_goal.y)
         turn = abs(math.degrees(float(wrap_angle(goal.yaw - ctx.plan_goal.yaw))))
         far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
         if far and (shift > ctx.cfg.replan_shift_m or turn > ctx.cfg.replan_turn_deg):
-            return f"staging pose moved {shift:.2f} m, {turn:.0f} deg"
+            return f"staging pose moved {shift:.2f} m, {turn:.0f} deg ({tr.method})"
         return ""

@@ -48,20 +48,27 @@ class Plan(Task):
         # no trolley stands where the robot stands: the tracks' uncertainty boxes stop short of it
         planner = ctx.planner(ctx.world.planning_map(ctx.target_id, True, ctx.held_at(), robot_footprint(ctx.robot_cfg).in_map(pose), self._clear_m(ctx)))
         try:
-            path, goal = self._plan_to_staging(ctx, planner, pose, ctx.target)
+            path, goal, ctx.staged_for = self._plan_to_staging(ctx, planner, pose, ctx.target)
         except GoalOccupied:
-            tr = ctx.target_track()
-            if ctx.target_from_panel or (tr is not None and tr.method == "rear_plane"):
+            if self._rear_known(ctx):
                 raise  # the panel was seen: this is the rear, and something stands behind it
             fixed = ctx.planner(WorldMap(ctx.scene, ctx.world.trolley_obstacles(ctx.target_id, True, ctx.held_at())[0]))
             if fixed.is_free(ctx.dock.staging_pose(ctx.target), robot_footprint(ctx.robot_cfg)):
                 raise  # only depth points (people) are in the way: wait for them; the side is not in doubt
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
-            flipped = Pose2(ctx.target.x, ctx.target.y, float(wrap_angle(ctx.target.yaw + math.pi)))
-            path, goal = self._plan_to_staging(ctx, planner, pose, flipped)
-            ctx.target = flipped
+            path, goal, ctx.staged_for = self._plan_to_staging(ctx, planner, pose, _flipped(ctx.target))
+        ctx.target = ctx.staged_for[0]  # the end planned for is the hypothesis kept (see follow.py)
         return time_parameterise(path.poses, ctx.cfg.approach_limits, ctx.dt), goal
+
+    @staticmethod
+    def _rear_known(ctx: MissionContext) -> bool:
+        """Whether the target's rear is known from rear-plane fits: refine's own, or its track's
+        while no staging pose of it was found blind (a flat face of luggage on the basket passes
+        for a panel when the keypoint yaw takes the front for the rear; refine's fits at the
+        staging pose are the ones to trust then)."""
+        tr = ctx.target_track()
+        return ctx.target_from_panel or (tr is not None and tr.method == "rear_plane" and not ctx.is_blind(ctx.target, either_end=True))
 
     @staticmethod
     def _clear_m(ctx: MissionContext) -> float:
@@ -69,19 +76,33 @@ class Plan(Task):
         map's distance field, whose grid reads distances up to a cell short."""
         return ctx.plan_cfg.clearance_margin_m + ctx.world.static_map.cfg.resolution_m
 
-    @staticmethod
-    def _plan_to_staging(ctx: MissionContext, planner: Planner, pose: Pose2, trolley: Pose2):
-        """A path to the first free staging pose behind ``trolley``: the configured distance,
-        then ``staging_fallbacks_m`` in order; GoalOccupied for the configured one when none is free."""
+    @classmethod
+    def _plan_to_staging(cls, ctx: MissionContext, planner: Planner, pose: Pose2, trolley: Pose2):
+        """A path to the first free staging pose behind ``trolley``: the configured distance, then
+        ``staging_fallbacks_m`` in order. Staging poses from which refine got no fit before are
+        passed over, and once one of them was, the trolley's other end is tried too (after the
+        same distance on this end), unless its rear is known from the panel.
+
+        Returns ``(path, goal, (trolley hypothesis, distance m))``; GoalOccupied for the first
+        candidate when none is free. When every candidate was found blind, the record of them
+        is dropped and the configured order starts again (people move on)."""
         fp = robot_footprint(ctx.robot_cfg)
-        first = ctx.dock.staging_pose(trolley)
-        for d in ctx.cfg.staging_fallbacks_m:
-            if planner.is_free(first, fp):
-                break
-            goal = ctx.dock.staging_pose(trolley, distance_m=d)
+        distances = (ctx.plan_cfg.staging_distance_m, *ctx.cfg.staging_fallbacks_m)
+        candidates = [(trolley, d) for d in distances]
+        if any(ctx.is_blind(t, d) for t, d in candidates) and not cls._rear_known(ctx):
+            other = [(_flipped(trolley), d) for d in distances]
+            candidates = [candidates[0], other[0], *candidates[1:], *other[1:]]
+        seen = [c for c in candidates if not ctx.is_blind(*c)]
+        if not seen:
+            ctx.blind_stagings = [(t, d) for t, d in ctx.blind_stagings if math.hypot(t.x - trolley.x, t.y - trolley.y) >= ctx.cfg.same_trolley_m]
+            seen = [(trolley, d) for d in distances]
+        for t, d in seen:
+            goal = ctx.dock.staging_pose(t, distance_m=d)
             if planner.is_free(goal, fp):
-                return planner.plan(pose, goal, fp), goal
-        return planner.plan(pose, first, fp), first
+                return planner.plan(pose, goal, fp), goal, (t, d)
+        t, d = seen[0]
+        goal = ctx.dock.staging_pose(t, distance_m=d)
+        return planner.plan(pose, goal, fp), goal, (t, d)
 
     @staticmethod
     def _track_over_robot(ctx: MissionContext, pose: Pose2) -> Pose2 | None:
@@ -104,9 +125,14 @@ class Plan(Task):
         what to look at while waiting, so the memory learns whether they are still there."""
         if ctx.carrying or ctx.target is None:
             return None
-        goal = ctx.dock.staging_pose(ctx.target)
+        goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
         pts = ctx.people_points()
         if not len(pts):
             return None
         d = np.hypot(pts[:, 0] - goal.x, pts[:, 1] - goal.y)
         return pts[int(np.argmin(d))] if d.min() < ctx.cfg.blocker_search_m else None
+
+
+def _flipped(trolley: Pose2) -> Pose2:
+    """The same trolley facing the other way: its front taken for its rear."""
+    return Pose2(trolley.x, trolley.y, float(wrap_angle(trolley.yaw + math.pi)))

@@ -53,7 +53,7 @@ class Refine(Task):
         if len(dock.fits) >= cfg.refine_samples:
             ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target  # standing: the average
             ctx.target_from_panel = True
-            off = dock.staging_pose(ctx.target).inverse().compose(pose)
+            off = dock.staging_pose(ctx.target, ctx.staging_m).inverse().compose(pose)
             where = f"trolley at ({ctx.target.x:.3f}, {ctx.target.y:.3f}) m, {math.degrees(ctx.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
             if (abs(off.y) > cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > cfg.restage_yaw_deg) and ctx.restages < cfg.max_restages:
                 ctx.restages += 1
@@ -68,6 +68,7 @@ class Refine(Task):
             held, event = self._way_held(ctx, robot)
             if held:
                 return RobotCommand(), event
+            ctx.mark_blind()  # the next staging pose for this trolley is another (plan.py)
             if robot.t - dock.seen_t > cfg.refine_seen_s:
                 return RobotCommand(), ("target_lost", "no detection of the target at the staging pose")
             ctx.target = dock.seen_pose

@@ -121,6 +121,62 @@ def test_a_start_inside_only_a_loose_estimate_s_growth_is_planned_from_one_on_it
         assert ctx.step_away_from is not None
 
 
+def _plan_from(ctx: MissionContext, at: Pose2) -> Pose2:
+    """Plan to the target from ``at``; the goal planned for."""
+    events = _Robot(ctx, at).run(Plan(), 1)
+    assert [e[1] for e in events] == ["planned"], events
+    return ctx.plan_goal
+
+
+def _blind_refine(ctx: MissionContext) -> None:
+    """A refine at the planned staging pose that sees nothing: target lost."""
+    ctx.staging_scanned = True
+    robot = _Robot(ctx, ctx.plan_goal, t=10.0)
+    ctx.machine.state, ctx.machine.entered_t = State.REFINE, robot.t
+    events = robot.run(Refine(), int((ctx.cfg.refine_restage_s + 0.5) / DT))
+    assert [e[1] for e in events] == ["target_lost"]
+
+
+def _close(a: Pose2, b: Pose2) -> bool:
+    return math.hypot(a.x - b.x, a.y - b.y) < 1e-6 and abs(math.remainder(a.yaw - b.yaw, 2 * math.pi)) < 1e-6
+
+
+def test_a_staging_pose_refine_found_blind_is_not_planned_again_the_trolley_s_other_end_is_tried_first():
+    """From its front a loaded trolley can show nothing but luggage: a keypoint yaw half a turn off
+    sends the robot there, and refine sees no panel. The next plan for that trolley (an estimate
+    scattered by tens of cm) goes to its other end, then to the other staging distances."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    flipped = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi)
+    assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT)) and ctx.staged_for == (TROLLEY_AT, PLANNING.staging_distance_m)
+    _blind_refine(ctx)
+    ctx.target = Pose2(0.2, -0.1, 0.05)  # found again by a search, a little elsewhere
+    ctx.machine.state = State.PLAN
+    goal = _plan_from(ctx, ctx.pose)
+    assert _close(goal, ctx.dock.staging_pose(Pose2(0.2, -0.1, 0.05 + math.pi)))
+    assert abs(math.remainder(ctx.target.yaw - (0.05 + math.pi), 2 * math.pi)) < 1e-9  # the end planned for is the hypothesis now
+    _blind_refine(ctx)
+    ctx.target, ctx.machine.state = TROLLEY_AT, State.PLAN
+    # both ends blind at the configured distance: this end at the first fallback distance
+    assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
+    # every candidate blind: the record of this trolley goes and the configured order starts again
+    ctx.blind_stagings = [(t, d) for t in (TROLLEY_AT, flipped) for d in (PLANNING.staging_distance_m, *ctx.cfg.staging_fallbacks_m)]
+    ctx.blind_stagings.append((Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m))  # another trolley's
+    ctx.target, ctx.machine.state = TROLLEY_AT, State.PLAN
+    assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT))
+    assert ctx.blind_stagings == [(Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m)]
+
+
+def test_with_the_rear_known_from_refine_a_blind_staging_pose_moves_along_the_axis_only():
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target, ctx.target_from_panel = TROLLEY_AT, True
+    ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m)]
+    assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
+    assert _close(ctx.target, TROLLEY_AT)
+
+
 # -- observe -----------------------------------------------------------------------------------
 
 
