@@ -75,7 +75,8 @@ class MissionContext:
     target_from_panel: bool = False  # the pose comes from rear-plane fits: its rear is known
     restages: int = 0  # staging poses planned again from a refined pose
     staged_for: tuple[Pose2, float] | None = None  # the plan's (trolley hypothesis, staging distance m) behind it
-    blind_stagings: list[tuple[Pose2, float]] = field(default_factory=list)  # the same, where refine got no rear-plane fit
+    # the same, where refine got no rear-plane fit, and whether that left the end in doubt
+    blind_stagings: list[tuple[Pose2, float, bool]] = field(default_factory=list)
     staging_scanned: bool = False  # the target's staging scan is done
     retry: bool = False  # a dock or grasp failed: back off and dock again
     slots_used: int = 0
@@ -120,21 +121,35 @@ class MissionContext:
         """Robot front to trolley rear at the planned staging pose, m (None: planning.yaml's)."""
         return None if self.staged_for is None else self.staged_for[1]
 
-    def mark_blind(self) -> None:
-        """Refine got no rear-plane fit from the planned staging pose: plan the next elsewhere."""
+    def mark_blind(self, end_in_doubt: bool) -> None:
+        """Refine got no rear-plane fit from the planned staging pose: plan the next elsewhere;
+        ``end_in_doubt``: nothing there said this end is the rear (see ``Plan._plan_to_staging``)."""
         if self.staged_for is not None:
-            self.blind_stagings.append(self.staged_for)
+            self.blind_stagings.append((*self.staged_for, end_in_doubt))
 
-    def is_blind(self, trolley: Pose2, distance_m: float | None = None, either_end: bool = False) -> bool:
+    def is_blind(self, trolley: Pose2, distance_m: float | None = None, either_end: bool = False, in_doubt: bool = False) -> bool:
         """Whether refine got no fit from ``distance_m`` (None: any distance) behind this trolley
         hypothesis before: the same trolley (estimates within ``same_trolley_m``), the same end
-        (within 90 deg; ``either_end``: either) and the same distance."""
+        (within 90 deg; ``either_end``: either) and the same distance; ``in_doubt``: only where
+        that left the end in doubt."""
         return any(
             math.hypot(t.x - trolley.x, t.y - trolley.y) < self.cfg.same_trolley_m
             and (either_end or abs(float(wrap_angle(t.yaw - trolley.yaw))) < math.pi / 2)
             and (distance_m is None or math.isclose(d, distance_m, abs_tol=1e-3))
-            for t, d in self.blind_stagings
+            and (doubt or not in_doubt)
+            for t, d, doubt in self.blind_stagings
         )
+
+    def keep_end(self, seen: Pose2, method: str) -> Pose2:
+        """``seen`` (map) of the target, half a turn round when it takes the other end for the rear
+        than ``target`` does: keypoint yaws flip now and then (front and rear look alike from afar,
+        and a half-hidden trolley's from frame to frame), so the hypothesis planned for stays. A
+        rear-plane fit (``method``) settles the end, unless refine found no panel at the end it names."""
+        if self.target is None or abs(float(wrap_angle(seen.yaw - self.target.yaw))) <= math.pi / 2:
+            return seen
+        if method == "rear_plane" and not self.is_blind(seen):
+            return seen
+        return Pose2(seen.x, seen.y, float(wrap_angle(seen.yaw + math.pi)))
 
     def planner(self, world: WorldMap) -> Planner:
         return Planner(world, self.plan_cfg)

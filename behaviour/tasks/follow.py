@@ -43,12 +43,7 @@ class Follow(Task):
         tr = ctx.target_track()
         if tr is None:
             return ""
-        seen = ctx.world.track_pose(tr)
-        if abs(float(wrap_angle(seen.yaw - ctx.target.yaw))) > math.pi / 2 and (tr.method != "rear_plane" or ctx.is_blind(seen)):
-            # keep our front/rear hypothesis (see plan.py) until the panel says otherwise, unless
-            # the panel is said to be at an end where refine found none
-            seen = Pose2(seen.x, seen.y, float(wrap_angle(seen.yaw + math.pi)))
-        ctx.target = seen
+        ctx.target = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
         shift = math.hypot(goal.x - ctx.plan_goal.x, goal.y - ctx.plan_goal.y)
         turn = abs(math.degrees(float(wrap_angle(goal.yaw - ctx.plan_goal.yaw))))

@@ -80,8 +80,9 @@ class Plan(Task):
     def _plan_to_staging(cls, ctx: MissionContext, planner: Planner, pose: Pose2, trolley: Pose2):
         """A path to the first free staging pose behind ``trolley``: the configured distance, then
         ``staging_fallbacks_m`` in order. Staging poses from which refine got no fit before are
-        passed over, and once one of them was, the trolley's other end is tried too (after the
-        same distance on this end), unless its rear is known from the panel.
+        passed over, and once one of them was, the trolley's other end is tried too, unless its
+        rear is known from the panel: right after the same distance on this end when that
+        refine left the end in doubt (nothing seen, or the front seen), else after this end's.
 
         Returns ``(path, goal, (trolley hypothesis, distance m))``; GoalOccupied for the first
         candidate when none is free. When every candidate was found blind, the record of them
@@ -91,10 +92,13 @@ class Plan(Task):
         candidates = [(trolley, d) for d in distances]
         if any(ctx.is_blind(t, d) for t, d in candidates) and not cls._rear_known(ctx):
             other = [(_flipped(trolley), d) for d in distances]
-            candidates = [candidates[0], other[0], *candidates[1:], *other[1:]]
+            # no refine there left the end in doubt: a panel-like face was seen, more likely hidden
+            # in part than the wrong end, so this end's distances come first
+            doubt = any(ctx.is_blind(t, d, in_doubt=True) for t, d in candidates)
+            candidates = [candidates[0], other[0], *candidates[1:], *other[1:]] if doubt else [*candidates, *other]
         seen = [c for c in candidates if not ctx.is_blind(*c)]
         if not seen:
-            ctx.blind_stagings = [(t, d) for t, d in ctx.blind_stagings if math.hypot(t.x - trolley.x, t.y - trolley.y) >= ctx.cfg.same_trolley_m]
+            ctx.blind_stagings = [b for b in ctx.blind_stagings if math.hypot(b[0].x - trolley.x, b[0].y - trolley.y) >= ctx.cfg.same_trolley_m]
             seen = [(trolley, d) for d in distances]
         for t, d in seen:
             goal = ctx.dock.staging_pose(t, distance_m=d)

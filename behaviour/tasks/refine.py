@@ -13,6 +13,7 @@ from enum import Enum
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Scan, Task
 from trolleybot.behaviour.tasks.dock import WayClock
+from trolleybot.perception.rear_plane import FACING_AWAY
 
 
 class RefinePhase(Enum):
@@ -68,10 +69,15 @@ class Refine(Task):
             held, event = self._way_held(ctx, robot)
             if held:
                 return RobotCommand(), event
-            ctx.mark_blind()  # the next staging pose for this trolley is another (plan.py)
-            if robot.t - dock.seen_t > cfg.refine_seen_s:
+            # the next staging pose for this trolley is another (plan.py); the end planned for is in
+            # doubt unless the target was seen here, its keypoints naming this end, and its panel
+            # not facing away
+            lost = robot.t - dock.seen_t > cfg.refine_seen_s
+            seen = ctx.keep_end(dock.seen_pose, "keypoints")
+            ctx.mark_blind(lost or seen != dock.seen_pose or dock.rear_reason == FACING_AWAY)
+            if lost:
                 return RobotCommand(), ("target_lost", "no detection of the target at the staging pose")
-            ctx.target = dock.seen_pose
+            ctx.target = seen
             return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}): new staging pose from the keypoint estimate")
         return RobotCommand(), None
 

@@ -161,20 +161,38 @@ def test_a_staging_pose_refine_found_blind_is_not_planned_again_the_trolley_s_ot
     # both ends blind at the configured distance: this end at the first fallback distance
     assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
     # every candidate blind: the record of this trolley goes and the configured order starts again
-    ctx.blind_stagings = [(t, d) for t in (TROLLEY_AT, flipped) for d in (PLANNING.staging_distance_m, *ctx.cfg.staging_fallbacks_m)]
-    ctx.blind_stagings.append((Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m))  # another trolley's
+    ctx.blind_stagings = [(t, d, True) for t in (TROLLEY_AT, flipped) for d in (PLANNING.staging_distance_m, *ctx.cfg.staging_fallbacks_m)]
+    ctx.blind_stagings.append((Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, True))  # another trolley's
     ctx.target, ctx.machine.state = TROLLEY_AT, State.PLAN
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT))
-    assert ctx.blind_stagings == [(Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m)]
+    assert ctx.blind_stagings == [(Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, True)]
 
 
-def test_with_the_rear_known_from_refine_a_blind_staging_pose_moves_along_the_axis_only():
+@pytest.mark.parametrize("from_panel", [True, False])
+def test_a_staging_pose_found_blind_with_the_end_not_in_doubt_or_known_moves_along_the_axis_first(from_panel):
+    """The panel known from refine's fits, or a refine that saw the target name this end with no
+    fit (a panel-like face hidden in part): the next staging pose is this end's next distance."""
     ctx = _context(State.PLAN)
     _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
-    ctx.target, ctx.target_from_panel = TROLLEY_AT, True
-    ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m)]
+    ctx.target, ctx.target_from_panel = TROLLEY_AT, from_panel
+    ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m, from_panel)]
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
     assert _close(ctx.target, TROLLEY_AT)
+
+
+def test_a_refine_whose_keypoints_take_the_front_for_the_rear_keeps_the_end_and_leaves_it_in_doubt():
+    ctx, robot = _at_staging()
+    ctx.staged_for = (TROLLEY_AT, PLANNING.staging_distance_m)
+    task = Refine()
+    task.enter(ctx, robot.state())
+    turned = Pose2(0.05, 0.0, math.pi - 0.1)  # the close-range keypoint yaw, half a turn off
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, turned, used=False, reason="inlier ratio 0.5 below 0.6"), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    ctx.machine.entered_t = robot.t
+    ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s
+    events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
+    assert [e[1] for e in events] == ["target_moved"]
+    assert _close(ctx.target, Pose2(0.05, 0.0, -0.1))  # this end kept, the keypoints' position taken
+    assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, True)]
 
 
 # -- observe -----------------------------------------------------------------------------------
