@@ -5,7 +5,8 @@ event; ``MissionMachine.handle(t, event)`` returns the next state, applying the 
 
 - target lost (approach, refine, dock): search (turn and look), then observe again;
 - target moved (approach; refine that sees no rear panel): plan again to a new staging pose, up
-  to ``max_replans`` times, then give the trolley up;
+  to ``max_replans`` times, then give the trolley up; an estimate that turned (the trolley's
+  position where it was planned for, its yaw from afar settling) plans again uncounted;
 - path blocked (approach, transport, and the straight way from staging to dock): wait, then plan again, up to ``max_replans`` times; then
   give the trolley up (approach) or abort (transport: the held trolley cannot be left anywhere);
 - nothing found by a full turn, but something stood in the view: search from aside
@@ -105,6 +106,7 @@ TABLE: dict[tuple[State, str], State] = {
     (State.APPROACH, "arrived"): State.REFINE,
     (State.APPROACH, "path_blocked"): State.WAIT,
     (State.APPROACH, "target_moved"): State.PLAN,
+    (State.APPROACH, "estimate_turned"): State.PLAN,  # not counted: the trolley did not move
     (State.APPROACH, "target_lost"): State.SEARCH,
     (State.REFINE, "refined"): State.DOCK,
     (State.REFINE, "target_moved"): State.PLAN,

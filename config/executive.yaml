@@ -13,7 +13,8 @@ approach_limits: {v_max_m_s: 0.5, a_max_m_s2: 0.4, j_max_m_s3: 2.0, omega_max_ra
 transport_limits: {v_max_m_s: 0.35, a_max_m_s2: 0.25, j_max_m_s3: 1.5, omega_max_rad_s: 0.35, alpha_max_rad_s2: 0.6, jerk_angular_rad_s3: 3.0, v_reverse_max_m_s: 0.25}
 transport_turning_radius_m: 0.7
 back_off_limits: {v_max_m_s: 0.2, a_max_m_s2: 0.2, j_max_m_s3: 1.0, omega_max_rad_s: 0.5, alpha_max_rad_s2: 1.0, jerk_angular_rad_s3: 4.0, v_reverse_max_m_s: 0.25}
-replan_shift_m: 0.4             # the target's staging pose moved this much: plan again
+replan_shift_m: 0.4             # the target's staging pose moved this much: plan again (counted
+                                # against max_replans only when the trolley's position moved this much)
 replan_turn_deg: 25.0
 replan_min_distance_m: 1.2      # closer than this the dock corrects instead
 arrive_tolerance_m: 0.15        # end of a tracked path: close enough to the goal

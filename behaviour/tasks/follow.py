@@ -12,7 +12,7 @@ from trolleybot.frames import Pose2, wrap_angle
 
 
 class Follow(Task):
-    """Events: ``path_blocked``, ``target_moved`` (approach only), ``arrived``."""
+    """Events: ``path_blocked``, ``target_moved`` or ``estimate_turned`` (approach only), ``arrived``."""
 
     def __init__(self) -> None:
         self.arrival = Arrival()
@@ -28,7 +28,7 @@ class Follow(Task):
         if ctx.machine.state == State.APPROACH:
             moved = self._target_moved(ctx, pose)
             if moved:
-                return ctx.halt(), ("target_moved", moved)
+                return ctx.halt(), moved
         cmd = ctx.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
         err = self.arrival.check(ctx, robot, pose, ctx.cfg.arrive_tolerance_m, ctx.cfg.arrive_extra_s)
         if err is not None:
@@ -37,17 +37,25 @@ class Follow(Task):
         return RobotCommand(cmd.v, cmd.omega), None
 
     @staticmethod
-    def _target_moved(ctx: MissionContext, pose: Pose2) -> str:
-        """Take the target's track as its estimate; why to plan again (its staging pose moved
-        ``replan_shift_m`` or ``replan_turn_deg`` while the robot is still far), or ""."""
+    def _target_moved(ctx: MissionContext, pose: Pose2) -> tuple[str, str] | None:
+        """Take the target's track as its estimate; the event to plan again on (its staging pose
+        moved ``replan_shift_m`` or ``replan_turn_deg`` while the robot is still far), or None.
+
+        ``target_moved`` when the trolley's position moved ``replan_shift_m`` from the one
+        planned for; else ``estimate_turned``: keypoint yaws from afar swing by 20-30 deg while a
+        walker hides part of the trolley (occlusion/walking_along), and five such replans in ten
+        seconds used to give the trolley up as "kept moving"."""
         tr = ctx.target_track()
         if tr is None:
-            return ""
+            return None
         ctx.target = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
         shift = math.hypot(goal.x - ctx.plan_goal.x, goal.y - ctx.plan_goal.y)
         turn = abs(math.degrees(float(wrap_angle(goal.yaw - ctx.plan_goal.yaw))))
         far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
-        if far and (shift > ctx.cfg.replan_shift_m or turn > ctx.cfg.replan_turn_deg):
-            return f"staging pose moved {shift:.2f} m, {turn:.0f} deg ({tr.method})"
-        return ""
+        if not far or (shift <= ctx.cfg.replan_shift_m and turn <= ctx.cfg.replan_turn_deg):
+            return None
+        planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target
+        moved = math.hypot(ctx.target.x - planned.x, ctx.target.y - planned.y)
+        detail = f"staging pose moved {shift:.2f} m, {turn:.0f} deg ({tr.method}); the trolley {moved:.2f} m"
+        return ("target_moved" if moved > ctx.cfg.replan_shift_m else "estimate_turned"), detail

@@ -158,3 +158,14 @@ def test_target_moved_replans_then_gives_the_trolley_up(state_events):
             m.handle(t + 3 + 3 * k, "arrived")
     assert m.handle(t + 10, "target_moved") == State.OBSERVE
     assert m.given_up == 1 and "kept moving" in m.events[-1].detail
+
+
+def test_an_estimate_that_turned_replans_without_counting():
+    m = MissionMachine(MachineConfig(max_replans=1))
+    t = _run(m, HAPPY[:2])  # approaching
+    for k in range(4):
+        assert m.handle(t + 1 + 2 * k, "estimate_turned") == State.PLAN
+        assert m.handle(t + 2 + 2 * k, "planned") == State.APPROACH
+    assert m.replans == 0 and m.given_up == 0
+    assert m.handle(t + 10, "target_moved") == State.PLAN and m.handle(t + 11, "planned") == State.APPROACH
+    assert m.handle(t + 12, "target_moved") == State.OBSERVE  # the trolley itself moved: counted

@@ -18,6 +18,7 @@ from trolleybot.behaviour.state_machine import State
 from trolleybot.behaviour.tasks.back_off import BackOff
 from trolleybot.behaviour.tasks.context import MissionContext, TrolleyOutcome
 from trolleybot.behaviour.tasks.dock import Dock
+from trolleybot.behaviour.tasks.follow import Follow
 from trolleybot.behaviour.tasks.grasp import Grasp, GraspPhase
 from trolleybot.behaviour.tasks.observe import Observe
 from trolleybot.behaviour.tasks.plan import Plan
@@ -193,6 +194,24 @@ def test_a_refine_whose_keypoints_take_the_front_for_the_rear_keeps_the_end_and_
     assert [e[1] for e in events] == ["target_moved"]
     assert _close(ctx.target, Pose2(0.05, 0.0, -0.1))  # this end kept, the keypoints' position taken
     assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, True)]
+
+
+@pytest.mark.parametrize("seen, event", [(Pose2(0.05, 0.0, math.radians(35.0)), "estimate_turned"), (Pose2(0.0, 0.7, 0.0), "target_moved"), (Pose2(0.05, 0.05, 0.05), None)])
+def test_the_approach_plans_again_on_a_moved_estimate_counted_only_when_the_trolley_moved(seen, event):
+    """Far from the staging pose a yaw that swung 35 deg moves the staging pose 0.8 m: plan again,
+    but the trolley stands where it was; moved 0.7 m, it has been moved; a few cm: go on."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    _plan_from(ctx, START)
+    ctx.machine.state = State.APPROACH
+    seen_from_start = START.inverse().compose(seen)
+    pose = TrolleyPose(*seen_from_start.as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, 0.9)
+    ctx.world.tracker.tracks.clear()  # the target's track now: the new estimate's
+    for k in range(3):
+        ctx.world.tracker.update(1.0 + 0.1 * k, [pose], ctx.world.start.inverse().compose(START))
+    got = Follow._target_moved(ctx, START)
+    assert (got[0] if got else None) == event, got
 
 
 # -- observe -----------------------------------------------------------------------------------
