@@ -149,7 +149,7 @@ class MissionContext:
             return seen
         if method == "rear_plane" and not self.is_blind(seen):
             return seen
-        return Pose2(seen.x, seen.y, float(wrap_angle(seen.yaw + math.pi)))
+        return flipped(seen)
 
     def planner(self, world: WorldMap) -> Planner:
         return Planner(world, self.plan_cfg)
@@ -187,6 +187,11 @@ class MissionContext:
             return False
         hit = self.checker.path_ahead_hit(pts, pose, self.trajectory, self.last_t - self.follow_t0, self.cfg.block_lookahead_m, self.cfg.block_margin_m, self.machine.carrying)
         return hit is not None
+
+
+def flipped(trolley: Pose2) -> Pose2:
+    """The same trolley facing the other way: its front taken for its rear."""
+    return Pose2(trolley.x, trolley.y, float(wrap_angle(trolley.yaw + math.pi)))
 
 
 class Arrival:

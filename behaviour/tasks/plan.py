@@ -10,8 +10,8 @@ import math
 import numpy as np
 
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
-from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
-from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task, flipped
+from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError, StartOccupied
 from trolleybot.planning.poses import corral_entry, release_pose
@@ -57,7 +57,7 @@ class Plan(Task):
                 raise  # only depth points (people) are in the way: wait for them; the side is not in doubt
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
-            path, goal, ctx.staged_for = self._plan_to_staging(ctx, planner, pose, _flipped(ctx.target))
+            path, goal, ctx.staged_for = self._plan_to_staging(ctx, planner, pose, flipped(ctx.target))
         ctx.target = ctx.staged_for[0]  # the end planned for is the hypothesis kept (see follow.py)
         return time_parameterise(path.poses, ctx.cfg.approach_limits, ctx.dt), goal
 
@@ -91,7 +91,7 @@ class Plan(Task):
         distances = (ctx.plan_cfg.staging_distance_m, *ctx.cfg.staging_fallbacks_m)
         candidates = [(trolley, d) for d in distances]
         if any(ctx.is_blind(t, d) for t, d in candidates) and not cls._rear_known(ctx):
-            other = [(_flipped(trolley), d) for d in distances]
+            other = [(flipped(trolley), d) for d in distances]
             # no refine there left the end in doubt: a panel-like face was seen, more likely hidden
             # in part than the wrong end, so this end's distances come first
             doubt = any(ctx.is_blind(t, d, in_doubt=True) for t, d in candidates)
@@ -100,13 +100,9 @@ class Plan(Task):
         if not seen:
             ctx.blind_stagings = [b for b in ctx.blind_stagings if math.hypot(b[0].x - trolley.x, b[0].y - trolley.y) >= ctx.cfg.same_trolley_m]
             seen = [(trolley, d) for d in distances]
-        for t, d in seen:
-            goal = ctx.dock.staging_pose(t, distance_m=d)
-            if planner.is_free(goal, fp):
-                return planner.plan(pose, goal, fp), goal, (t, d)
-        t, d = seen[0]
-        goal = ctx.dock.staging_pose(t, distance_m=d)
-        return planner.plan(pose, goal, fp), goal, (t, d)
+        goals = [(ctx.dock.staging_pose(t, distance_m=d), (t, d)) for t, d in seen]
+        goal, staged = next(((g, c) for g, c in goals if planner.is_free(g, fp)), goals[0])
+        return planner.plan(pose, goal, fp), goal, staged
 
     @staticmethod
     def _track_over_robot(ctx: MissionContext, pose: Pose2) -> Pose2 | None:
@@ -135,8 +131,3 @@ class Plan(Task):
             return None
         d = np.hypot(pts[:, 0] - goal.x, pts[:, 1] - goal.y)
         return pts[int(np.argmin(d))] if d.min() < ctx.cfg.blocker_search_m else None
-
-
-def _flipped(trolley: Pose2) -> Pose2:
-    """The same trolley facing the other way: its front taken for its rear."""
-    return Pose2(trolley.x, trolley.y, float(wrap_angle(trolley.yaw + math.pi)))
