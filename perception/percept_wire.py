@@ -18,7 +18,7 @@ import numpy as np
 
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
-from trolleybot.perception.rear_plane import FACING_AWAY, NO_DEPTH, RearPlaneResult
+from trolleybot.perception.rear_plane import FACING_AWAY, NO_DEPTH, NO_GRASP_BAR, RearPlaneResult
 
 METHODS = ("umcp", "epnp", "rear_plane", "rear_plane_cue")  # the last: ``Percept.cue_fit``, sent as the last trolley
 # refusal reasons of ``refine_rear_plane``, told apart by a phrase of each: (phrase, what arrives)
@@ -32,6 +32,7 @@ _REASONS = (
     ("keypoint yaw", "plane yaw differs from the keypoint yaw"),
     ("valid depth in the detection", NO_DEPTH),
     ("depth puts the trolley", "depth disagrees with the image about the trolley's range"),
+    (NO_GRASP_BAR, NO_GRASP_BAR),
 )
 REAR_REASONS = ("",) + tuple(r for _, r in _REASONS) + ("other",)
 

@@ -10,7 +10,17 @@ the distance along the trolley's axis; the lateral position comes from the panel
 when the whole width is seen, and stays the keypoint estimate otherwise.
 
 The refined pose is used only when the fit is good (enough points, high inlier ratio, a yaw close
-to the keypoint yaw); the result always says which estimate was used and why.
+to the keypoint yaw) and the grasp bar stands where the fit puts it; the result always says which
+estimate was used and why.
+
+The grasp-bar test is what tells the panel from a panel-like face at the trolley's front: a
+suitcase on the deck of a loaded trolley shows a flat vertical face about the panel's size, and a
+keypoint yaw half a turn off puts the fit region on it. Below the panel, the rear has the grasp
+bar a few centimetres nearer the camera than the panel's face, with open space or luggage set
+back behind it; a suitcase's face goes on down, flush, to the deck. So a fit is refused when,
+in the band between the bar's lower edge and the panel's lower edge, few depth points lie where
+the bar's surface would be (:data:`NO_GRASP_BAR`). The test is made only when that band is in the
+image and not mostly hidden by something nearer (close in, docking, it leaves the image first).
 """
 
 from __future__ import annotations
@@ -51,6 +61,11 @@ class RearPlaneConfig:
     max_range_gap_m: float = 0.6
     max_range_gap_fraction: float = 0.5
     converged_m: float = 0.005  # stop iterating once a pass moves the pose less than this
+    # the grasp-bar test (module docstring): a band from the bar's lower edge to 1 cm under the
+    # panel, this fraction of the panel's half width each side of its centre
+    bar_band_half_width: float = 0.8
+    bar_band_min_points: int = 40  # visible depth points in the band below which the bar is not judged
+    bar_min_fraction: float = 0.15  # of the band's visible points on the bar's surface (seen from the rear: 0.4-0.6)
     seed: int = 0
 
 
@@ -148,6 +163,55 @@ def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np
 
 FACING_AWAY = "the rear panel does not face the camera"
 NO_DEPTH = "no valid depth in the detection's box"
+NO_GRASP_BAR = "no grasp bar below the fitted face"  # a reason starting so says: most likely the trolley's front
+
+
+def _lift(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, camera: PinholeCamera) -> np.ndarray:
+    """Points ``(N, 3)`` in base_link of the depth pixels at ``rows, cols`` (finite depth only)."""
+    z = depth[rows, cols]
+    K = camera.K
+    opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))
+    return (camera.optical2base[:3, :3] @ opt.T).T + camera.optical2base[:3, 3]
+
+
+def grasp_bar_check(depth: np.ndarray, pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, cfg: RearPlaneConfig) -> str:
+    """Why the grasp bar is not where a panel fit at ``pose`` (base_link) puts it; empty when it
+    is there, or when the band below the panel cannot tell (out of the image, hidden, no depth).
+
+    Depth points of the band (module docstring) are measured along the trolley's axis from the
+    fitted face: the bar's surface lies ``face_x - (bar_x - tube_radius)`` nearer the camera;
+    points more than 3 cm nearer still are something in front (a leg), left out.
+    """
+    face_x = trolley.panel_rear_face_x_m()
+    bar_x, _, bar_z = trolley.grasp_feature_m
+    r = trolley.tube_radius_m
+    z0, z1 = bar_z - 2 * r, trolley.panel_z_range_m[0] - 0.01
+    hw = cfg.bar_band_half_width * trolley.panel_half_width_m
+    if z1 <= z0:
+        return ""  # a build whose panel comes down over its bar: nothing to see between them
+    corners = _to_base(pose, np.array([[face_x, -hw, z0], [face_x, hw, z0], [face_x, hw, z1], [face_x, -hw, z1]]))
+    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
+    if not in_front.all() or (uv < 1).any() or (uv[:, 0] > camera.width - 2).any() or (uv[:, 1] > camera.height - 2).any():
+        return ""
+    mask = np.zeros(depth.shape, np.uint8)
+    cv2.fillConvexPoly(mask, np.round(uv).astype(np.int32), 1)
+    rows, cols = np.nonzero(mask)
+    z = depth[rows, cols]
+    good = np.isfinite(z) & (z > 0.05)
+    pts = _lift(depth, rows[good], cols[good], camera)
+    axis = np.array([math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)])
+    along = (pts[:, :2] - (pose.xy + face_x * axis)) @ axis  # + into the trolley, from the face
+    bar_surface = (bar_x - r) - face_x
+    visible = along[along >= bar_surface - 0.03]
+    if len(visible) < max(cfg.bar_band_min_points, 0.5 * len(along)):
+        return ""
+    on_bar = float(np.mean((visible < -cfg.inlier_m) & (visible >= bar_surface - 0.03)))
+    flush = float(np.mean(np.abs(visible) <= cfg.inlier_m))
+    # a face's noise spills into the bar's depths (a fifth of its points at 1.7 m): more face
+    # than bar is a face
+    if on_bar >= cfg.bar_min_fraction and flush < on_bar:
+        return ""
+    return f"{NO_GRASP_BAR} ({on_bar:.0%} of the band on the bar, {flush:.0%} flush with the face)"
 
 
 def refine_rear_plane(
@@ -289,9 +353,7 @@ def _refine_once(
     if len(z) > cfg.max_points:
         pick = np.random.default_rng(cfg.seed).choice(len(z), cfg.max_points, replace=False)
         rows, cols, z = rows[pick], cols[pick], z[pick]
-    K = camera.K
-    opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))
-    pts = (camera.optical2base[:3, :3] @ opt.T).T + camera.optical2base[:3, 3]
+    pts = _lift(depth, rows, cols, camera)
     fit = _fit_plane(pts, cfg)
     if fit is None:
         return keep("no vertical plane among the depth points", 0.0, len(pts))
@@ -342,4 +404,7 @@ def _refine_once(
     cov[:2, :2] = pos_cov
     cov[2, 2] = math.radians(0.3) ** 2
     refined = replace(pose, x_m=float(centre[0]), y_m=float(centre[1]), yaw_rad=yaw, covariance=cov, method="rear_plane")
+    no_bar = grasp_bar_check(depth, refined, camera, trolley, cfg)
+    if no_bar:
+        return keep(no_bar, ratio, len(pts))
     return RearPlaneResult(refined, True, "", ratio, len(pts), lateral)

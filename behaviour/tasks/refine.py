@@ -13,7 +13,7 @@ from enum import Enum
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Scan, Task
 from trolleybot.behaviour.tasks.dock import WayClock
-from trolleybot.perception.rear_plane import FACING_AWAY
+from trolleybot.perception.rear_plane import FACING_AWAY, NO_GRASP_BAR
 
 
 class RefinePhase(Enum):
@@ -70,11 +70,13 @@ class Refine(Task):
             if held:
                 return RobotCommand(), event
             # the next staging pose for this trolley is another (plan.py); the end planned for is in
-            # doubt unless the target was seen here, its keypoints naming this end, and its panel
-            # not facing away
+            # doubt unless the target was seen here, its keypoints naming this end, its panel not
+            # facing away and a face fitted here not lacking the grasp bar (a suitcase's face at
+            # the trolley's front)
             lost = robot.t - dock.seen_t > cfg.refine_seen_s
             seen = ctx.keep_end(dock.seen_pose, "keypoints")
-            ctx.mark_blind(lost or seen != dock.seen_pose or dock.rear_reason == FACING_AWAY)
+            other_end = dock.rear_reason == FACING_AWAY or dock.rear_reason.startswith(NO_GRASP_BAR)
+            ctx.mark_blind(lost or seen != dock.seen_pose or other_end)
             if lost:
                 return RobotCommand(), ("target_lost", "no detection of the target at the staging pose")
             ctx.target = seen

@@ -27,7 +27,7 @@ from trolleybot.behaviour.tasks.release import Release
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Percept
-from trolleybot.perception.rear_plane import RearPlaneResult
+from trolleybot.perception.rear_plane import FACING_AWAY, NO_GRASP_BAR, RearPlaneResult
 from trolleybot.planning.footprint import robot_footprint
 from trolleybot.settings import load_planning, load_robot, load_scene, load_trolley
 
@@ -194,6 +194,26 @@ def test_a_refine_whose_keypoints_take_the_front_for_the_rear_keeps_the_end_and_
     assert [e[1] for e in events] == ["target_moved"]
     assert _close(ctx.target, Pose2(0.05, 0.0, -0.1))  # this end kept, the keypoints' position taken
     assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, True)]
+
+
+@pytest.mark.parametrize(
+    "reason, in_doubt",
+    [(f"{NO_GRASP_BAR} (0% of the band on the bar, 96% flush with the face)", True), (FACING_AWAY, True), ("inlier ratio 0.5 below 0.6", False)],
+)
+def test_a_refine_whose_fits_were_refused_as_the_trolley_s_front_leaves_the_end_in_doubt(reason, in_doubt):
+    """A face with no grasp bar below it (a suitcase at a loaded trolley's front) or a panel facing
+    away says the other end is the rear: that end is tried next; a fit refused for a weak plane
+    says nothing of the end."""
+    ctx, robot = _at_staging()
+    ctx.staged_for = (TROLLEY_AT, PLANNING.staging_distance_m)
+    task = Refine()
+    task.enter(ctx, robot.state())
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, Pose2(0.02, 0.0, 0.0), used=False, reason=reason), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    ctx.machine.entered_t = robot.t
+    ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s
+    events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
+    assert [e[1] for e in events] == ["target_moved"] and reason in events[0][2]
+    assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, in_doubt)]
 
 
 @pytest.mark.parametrize("seen, event", [(Pose2(0.05, 0.0, math.radians(35.0)), "estimate_turned"), (Pose2(0.0, 0.7, 0.0), "target_moved"), (Pose2(0.05, 0.05, 0.05), None)])

@@ -12,7 +12,7 @@ from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, ImageError
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Perception
-from trolleybot.perception.rear_plane import check_depth, refine_on_cue, refine_rear_plane
+from trolleybot.perception.rear_plane import NO_GRASP_BAR, RearPlaneConfig, check_depth, grasp_bar_check, refine_on_cue, refine_rear_plane
 from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene, load_trolley
 
 pytestmark = pytest.mark.sim
@@ -20,23 +20,24 @@ pytestmark = pytest.mark.sim
 ROBOT = (-7.5, 0.0)
 
 
-def _scene(x: float, y: float, yaw_deg: float):
+def _scene(x: float, y: float, yaw_deg: float, state: str = "idle"):
     base = load_scene("default")
     return dataclasses.replace(
         base,
         name="rear_plane",
-        trolleys=(TrolleyPlacement(Pose2Config((x, y), yaw_deg), "idle", "steel_blue"),),
+        trolleys=(TrolleyPlacement(Pose2Config((x, y), yaw_deg), state, "steel_blue"),),
         people=(),
         robot_start=Pose2Config(ROBOT, 0.0),
         demo_route_m=(),
     )
 
 
-def _view(twin, panel_distance_m: float, lateral_m: float, yaw_deg: float):
-    """Render a trolley whose rear panel is ``panel_distance_m`` ahead of the camera."""
+def _view(twin, panel_distance_m: float, lateral_m: float, yaw_deg: float, state: str = "idle", seed: int = 0):
+    """Render a trolley whose rear panel is ``panel_distance_m`` ahead of the camera (its front,
+    for ``yaw_deg`` near 180); ``state`` "occupied" loads it with luggage drawn from ``seed``."""
     face = -load_trolley().panel_rear_face_x_m()
     cam_x = twin.camera_model.optical2base[0, 3]
-    twin.reset(0, _scene(ROBOT[0] + cam_x + panel_distance_m + face, ROBOT[1] + lateral_m, yaw_deg))
+    twin.reset(seed, _scene(ROBOT[0] + cam_x + panel_distance_m + face, ROBOT[1] + lateral_m, yaw_deg, state))
     image = twin.render()
     truth = twin.truth()
     rel = truth.robot.inverse().compose(truth.trolleys[0].pose)
@@ -121,6 +122,50 @@ def test_a_trolley_seen_from_the_front_is_not_fitted(twin):
     for dyaw in (0.0, 180.0):
         result = refine_rear_plane(image.depth, det, _pose(truth, dyaw_deg=dyaw), twin.camera_model)
         assert not result.used, (dyaw, result.pose)
+
+
+# luggage seeds whose front suitcase shows a face the plane fit takes for the panel, with the
+# keypoint yaw half a turn off, when the grasp bar is not looked for (found by rendering)
+FLAT_FRONTED = (2, 3)
+
+
+@pytest.mark.parametrize("seed", FLAT_FRONTED)
+@pytest.mark.parametrize("distance, lateral, yaw", [(0.9, 0.0, 0.0), (1.2, 0.1, -25.0)])
+def test_a_loaded_trolley_s_front_is_not_taken_for_its_rear_panel(twin, seed, distance, lateral, yaw):
+    """The suitcase's face goes on down to the deck where the rear has its grasp bar in front of
+    open space: refused, so the executive tries the other end."""
+    image, det, truth = _view(twin, distance, lateral, 180.0 + yaw, "occupied", seed)
+    turned = _pose(truth, dyaw_deg=180.0)  # the network takes the front for the rear
+    result = refine_rear_plane(image.depth, det, turned, twin.camera_model)
+    assert not result.used and result.reason.startswith(NO_GRASP_BAR), result.reason
+    assert result.pose == turned
+    cued = refine_on_cue(image.depth, turned, twin.camera_model)
+    assert not cued.used and cued.reason.startswith(NO_GRASP_BAR), cued.reason
+    # the fit itself found the face: without the grasp bar test it would have been taken
+    assert grasp_bar_check(image.depth, turned, twin.camera_model, load_trolley(), RearPlaneConfig()).startswith(NO_GRASP_BAR)
+
+
+@pytest.mark.parametrize("seed", FLAT_FRONTED)
+@pytest.mark.parametrize("distance, lateral, yaw", [(0.9, 0.0, 0.0), (1.2, 0.1, -25.0)])
+def test_a_loaded_trolley_s_rear_panel_fits_with_its_grasp_bar_seen(twin, seed, distance, lateral, yaw):
+    image, det, truth = _view(twin, distance, lateral, yaw, "occupied", seed)
+    result = refine_rear_plane(image.depth, det, _pose(truth, 0.03, -0.02, 4.0), twin.camera_model)
+    assert result.used, result.reason
+    assert math.hypot(result.pose.x_m - truth.x, result.pose.y_m - truth.y) < 0.02
+    assert grasp_bar_check(image.depth, result.pose, twin.camera_model, load_trolley(), RearPlaneConfig()) == ""
+
+
+def test_the_grasp_bar_is_not_judged_where_the_band_below_the_panel_is_out_of_view_or_hidden(twin):
+    image, det, truth = _view(twin, 0.6, 0.0, 0.0, "occupied", FLAT_FRONTED[0])  # docking: the bar below the image
+    cfg, trolley, cam = RearPlaneConfig(), load_trolley(), twin.camera_model
+    assert grasp_bar_check(np.full_like(image.depth, 5.0), _pose(truth), cam, trolley, cfg) == ""
+    image, det, truth = _view(twin, 1.0, 0.0, 0.0, "occupied", FLAT_FRONTED[0])
+    assert grasp_bar_check(image.depth, _pose(truth), cam, trolley, cfg) == ""
+    wall = np.full_like(image.depth, 4.0)  # nothing at the bar's place, open space behind
+    assert grasp_bar_check(wall, _pose(truth), cam, trolley, cfg).startswith(NO_GRASP_BAR)
+    legs = np.full_like(image.depth, 0.4)  # something just in front of the camera hides the band
+    assert grasp_bar_check(legs, _pose(truth), cam, trolley, cfg) == ""
+    assert grasp_bar_check(np.full_like(image.depth, np.nan), _pose(truth), cam, trolley, cfg) == ""
 
 
 def test_depth_of_the_wrong_kind_is_an_error(twin):
