@@ -249,7 +249,7 @@ def run_mission(
             "delivered": sum(t["success"] for t in trolleys),
             "trolleys_in_scene": len(trolleys),
             "trolleys": trolleys,
-            "collisions": [{"t": c.t, "kind": c.kind, "body": c.body, "point_m": list(c.point_m), "mover": c.mover} for c in truth.collisions],
+            "collisions": [{"t": c.t, "kind": c.kind, "body": c.body, "point_m": list(c.point_m), "mover": c.mover, "links": list(c.links)} for c in truth.collisions],
             "odometry_error_m": math.hypot(*(np.array(odom_path[-1][:2]) - np.array(gt_path[-1][:2]))) if gt_path else 0.0,
             "odometry_yaw_error_deg": abs(math.degrees(math.atan2(math.sin(odom_path[-1][2] - gt_path[-1][2]), math.cos(odom_path[-1][2] - gt_path[-1][2])))) if gt_path else 0.0,
             "gyro_offset_deg_s": round(math.degrees(odometry.offset_rad_s), 4) if odometry.offset_known else None,  # as the robot last took it, standing

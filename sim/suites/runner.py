@@ -35,7 +35,8 @@ def _reason(report: dict) -> str:
     if report["collisions"]:
         c = report["collisions"][0]
         article = "an" if c["kind"][0] in "aeiou" else "a"
-        return f"collision with {article} {c['kind']}: at t={c['t']:.1f} s"
+        parts = ", our {} on its {}".format(*c["links"]) if c.get("links") else ""  # results before the link pair have none
+        return f"collision with {article} {c['kind']}: at t={c['t']:.1f} s{parts}"
     docked = [t for t in report.get("trolleys", []) if t["dock_error"] is not None]
     if report["outcome"] == "stopped" and docked and docked[-1].get("held") is not True:
         return f"the gripper holds another trolley than the one docked to (trolley {docked[-1]['index']})"

@@ -85,6 +85,13 @@ def link_indices(client: BulletClient, body: int) -> dict[str, int]:
     return {client.getJointInfo(body, j)[12].decode(): j for j in range(client.getNumJoints(body))}
 
 
+def link_name(client: BulletClient, body: int, link: int) -> str:
+    """Name of ``body``'s link ``link`` (-1: the base link's name, from the body info)."""
+    if link < 0:
+        return client.getBodyInfo(body)[0].decode()
+    return client.getJointInfo(body, link)[12].decode()
+
+
 def load_urdf_text(client: BulletClient, text: str, folder: Path, name: str, pose: np.ndarray, fixed: bool = False) -> int:
     """Write URDF ``text`` to ``folder/name-<hash>.urdf`` and load it with its link frame at ``pose``.
 

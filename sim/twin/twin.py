@@ -41,7 +41,7 @@ from trolleybot.settings import (
     load_trolley,
 )
 from trolleybot.sim.dataset.labels import KeypointLabels, keypoint_labels
-from trolleybot.sim.twin.bullet import base_frame, com_frame, joint_indices, link_frame, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
+from trolleybot.sim.twin.bullet import base_frame, com_frame, joint_indices, link_frame, link_name, load_urdf_text, new_workdir, quiet_stdout, set_base_frame, static_body
 from trolleybot.sim.twin.camera import Lighting, RenderTruth, RgbdImage, SimCamera
 from trolleybot.sim.twin.hall import HallBodies, build_hall
 from trolleybot.sim.twin.people import SimPerson
@@ -111,6 +111,7 @@ class CollisionEvent:
     body: int
     point_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # first contact, world frame
     mover: Literal["robot", "manipulator", "held_trolley"] = "robot"  # which of ours touched it
+    links: tuple[str, str] = ("", "")  # the first contact's link of ours and of the body touched
 
 
 @dataclass(frozen=True)
@@ -393,16 +394,17 @@ class Twin:
     def _update_collisions(self, ep: _Episode) -> None:
         kinds = ep.body_kinds
         movers = {ep.robot.body: "robot"} | ({ep.trolleys[ep.held].body: "held_trolley"} if ep.held is not None else {})
-        touching: dict[int, tuple[tuple[float, float, float], str]] = {}
+        touching: dict[int, tuple[tuple[float, float, float], str, tuple[int, int, int]]] = {}
         for body, mover in movers.items():
             for contact in self.client.getContactPoints(bodyA=body):
                 other = contact[2]
                 if other in kinds and other not in movers and other not in touching:
                     part = "manipulator" if body == ep.robot.body and contact[3] in ep.robot.manipulator_links else mover
-                    touching[other] = (tuple(round(float(v), 3) for v in contact[5]), part)
+                    touching[other] = (tuple(round(float(v), 3) for v in contact[5]), part, (body, contact[3], contact[4]))
         for other in sorted(set(touching) - ep.contacts):
-            point, mover = touching[other]
-            ep.collisions.append(CollisionEvent(ep.t, kinds[other], other, point, mover))
+            point, mover, (ours, our_link, their_link) = touching[other]
+            links = (link_name(self.client, ours, our_link), link_name(self.client, other, their_link))
+            ep.collisions.append(CollisionEvent(ep.t, kinds[other], other, point, mover, links))
         ep.contacts = set(touching)
 
     def truth(self) -> WorldTruth:

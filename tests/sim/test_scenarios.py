@@ -236,6 +236,8 @@ def test_repeats_run_each_scenario_with_other_seeds_and_the_report_gives_an_inte
 def test_failure_reasons_from_mission_reports():
     base = {"collisions": [], "abort_reason": "", "events": [], "outcome": "done"}
     assert _reason({**base, "collisions": [{"t": 4.31, "kind": "obstacle"}], "abort_reason": "x"}) == "collision with an obstacle: at t=4.3 s"
+    touched = {"t": 4.31, "kind": "trolley", "links": ["reach_arm", "trolley_base"]}
+    assert _reason({**base, "collisions": [touched], "abort_reason": "x"}) == "collision with a trolley: at t=4.3 s, our reach_arm on its trolley_base"
     assert _reason({**base, "abort_reason": "sim time limit 150 s reached"}) == "sim time limit 150 s reached"
     gave_up = {**base, "events": [{"event": "trolley_found", "detail": "track 1"}, {"event": "dock_out_of_tolerance", "detail": "trolley given up: +9.0 mm along; 2 retries used"}]}
     assert _reason(gave_up) == "trolley given up after dock_out_of_tolerance: +9.0 mm along; 2 retries used"

@@ -310,6 +310,8 @@ def test_an_arm_driven_into_the_grasp_bar_is_a_manipulator_collision(twin):
     events = twin.truth().collisions
     assert [(e.kind, e.mover) for e in events] == [("trolley", "manipulator")]
     assert events[0].body == twin.truth().trolleys[0].body
+    ours, theirs = events[0].links  # the link pair names the parts that met
+    assert ours in {"lift_carriage", "reach_arm", "finger_upper", "finger_lower"} and theirs in {"grasp_bar", "trolley_base"}, events[0].links
 
 
 def test_trolley_casters_roll_and_swivel(twin):
