@@ -66,21 +66,26 @@ class TrolleyDock:
         self.seen_t, self.seen_pose, self.rear_reason = -math.inf, target, "no fit tried"
 
     def take_fits(self, t: float, percept: Percept, keep: list[int], pose: Pose2, target: Pose2, odometry_m: float) -> None:
-        """The detections of the target among ``keep`` (within ``target_match_m`` of ``target``,
-        map): the last sighting, and each rear-plane fit with both panel edges seen, taken from far
-        enough for depth, with the robot's ``pose`` and odometry path length ``odometry_m``; where
-        no detection gave such a fit, the percept's ``cue_fit`` (the panel fitted where the target
-        was expected) stands in."""
+        """The detection of the target among ``keep``, the one nearest ``target`` (map) within
+        ``target_match_m`` (another within reach is a trolley beside it: a row stands 0.75 m
+        apart): the last sighting, and its rear-plane fit if both panel edges were seen and it
+        was taken from far enough for depth, with the robot's ``pose`` and odometry path length
+        ``odometry_m``; where no detection gave such a fit, the percept's ``cue_fit`` (the panel
+        fitted where the target was expected) stands in."""
         added = False
+        near = []
         for k in keep:
             p = percept.poses[k]
             in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
-            if math.hypot(in_map.x - target.x, in_map.y - target.y) >= self.cfg.world.target_match_m:
-                continue
+            d = math.hypot(in_map.x - target.x, in_map.y - target.y)
+            if d < self.cfg.world.target_match_m:
+                near.append((d, k, in_map))
+        if near:
+            _, k, in_map = min(near, key=lambda n: n[0])
             self.seen_t, self.seen_pose = t, in_map
             fit = percept.rear_plane[k] if k < len(percept.rear_plane) else None
             if fit is not None and fit.used and fit.lateral_from_plane:
-                added = self._add_fit(p, in_map, pose, target, odometry_m) or added
+                added = self._add_fit(percept.poses[k], in_map, pose, target, odometry_m)
             elif fit is not None:
                 self.rear_reason = fit.reason or "the panel's edges were not both seen"
         cued = percept.cue_fit

@@ -45,6 +45,7 @@ class Track:
     last_t : time of the last measurement, s
     method : the last measurement's method
     score : mean detection score of the measurements taken in
+    absorbed : ids of the tracks merged into this one (the same trolley)
     """
 
     id: int
@@ -55,6 +56,7 @@ class Track:
     method: str
     confirmed: bool = False
     score: float = 0.0
+    absorbed: set[int] = field(default_factory=set)
 
     @property
     def pose(self) -> Pose2:
@@ -138,6 +140,7 @@ class Tracker:
             twin.hits += tr.hits
             twin.last_t = max(twin.last_t, tr.last_t)
             twin.confirmed = twin.confirmed or tr.confirmed or twin.hits >= self.cfg.confirm_hits
+            twin.absorbed |= {tr.id} | tr.absorbed
         self.tracks = out
 
     def forget_near(self, xy_odom: np.ndarray, radius_m: float) -> list[int]:

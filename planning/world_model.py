@@ -187,15 +187,20 @@ class WorldModel:
         m = self.cfg.corral_margin_m
         return -m <= q.x <= c.depth_m + m and abs(q.y) <= c.width_m / 2 + m
 
-    def target_track(self, target_id: int | None, target: Pose2 | None) -> Track | None:
-        """The target's track: by id, else the confirmed track nearest its estimate ``target``
-        (map) within ``target_match_m`` (tracks merge and restart, so a trolley's id may change
-        while the robot drives to it)."""
+    def target_track(self, target_id: int | None, target: Pose2 | None, newer_than: int | None = None) -> Track | None:
+        """The target's track: by id (or the track it was merged into), else the confirmed track
+        nearest its estimate ``target`` (map) within ``target_match_m`` among those with an id
+        above ``newer_than``.
+
+        Tracks restart (the target unseen for the tracker's ``max_age_s``, docking close in), so
+        a trolley's id may change while the robot drives to it; but a track that stood beside
+        the target's is another trolley however near (a row of trolleys 0.75 m apart): the
+        caller passes the highest id seen while the target's own track was there."""
         near, best = None, self.cfg.target_match_m
         for tr in self.tracker.confirmed():
-            if tr.id == target_id:
+            if target_id is not None and (tr.id == target_id or target_id in tr.absorbed):
                 return tr
-            if target is not None:
+            if target is not None and (newer_than is None or tr.id > newer_than):
                 p = self.track_pose(tr)
                 d = math.hypot(p.x - target.x, p.y - target.y)
                 if d < best:

@@ -71,6 +71,9 @@ class MissionContext:
     joints: tuple[float, float, float] = (0.0, 0.0, 0.0)  # manipulator targets last sent (lift, reach, gripper), m
     # -- the target -----------------------------------------------------------------------------
     target_id: int | None = None  # its track
+    # (the target's track id, the highest track id there when it was last found): a track to
+    # take for the target if its own is gone must be newer (see ``target_track``)
+    target_peers: tuple[int | None, int] = (None, -1)
     target: Pose2 | None = None  # best estimate of the trolley's pose
     target_from_panel: bool = False  # the pose comes from rear-plane fits: its rear is known
     restages: int = 0  # staging poses planned again from a refined pose
@@ -158,10 +161,15 @@ class MissionContext:
         return self.world.people_points(self.target_id, self.held_at(), also)
 
     def target_track(self):
-        """The target's track (see ``WorldModel.target_track``); its id becomes the target's."""
-        tr = self.world.target_track(self.target_id, self.target)
+        """The target's track (see ``WorldModel.target_track``); its id becomes the target's.
+
+        Another track is taken for the target only if it started after the last time the
+        target's own was found: the tracks beside it then are other trolleys."""
+        seen_id, newest = self.target_peers
+        tr = self.world.target_track(self.target_id, self.target, newest if seen_id == self.target_id else None)
         if tr is not None:
             self.target_id = tr.id
+            self.target_peers = (tr.id, max(t.id for t in self.world.tracker.tracks))
         return tr
 
     def relocalise(self, t: float) -> None:

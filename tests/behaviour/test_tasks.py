@@ -99,6 +99,60 @@ def _loose_neighbour(ctx: MissionContext, at: Pose2) -> None:
     ctx.target_track()
 
 
+def _row_of_three(ctx: MissionContext, t0: float = 0.0) -> list[Pose2]:
+    """Three trolleys side by side 0.75 m apart (clutter/row_of_three), tracked from the start."""
+    row = [Pose2(TROLLEY_AT.x, TROLLEY_AT.y + dy, TROLLEY_AT.yaw) for dy in (-0.75, 0.0, 0.75)]
+    _see(ctx, row, t0)
+    return row
+
+
+def _see(ctx: MissionContext, trolleys: list[Pose2], t0: float, frames: int = 3) -> None:
+    poses = [TrolleyPose(*START.inverse().compose(p).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, 0.9) for p in trolleys]
+    for k in range(frames):
+        ctx.world.tracker.update(t0 + 0.1 * k, poses, ctx.world.start.inverse().compose(START))
+
+
+def test_the_target_s_track_gone_a_trolley_tracked_beside_it_is_not_taken_for_it_a_new_track_is():
+    """Docking close in, the network loses the target (its handle out of view) and its track ages
+    out, while a neighbour 0.75 m away, seen at the image's edge, is still tracked: it is within
+    ``target_match_m`` but another trolley. A track started later near the target is the target's."""
+    ctx = _context(State.APPROACH)
+    row = _row_of_three(ctx)
+    ctx.target = row[1]
+    first = ctx.target_track()
+    assert first is not None and math.hypot(ctx.world.track_pose(first).y - row[1].y, 0) < 0.05
+    # the target unseen for longer than the tracker's max age; the neighbours still seen
+    _see(ctx, [row[0], row[2]], 1.0 + ctx.world.tracker.cfg.max_age_s, frames=3)
+    assert all(tr.id != first.id for tr in ctx.world.tracker.tracks)
+    ctx.target = Pose2(row[1].x, row[1].y - 0.3, row[1].yaw)  # the estimate a little off, nearer a neighbour
+    assert ctx.target_track() is None and ctx.target_id == first.id
+    # seen again: a new track, which is the target's
+    _see(ctx, [row[0], row[1], row[2]], 2.0 + ctx.world.tracker.cfg.max_age_s)
+    again = ctx.target_track()
+    assert again is not None and again.id > first.id and abs(ctx.world.track_pose(again).y - row[1].y) < 0.05
+
+
+def test_a_merged_target_track_is_followed_into_the_track_it_merged_with():
+    ctx = _context(State.APPROACH)
+    _see(ctx, [TROLLEY_AT], 0.0)
+    ctx.target = TROLLEY_AT
+    first_id = ctx.target_track().id
+    survivor = ctx.world.tracker.tracks[0]
+    survivor.id, survivor.absorbed = first_id + 5, {first_id}  # as ``Tracker._merge`` leaves it when the older track was another's
+    assert ctx.target_track() is survivor and ctx.target_id == first_id + 5
+
+
+def test_refine_takes_the_detection_nearest_the_target_not_a_neighbour_within_reach():
+    ctx, robot = _at_staging()
+    Refine().enter(ctx, robot.state())
+    neighbour = Pose2(ctx.target.x, ctx.target.y - 0.75, ctx.target.yaw)
+    percept = _fit_percept(ctx, robot.t, ctx.target, used=False, reason="inlier ratio 0.5 below 0.6")
+    other = _fit_percept(ctx, robot.t, neighbour, used=False, reason="the neighbour's")
+    both = replace(percept, poses=percept.poses + other.poses, rear_plane=percept.rear_plane + other.rear_plane)  # the neighbour last
+    ctx.dock.take_fits(robot.t, both, [0, 1], ctx.pose, ctx.target, ctx.odometry_m)
+    assert _close(ctx.dock.seen_pose, ctx.target) and ctx.dock.rear_reason == "inlier ratio 0.5 below 0.6"
+
+
 @pytest.mark.parametrize("gap_m, planned", [(0.2, True), (0.05, False)])
 def test_a_start_inside_only_a_loose_estimate_s_growth_is_planned_from_one_on_its_box_is_not(gap_m, planned):
     """The robot stands ``gap_m`` beside a neighbour whose track grows it by up to 0.45 m: the

@@ -84,6 +84,7 @@ def test_two_tracks_of_one_trolley_merge_keeping_the_old_id_and_the_precise_stat
     merged = tr.tracks[0]
     assert merged.id == 1 and merged.confirmed and merged.hits == 4
     assert merged.mean[0] == pytest.approx(3.25)
+    assert merged.absorbed == {2}  # the close view's track: whoever followed it finds this one
 
 
 def test_a_keypoint_yaw_half_a_turn_off_is_read_as_the_same_trolley_but_a_depth_fit_is_not():
