@@ -167,7 +167,7 @@ NO_GRASP_BAR = "no grasp bar below the fitted face"  # a reason starting so says
 
 
 def _lift(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, camera: PinholeCamera) -> np.ndarray:
-    """Points ``(N, 3)`` in base_link of the depth pixels at ``rows, cols`` (finite depth only)."""
+    """Points ``(N, 3)`` in base_link of the depth pixels at ``rows, cols`` (the caller picks the valid ones)."""
     z = depth[rows, cols]
     K = camera.K
     opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))

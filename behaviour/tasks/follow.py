@@ -48,14 +48,23 @@ class Follow(Task):
         tr = ctx.target_track()
         if tr is None:
             return None
-        ctx.target = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
+        seen = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
+        planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target
+        moved = math.hypot(seen.x - planned.x, seen.y - planned.y)
+        far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
+        if not far and moved > ctx.cfg.replan_shift_m:
+            # near the staging pose, the target's track jumped: close in the network loses the
+            # target (its handle leaves the image) while it finds a neighbour at the image's edge,
+            # whose keypoint pose can pull the unseen target's track aside and merge it with the
+            # neighbour's (clutter/row_of_three, 0.75 m apart). Refine looks where the plan said;
+            # the track is let go, and the one nearest the estimate is taken next.
+            ctx.target_id = None
+            return None
+        ctx.target = seen
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
         shift = math.hypot(goal.x - ctx.plan_goal.x, goal.y - ctx.plan_goal.y)
         turn = abs(math.degrees(float(wrap_angle(goal.yaw - ctx.plan_goal.yaw))))
-        far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
         if not far or (shift <= ctx.cfg.replan_shift_m and turn <= ctx.cfg.replan_turn_deg):
             return None
-        planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target
-        moved = math.hypot(ctx.target.x - planned.x, ctx.target.y - planned.y)
         detail = f"staging pose moved {shift:.2f} m, {turn:.0f} deg ({tr.method}); the trolley {moved:.2f} m"
         return ("target_moved" if moved > ctx.cfg.replan_shift_m else "estimate_turned"), detail

@@ -132,6 +132,25 @@ def test_the_target_s_track_gone_a_trolley_tracked_beside_it_is_not_taken_for_it
     assert again is not None and again.id > first.id and abs(ctx.world.track_pose(again).y - row[1].y) < 0.05
 
 
+def test_near_the_staging_pose_a_target_track_that_jumped_to_a_neighbour_is_let_go():
+    """clutter/row_of_three: close in, the target's track was pulled onto the neighbour 0.75 m
+    away; the approach keeps the estimate it planned for and takes the track nearest it next."""
+    ctx = _context(State.PLAN)
+    row = _row_of_three(ctx)
+    ctx.target = row[1]
+    ctx.target_track()  # chosen from its track (observe does this)
+    goal = _plan_from(ctx, START)
+    ctx.machine.state = State.APPROACH
+    near = goal.compose(Pose2(-0.5, 0.0, 0.0))  # 0.5 m short of the staging pose
+    own = next(tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id)
+    own.mean = ctx.world.start.inverse().compose(row[0]).as_array()  # now on the neighbour
+    assert Follow._target_moved(ctx, near) is None
+    assert _close(ctx.target, ctx.staged_for[0]) and ctx.target_id is None
+    _see(ctx, [row[1]], 1.0)  # the target seen again: a track of its own
+    assert Follow._target_moved(ctx, near) is None
+    assert ctx.target_id is not None and ctx.target_id != own.id and math.hypot(ctx.target.x - row[1].x, ctx.target.y - row[1].y) < 0.05
+
+
 def test_a_merged_target_track_is_followed_into_the_track_it_merged_with():
     ctx = _context(State.APPROACH)
     _see(ctx, [TROLLEY_AT], 0.0)
