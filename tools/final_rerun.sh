@@ -1,0 +1,24 @@
+#!/bin/bash
+# The final rerun of issue 20 on one commit, one suite at a time: d435i (clutter, occlusion, a
+# generated suite of 40 from seed 3141, faults, paper_grid stratified to 140), then the same with
+# the ideal profile. Each suite writes its reports when it ends; every run's result is kept, so the
+# script resumes where it stopped. Run it from a clean clone of the commit the results name:
+#   tools/final_rerun.sh OUT [ARCHIVE]
+# ARCHIVE (from tools/carry_runs.sh save) is unpacked into OUT first when OUT does not exist yet.
+set -uo pipefail
+out=${1:?usage: tools/final_rerun.sh OUT [ARCHIVE]}
+archive=${2:-}
+T=.venv/bin/trolleybot
+if [ -n "$archive" ] && [ ! -d "$out" ]; then
+  tools/carry_runs.sh restore "$archive" "$out" || exit 1
+fi
+run() { echo "=== $(date -u +%FT%TZ) $*"; "$@"; echo "=== $(date -u +%FT%TZ) rc=$?"; }
+for realism in d435i ideal; do
+  o=$out
+  [ "$realism" = ideal ] && o=$out/ideal
+  run $T scenarios sweep clutter --realism $realism --workers 2 --out $o/clutter
+  run $T scenarios sweep occlusion --realism $realism --workers 2 --out $o/occlusion
+  run $T scenarios sweep --generated 3141:40 --realism $realism --workers 2 --out $o/generated
+  run $T scenarios sweep faults --realism $realism --workers 2 --out $o/faults
+  run $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
+done
