@@ -9,6 +9,8 @@ when the robot counts as docked, and where the grasp bar is from there.
 from __future__ import annotations
 
 import math
+import re
+from collections import Counter
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -44,12 +46,16 @@ class TrolleyDock:
     fits : rear-plane fits of the target (map), with the robot pose and odometry path length of each
     seen_t, seen_pose : the target's last detection (s, map), in refine and dock
     rear_reason : why the last detection gave no usable rear-plane fit
+    outcomes : the frames' rear-plane outcomes for the target since ``start_refine``, counted by
+        kind (the reasons with their numbers left out; ``fit`` for a fit taken): what a refine
+        without fits reports, so that a run on a worker says why
     """
 
     def __init__(self, robot: RobotConfig, trolley: TrolleyConfig, planning: PlanningConfig, cfg: ExecutiveConfig, checker: SweepChecker) -> None:
         self.robot_cfg, self.trolley_cfg, self.plan_cfg, self.cfg, self.checker = robot, trolley, planning, cfg, checker
         self.fits = DockFits(cfg.dock_drift)
         self.seen_t, self.seen_pose, self.rear_reason = -math.inf, Pose2(0.0, 0.0, 0.0), ""
+        self.outcomes: Counter[str] = Counter()
 
     def staging_pose(self, trolley: Pose2, distance_m: float | None = None) -> Pose2:
         """Where the robot stands before it docks to the trolley at ``trolley`` (map): its front
@@ -64,6 +70,11 @@ class TrolleyDock:
         """A new refine at the staging pose: no fits yet, the target as last estimated."""
         self.fits.clear()
         self.seen_t, self.seen_pose, self.rear_reason = -math.inf, target, "no fit tried"
+        self.outcomes = Counter()
+
+    def outcomes_text(self) -> str:
+        """The counted outcomes, most frequent first ("fit x3, inlier ratio # below # x12")."""
+        return ", ".join(f"{kind} x{n}" for kind, n in self.outcomes.most_common()) or "no detection of the target"
 
     def take_fits(self, t: float, percept: Percept, keep: list[int], pose: Pose2, target: Pose2, odometry_m: float) -> None:
         """The detection of the target among ``keep``, the one nearest ``target`` (map) within
@@ -86,8 +97,10 @@ class TrolleyDock:
             fit = percept.rear_plane[k] if k < len(percept.rear_plane) else None
             if fit is not None and fit.used and fit.lateral_from_plane:
                 added = self._add_fit(percept.poses[k], in_map, pose, target, odometry_m)
+                self.outcomes["fit" if added else "fit not taken (too close, or off the target)"] += 1
             elif fit is not None:
                 self.rear_reason = fit.reason or "the panel's edges were not both seen"
+                self.outcomes[re.sub(r"[-+]?\d+(\.\d+)?", "#", self.rear_reason)] += 1
         cued = percept.cue_fit
         if not added and cued is not None and cued.lateral_from_plane:
             # no detection gave the panel (close in, the handle is out of view): the fit made
@@ -96,6 +109,7 @@ class TrolleyDock:
             in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
             if self._add_fit(p, in_map, pose, target, odometry_m):
                 self.seen_t, self.seen_pose = t, in_map
+                self.outcomes["fit where the target was expected"] += 1
 
     def _add_fit(self, p: TrolleyPose, in_map: Pose2, pose: Pose2, target: Pose2, odometry_m: float) -> bool:
         """Add the fit ``p`` (base_link; ``in_map`` in the map) if it is of the target and was

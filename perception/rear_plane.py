@@ -21,6 +21,10 @@ back behind it; a suitcase's face goes on down, flush, to the deck. So a fit is 
 in the band between the bar's lower edge and the panel's lower edge, few depth points lie where
 the bar's surface would be (:data:`NO_GRASP_BAR`). The test is made only when that band is in the
 image and not mostly hidden by something nearer (close in, docking, it leaves the image first).
+
+The module is over 400 lines: the fit, its passes and the tests that accept or refuse it (the
+grasp bar's among them) share the trolley-frame region geometry (``_to_base``, ``_panel_uv``,
+``_lift``); a module of the tests alone would have to export it.
 """
 
 from __future__ import annotations

@@ -78,9 +78,9 @@ class Refine(Task):
             other_end = dock.rear_reason == FACING_AWAY or dock.rear_reason.startswith(NO_GRASP_BAR)
             ctx.mark_blind(lost or seen != dock.seen_pose or other_end)
             if lost:
-                return RobotCommand(), ("target_lost", "no detection of the target at the staging pose")
+                return RobotCommand(), ("target_lost", f"no detection of the target at the staging pose (frames: {dock.outcomes_text()})")
             ctx.target = seen
-            return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}): new staging pose from the keypoint estimate")
+            return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}; frames: {dock.outcomes_text()}): new staging pose from the keypoint estimate")
         return RobotCommand(), None
 
     def _way_held(self, ctx: MissionContext, robot: RobotState):

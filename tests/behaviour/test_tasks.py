@@ -8,6 +8,7 @@ manipulator follows its targets exactly.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -287,6 +288,8 @@ def test_a_refine_whose_fits_were_refused_as_the_trolley_s_front_leaves_the_end_
     events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
     assert [e[1] for e in events] == ["target_moved"] and reason in events[0][2]
     assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, in_doubt)]
+    kind = re.sub(r"[-+]?\d+(\.\d+)?", "#", reason)
+    assert f"frames: {kind} x1" in events[0][2]  # numbers left out, so that frames of one kind count together
 
 
 @pytest.mark.parametrize("seen, event", [(Pose2(0.05, 0.0, math.radians(35.0)), "estimate_turned"), (Pose2(0.0, 0.7, 0.0), "target_moved"), (Pose2(0.05, 0.05, 0.05), None)])
@@ -432,6 +435,7 @@ def test_refine_without_fits_stages_again_from_the_keypoint_pose_or_reports_the_
     ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s  # still in view when the clock runs out
     events = robot.run(task, steps, enter=False)
     assert [e[1] for e in events] == ["target_moved"] and "one panel edge out of view" in events[0][2]
+    assert "frames: one panel edge out of view x1" in events[0][2]  # what the refine saw, counted
     assert math.hypot(ctx.target.x - moved.x, ctx.target.y - moved.y) < 1e-9 and abs(ctx.target.yaw - moved.yaw) < 1e-9
     ctx2, robot2 = _at_staging()
     ctx2.machine.entered_t = robot2.t
