@@ -71,8 +71,9 @@ class MissionContext:
     joints: tuple[float, float, float] = (0.0, 0.0, 0.0)  # manipulator targets last sent (lift, reach, gripper), m
     # -- the target -----------------------------------------------------------------------------
     target_id: int | None = None  # its track
-    # (the target's track id, the highest track id there when it was last found): a track to
-    # take for the target if its own is gone must be newer (see ``target_track``)
+    # (the target's track id, the highest track id there when it was last found, or when a
+    # track that left the target was let go, with None): a track to take for the target if its
+    # own is gone must be newer (see ``target_track``)
     target_peers: tuple[int | None, int] = (None, -1)
     target: Pose2 | None = None  # best estimate of the trolley's pose
     target_from_panel: bool = False  # the pose comes from rear-plane fits: its rear is known

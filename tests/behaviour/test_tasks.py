@@ -147,6 +147,9 @@ def test_near_the_staging_pose_a_target_track_that_jumped_to_a_neighbour_is_let_
     own.mean = ctx.world.start.inverse().compose(row[0]).as_array()  # now on the neighbour
     assert Follow._target_moved(ctx, near) is None
     assert _close(ctx.target, ctx.staged_for[0]) and ctx.target_id is None
+    own.mean = ctx.world.start.inverse().compose(Pose2(row[1].x, row[1].y - 0.3, 0.0)).as_array()  # nearest the estimate again
+    assert ctx.target_track() is None  # but it stood there when it was let go: not taken back
+    own.mean = ctx.world.start.inverse().compose(row[0]).as_array()
     _see(ctx, [row[1]], 1.0)  # the target seen again: a track of its own
     assert Follow._target_moved(ctx, near) is None
     assert ctx.target_id is not None and ctx.target_id != own.id and math.hypot(ctx.target.x - row[1].x, ctx.target.y - row[1].y) < 0.05
