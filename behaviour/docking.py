@@ -37,6 +37,8 @@ class GraspReach:
     lift_m: float
     feasible: bool
 
+_NUMBER = re.compile(r"[-+]?\d+(\.\d+)?")  # left out of a reason, so that frames of one kind count together
+
 
 class TrolleyDock:
     """The target trolley as a dock, and what has been seen of its rear panel.
@@ -100,7 +102,7 @@ class TrolleyDock:
                 self.outcomes["fit" if added else "fit not taken (too close, or off the target)"] += 1
             elif fit is not None:
                 self.rear_reason = fit.reason or "the panel's edges were not both seen"
-                self.outcomes[re.sub(r"[-+]?\d+(\.\d+)?", "#", self.rear_reason)] += 1
+                self.outcomes[_NUMBER.sub("#", self.rear_reason)] += 1
         cued = percept.cue_fit
         if not added and cued is not None and cued.lateral_from_plane:
             # no detection gave the panel (close in, the handle is out of view): the fit made

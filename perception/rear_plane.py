@@ -124,12 +124,18 @@ def _to_base(pose: TrolleyPose, pts: np.ndarray) -> np.ndarray:
     return out
 
 
+def _region_uv(pose: TrolleyPose, corners: np.ndarray, camera: PinholeCamera) -> np.ndarray | None:
+    """Pixels ``(4, 2)`` of a region's ``corners (4, 3)`` (trolley frame) of a trolley at ``pose``
+    (base_link); None when a corner is behind the camera."""
+    base = _to_base(pose, corners)
+    uv, in_front = camera.project((camera.base2optical @ np.c_[base, np.ones(4)].T).T[:, :3])
+    return uv if in_front.all() else None
+
+
 def _panel_uv(pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, shrink_height: float, widen: float) -> np.ndarray | None:
     """Pixels ``(4, 2)`` of the panel region's corners (``panel_corners``) of a trolley at
     ``pose`` (base_link); None when a corner is behind the camera."""
-    corners = _to_base(pose, panel_corners(trolley, shrink_height, widen))
-    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
-    return uv if in_front.all() else None
+    return _region_uv(pose, panel_corners(trolley, shrink_height, widen), camera)
 
 
 def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np.ndarray] | None:
@@ -193,13 +199,16 @@ def grasp_bar_check(depth: np.ndarray, pose: TrolleyPose, camera: PinholeCamera,
     hw = cfg.bar_band_half_width * trolley.panel_half_width_m
     if z1 <= z0:
         return ""  # a build whose panel comes down over its bar: nothing to see between them
-    corners = _to_base(pose, np.array([[face_x, -hw, z0], [face_x, hw, z0], [face_x, hw, z1], [face_x, -hw, z1]]))
-    uv, in_front = camera.project((camera.base2optical @ np.c_[corners, np.ones(4)].T).T[:, :3])
-    if not in_front.all() or (uv < 1).any() or (uv[:, 0] > camera.width - 2).any() or (uv[:, 1] > camera.height - 2).any():
+    uv = _region_uv(pose, np.array([[face_x, -hw, z0], [face_x, hw, z0], [face_x, hw, z1], [face_x, -hw, z1]]), camera)
+    if uv is None or (uv < 1).any() or (uv[:, 0] > camera.width - 2).any() or (uv[:, 1] > camera.height - 2).any():
         return ""
-    mask = np.zeros(depth.shape, np.uint8)
-    cv2.fillConvexPoly(mask, np.round(uv).astype(np.int32), 1)
+    # the band is a few thousand pixels: fill a mask of its bounding box, not of the whole image
+    corner = np.round(uv).astype(np.int32)
+    lo = corner.min(0)
+    mask = np.zeros(tuple(corner.max(0)[::-1] - lo[::-1] + 1), np.uint8)
+    cv2.fillConvexPoly(mask, corner - lo, 1)
     rows, cols = np.nonzero(mask)
+    rows, cols = rows + lo[1], cols + lo[0]
     z = depth[rows, cols]
     good = np.isfinite(z) & (z > 0.05)
     pts = _lift(depth, rows[good], cols[good], camera)

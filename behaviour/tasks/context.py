@@ -170,8 +170,16 @@ class MissionContext:
         tr = self.world.target_track(self.target_id, self.target, newest if seen_id == self.target_id else None)
         if tr is not None:
             self.target_id = tr.id
-            self.target_peers = (tr.id, max(t.id for t in self.world.tracker.tracks))
+            self.target_peers = (tr.id, self._newest_track_id())
         return tr
+
+    def let_go_of_target_track(self) -> None:
+        """The target's track no longer follows it: let it go, and every track there now (any of
+        them may be a neighbour's); a track started later, near the estimate, is taken next."""
+        self.target_id, self.target_peers = None, (None, self._newest_track_id())
+
+    def _newest_track_id(self) -> int:
+        return max((t.id for t in self.world.tracker.tracks), default=-1)
 
     def relocalise(self, t: float) -> None:
         """Match the scan just done to the map; poses kept in the map move with the correction."""

@@ -56,11 +56,8 @@ class Follow(Task):
             # near the staging pose, the target's track jumped: close in the network loses the
             # target (its handle leaves the image) while it finds a neighbour at the image's edge,
             # whose keypoint pose can pull the unseen target's track aside and merge it with the
-            # neighbour's (clutter/row_of_three, 0.75 m apart). Refine looks where the plan said;
-            # the track is let go, and so are the others there now (any of them may be the
-            # neighbour's): a track started later, near the estimate, is taken next.
-            ctx.target_id = None
-            ctx.target_peers = (None, max(t.id for t in ctx.world.tracker.tracks))
+            # neighbour's (clutter/row_of_three, 0.75 m apart). Refine looks where the plan said.
+            ctx.let_go_of_target_track()
             return None
         ctx.target = seen
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
