@@ -6,6 +6,12 @@ neither backend needs a disk shared with its workers. A backend yields ``(key, o
 tasks finish, ``output`` an exception when the task failed for a reason outside the scenario
 (a worker process died); :meth:`cancel` drops what has not finished.
 
+Each task runs in a process of its own, started for it: a scenario's outcome must not depend on
+what its worker ran before (OMPL's random generator takes a seed once per process, so a reused
+worker plans the next scenario from where the last one left the generator: a suite's run and a
+rerun of one of its scenarios with ``--only`` went different ways). Starting a worker costs a few
+seconds against a minute or two of scenario.
+
 Ray (``pip install 'trolleybot[cluster]'``): ``address=None`` starts a local Ray with the given
 CPUs; ``"auto"`` or ``"ray://HOST:PORT"`` joins a running cluster, whose nodes have trolleybot
 installed (the package carries the configs and the shipped model; a ``--model`` of one's own
@@ -40,7 +46,8 @@ def _exit_with_parent(parent_pid: int, poll_s: float = 1.0) -> None:
 
 
 class ProcessBackend:
-    """``workers`` spawned processes (PyBullet and onnxruntime do not survive a fork)."""
+    """Up to ``workers`` spawned processes at a time (PyBullet and onnxruntime do not survive a
+    fork), each for one task."""
 
     name = "process"
 
@@ -51,7 +58,7 @@ class ProcessBackend:
 
     def run(self, fn: Callable, calls: dict[str, tuple]) -> Iterator[tuple[str, object]]:
         ctx = multiprocessing.get_context("spawn")
-        self._pool = ProcessPoolExecutor(max_workers=max(1, min(self.workers, len(calls))), mp_context=ctx, initializer=_exit_with_parent, initargs=(os.getpid(),))
+        self._pool = ProcessPoolExecutor(max_workers=max(1, min(self.workers, len(calls))), mp_context=ctx, initializer=_exit_with_parent, initargs=(os.getpid(),), max_tasks_per_child=1)
         try:
             self._pending = {self._pool.submit(fn, *args): key for key, args in calls.items()}
             while self._pending:
@@ -104,8 +111,9 @@ class RayBackend:
     def run(self, fn: Callable, calls: dict[str, tuple]) -> Iterator[tuple[str, object]]:
         ray = self.ray
         # max_retries: a task whose worker process died runs once more; the scenario's own
-        # exceptions are results already (run_scenario catches them), so none is retried
-        task = ray.remote(num_cpus=self.cpus_per_task, max_retries=1, retry_exceptions=False)(fn)
+        # exceptions are results already (run_scenario catches them), so none is retried;
+        # max_calls=1: a worker process per task (module docstring)
+        task = ray.remote(num_cpus=self.cpus_per_task, max_retries=1, retry_exceptions=False, max_calls=1)(fn)
         self._pending = {task.remote(*args): key for key, args in calls.items()}
         try:
             while self._pending:

@@ -115,6 +115,22 @@ def test_closing_the_task_stream_cancels_what_has_not_finished(tmp_path):
         backend.close()
 
 
+def test_every_ray_task_runs_in_a_worker_process_of_its_own(tmp_path):
+    """One CPU, two tasks one after the other: Ray would reuse its worker; max_calls=1 starts one
+    per task (a scenario's outcome must not depend on the one before it)."""
+    import sys
+
+    from ray import cloudpickle
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    backend = RayBackend(cpus_per_task=1, num_cpus=1)
+    try:
+        pids = dict(backend.run(_sleep_then_mark, {"a": (0.1, str(tmp_path / "a")), "b": (0.1, str(tmp_path / "b"))}))
+    finally:
+        backend.close()
+    assert sorted(pids) == ["a", "b"] and pids["a"] != pids["b"]
+
+
 def test_an_interrupted_suite_keeps_the_results_that_finished(tmp_path, monkeypatch):
     """run_suite stores each result as it arrives: a Ctrl-C after the first leaves it on disk."""
     from trolleybot.sim.suites import backends
