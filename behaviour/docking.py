@@ -47,6 +47,7 @@ class TrolleyDock:
     ----------
     fits : rear-plane fits of the target (map), with the robot pose and odometry path length of each
     seen_t, seen_pose : the target's last detection (s, map), in refine and dock
+    fit_t : when the last fit was taken (s), in refine and dock
     rear_reason : why the last detection gave no usable rear-plane fit
     outcomes : the frames' rear-plane outcomes for the target since ``start_refine``, counted by
         kind (the reasons with their numbers left out; ``fit`` for a fit taken): what a refine
@@ -57,6 +58,7 @@ class TrolleyDock:
         self.robot_cfg, self.trolley_cfg, self.plan_cfg, self.cfg, self.checker = robot, trolley, planning, cfg, checker
         self.fits = DockFits(cfg.dock_drift)
         self.seen_t, self.seen_pose, self.rear_reason = -math.inf, Pose2(0.0, 0.0, 0.0), ""
+        self.fit_t = -math.inf
         self.outcomes: Counter[str] = Counter()
 
     def staging_pose(self, trolley: Pose2, distance_m: float | None = None) -> Pose2:
@@ -72,6 +74,7 @@ class TrolleyDock:
         """A new refine at the staging pose: no fits yet, the target as last estimated."""
         self.fits.clear()
         self.seen_t, self.seen_pose, self.rear_reason = -math.inf, target, "no fit tried"
+        self.fit_t = -math.inf
         self.outcomes = Counter()
 
     def outcomes_text(self) -> str:
@@ -100,6 +103,8 @@ class TrolleyDock:
             if fit is not None and fit.used and fit.lateral_from_plane:
                 added = self._add_fit(percept.poses[k], in_map, pose, target, odometry_m)
                 self.outcomes["fit" if added else "fit not taken (too close, or off the target)"] += 1
+                if added:
+                    self.fit_t = t
             elif fit is not None:
                 self.rear_reason = fit.reason or "the panel's edges were not both seen"
                 self.outcomes[_NUMBER.sub("#", self.rear_reason)] += 1
@@ -110,7 +115,7 @@ class TrolleyDock:
             p = cued.pose
             in_map = pose.compose(Pose2(p.x_m, p.y_m, p.yaw_rad))
             if self._add_fit(p, in_map, pose, target, odometry_m):
-                self.seen_t, self.seen_pose = t, in_map
+                self.seen_t, self.seen_pose, self.fit_t = t, in_map, t
                 self.outcomes["fit where the target was expected"] += 1
 
     def _add_fit(self, p: TrolleyPose, in_map: Pose2, pose: Pose2, target: Pose2, odometry_m: float) -> bool:

@@ -88,7 +88,7 @@ class ExecutiveConfig:
     max_viewpoints: int = quantity("", ge=0)  # looks from aside before "no trolley left"
     refine_samples: int = quantity("", ge=1)  # rear-plane fits averaged at the staging pose
     scan_at_staging: bool  # a full turn matched to the map at the staging pose before the first dock
-    refine_restage_s: float = quantity("s", gt=0)  # no fit this long: plan a new staging pose
+    refine_restage_s: float = quantity("s", gt=0)  # no fit this long (since the last one): plan a new staging pose
     restage_lateral_m: float = quantity("m", gt=0)  # the robot this far off the refined axis: stage again
     restage_yaw_deg: float = quantity("deg", gt=0)
     max_restages: int = quantity("", ge=0)  # per trolley

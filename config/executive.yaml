@@ -61,7 +61,7 @@ refine_samples: 5               # rear-plane fits averaged at the staging pose
 # trolley: the transport leg that follows is driven blind (the held trolley fills the image),
 # so it should start from a map pose without the approach's odometry drift (1-2 deg measured)
 scan_at_staging: true
-refine_restage_s: 3.0           # no fit this long: plan a new staging pose
+refine_restage_s: 3.0           # no fit this long (since the last one): plan a new staging pose
 refine_seen_s: 1.0              # no fit by then, but the target detected within this: stage again from its keypoint pose
 # the refined trolley puts the robot this far off its staging pose: stage again, so the dock
 # is a short straight drive (a dock that corrects 5 cm sideways swings a corner into the trolley)

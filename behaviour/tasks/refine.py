@@ -28,7 +28,7 @@ class Refine(Task):
     def __init__(self) -> None:
         self.phase = RefinePhase.FIT
         self.scan = Scan(0.0)
-        self.fit_t0 = -math.inf  # s, when the fits' clock started (facing the trolley)
+        self.fit_t0 = -math.inf  # s, when the fits' clock could start (facing the trolley)
         self.way = WayClock()
 
     def enter(self, ctx: MissionContext, robot: RobotState) -> None:
@@ -50,7 +50,9 @@ class Refine(Task):
             self.phase, self.fit_t0 = RefinePhase.FIT, robot.t
             ctx.controller.stop()
             return RobotCommand(), None
-        t_fit = max(ctx.machine.entered_t, self.fit_t0)
+        # the clock runs from the last fit taken: a panel half hidden (someone beside the line of
+        # sight) gives a fit now and then, and those are worth waiting for
+        t_fit = max(ctx.machine.entered_t, self.fit_t0, dock.fit_t)
         if len(dock.fits) >= cfg.refine_samples:
             ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target  # standing: the average
             ctx.target_from_panel = True
@@ -69,6 +71,13 @@ class Refine(Task):
             held, event = self._way_held(ctx, robot)
             if held:
                 return RobotCommand(), event
+            if len(dock.fits):
+                # a few fits, then none (someone stepped in): they place the trolley better than
+                # any keypoint pose, and say which end this is
+                ctx.target, ctx.target_from_panel = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target, True
+                ctx.mark_blind(False)
+                why = f"{len(dock.fits)} rear-plane fits, then none for {cfg.refine_restage_s:.0f} s (frames: {dock.outcomes_text()})"
+                return RobotCommand(), ("target_moved", f"{why}: new staging pose from the fits")
             # the next staging pose for this trolley is another (plan.py); the end planned for is in
             # doubt unless the target was seen here, its keypoints naming this end, its panel not
             # facing away and a face fitted here not lacking the grasp bar (a suitcase's face at

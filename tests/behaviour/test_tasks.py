@@ -389,6 +389,37 @@ def test_refine_averages_the_fits_and_reports_the_refined_pose():
     assert ctx.target_from_panel and abs(ctx.target.x) < 0.003 and abs(ctx.target.y) < 1e-9
 
 
+def test_refine_waits_while_fits_keep_coming_and_once_none_came_for_the_restage_time_stages_again_from_them():
+    ctx, robot = _at_staging()
+    task = Refine()
+    task.enter(ctx, robot.state())
+    ctx.machine.entered_t = robot.t
+    gap = 0.7 * ctx.cfg.refine_restage_s  # a half-hidden panel: a fit now and then, never a burst
+    events = []
+    for _ in range(ctx.cfg.refine_samples):
+        events += robot.run(task, int(gap / DT), enter=False)
+        ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT), [0], ctx.pose, ctx.target, ctx.odometry_m)
+        ctx.dock.seen_t = robot.t
+    assert robot.t - ctx.machine.entered_t > ctx.cfg.refine_restage_s  # the old clock would have run out
+    events += robot.run(task, 5, enter=False)
+    assert [e[1] for e in events] == ["refined"]
+    ctx2, robot2 = _at_staging()
+    ctx2.staged_for = (TROLLEY_AT, PLANNING.staging_distance_m)
+    task2 = Refine()
+    task2.enter(ctx2, robot2.state())
+    ctx2.machine.entered_t = robot2.t
+    fitted = Pose2(TROLLEY_AT.x + 0.03, TROLLEY_AT.y - 0.02, TROLLEY_AT.yaw + 0.01)
+    ctx2.dock.take_fits(robot2.t, _fit_percept(ctx2, robot2.t, fitted), [0], ctx2.pose, ctx2.target, ctx2.odometry_m)
+    events = robot2.run(task2, int((ctx2.cfg.refine_restage_s - 0.2) / DT), enter=False)
+    assert events == []  # the clock started again at the fit
+    ctx2.dock.take_fits(robot2.t, _fit_percept(ctx2, robot2.t, Pose2(0.4, 0.3, 0.5), used=False, reason="one panel edge out of view"), [0], ctx2.pose, ctx2.target, ctx2.odometry_m)
+    events = robot2.run(task2, int(0.5 / DT), enter=False)
+    assert [e[1] for e in events] == ["target_moved"] and "1 rear-plane fits, then none" in events[0][2] and "fit x1" in events[0][2]
+    # the fit places the trolley, not the keypoint pose seen since; the end is not in doubt
+    assert math.hypot(ctx2.target.x - fitted.x, ctx2.target.y - fitted.y) < 1e-6 and ctx2.target_from_panel
+    assert ctx2.is_blind(TROLLEY_AT, PLANNING.staging_distance_m) and not ctx2.is_blind(TROLLEY_AT, in_doubt=True)
+
+
 def test_refine_refuses_fits_from_too_close_and_fits_of_another_trolley():
     ctx, robot = _at_staging()
     Refine().enter(ctx, robot.state())
