@@ -3,8 +3,10 @@
 # generated suite of 40 from seed 3141, faults, paper_grid stratified to 140), then the same with
 # the ideal profile. Each suite writes its reports when it ends; every run's result is kept, so the
 # script resumes where it stopped. Run it from a clean clone of the commit the results name:
-#   tools/final_rerun.sh OUT [ARCHIVE]
+#   [SKIP="d435i/clutter ..."] tools/final_rerun.sh OUT [ARCHIVE]
 # ARCHIVE (from tools/carry_runs.sh save) is unpacked into OUT first when OUT does not exist yet.
+# SKIP names realism/suite pairs whose reports are already committed for this code (the digests in
+# their suite.json match), so a new machine does not spend the time on them again.
 set -uo pipefail
 out=${1:?usage: tools/final_rerun.sh OUT [ARCHIVE]}
 archive=${2:-}
@@ -12,13 +14,19 @@ T=.venv/bin/trolleybot
 if [ -n "$archive" ] && [ ! -d "$out" ]; then
   tools/carry_runs.sh restore "$archive" "$out" || exit 1
 fi
+skip=" ${SKIP:-} "
 run() { echo "=== $(date -u +%FT%TZ) $*"; "$@"; echo "=== $(date -u +%FT%TZ) rc=$?"; }
+suite() {  # suite REALISM NAME COMMAND...
+  local realism=$1 name=$2; shift 2
+  if [[ "$skip" == *" $realism/$name "* ]]; then echo "=== skip $realism/$name (SKIP)"; return; fi
+  run "$@"
+}
 for realism in d435i ideal; do
   o=$out
   [ "$realism" = ideal ] && o=$out/ideal
-  run $T scenarios sweep clutter --realism $realism --workers 2 --out $o/clutter
-  run $T scenarios sweep occlusion --realism $realism --workers 2 --out $o/occlusion
-  run $T scenarios sweep --generated 3141:40 --realism $realism --workers 2 --out $o/generated
-  run $T scenarios sweep faults --realism $realism --workers 2 --out $o/faults
-  run $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
+  suite $realism clutter $T scenarios sweep clutter --realism $realism --workers 2 --out $o/clutter
+  suite $realism occlusion $T scenarios sweep occlusion --realism $realism --workers 2 --out $o/occlusion
+  suite $realism generated $T scenarios sweep --generated 3141:40 --realism $realism --workers 2 --out $o/generated
+  suite $realism faults $T scenarios sweep faults --realism $realism --workers 2 --out $o/faults
+  suite $realism paper_grid $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
 done
