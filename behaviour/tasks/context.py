@@ -76,11 +76,14 @@ class MissionContext:
     # own is gone must be newer (see ``target_track``)
     target_peers: tuple[int | None, int] = (None, -1)
     target: Pose2 | None = None  # best estimate of the trolley's pose
-    target_from_panel: bool = False  # the pose comes from rear-plane fits: its rear is known
     restages: int = 0  # staging poses planned again from a refined pose
     staged_for: tuple[Pose2, float] | None = None  # the plan's (trolley hypothesis, staging distance m) behind it
     # the same, where refine got no rear-plane fit, and whether that left the end in doubt
     blind_stagings: list[tuple[Pose2, float, bool]] = field(default_factory=list)
+    # trolley poses refine took from rear-plane fits, until a grasp: each says its trolley's rear
+    # is at that end, whichever task takes the trolley for the target later (a search finds it
+    # again by keypoints, whose yaw may name either end)
+    panel_ends: list[Pose2] = field(default_factory=list)
     staging_scanned: bool = False  # the target's staging scan is done
     retry: bool = False  # a dock or grasp failed: back off and dock again
     slots_used: int = 0
@@ -143,6 +146,31 @@ class MissionContext:
             and (doubt or not in_doubt)
             for t, d, doubt in self.blind_stagings
         )
+
+    def note_panel(self) -> None:
+        """``target`` now comes from rear-plane fits: its end is the trolley's rear."""
+        self.panel_ends.append(self.target)
+
+    def panel_end(self, trolley: Pose2) -> Pose2 | None:
+        """The pose rear-plane fits last gave this trolley (map), or None: a record within
+        ``same_trolley_m`` of ``trolley`` with no other tracked trolley (one beyond
+        ``refine_match_m`` of it) nearer to the record, so a row neighbour 0.75 m away keeps its own."""
+        others = [self.world.track_pose(tr) for tr in self.world.tracker.confirmed()]
+        others = [o for o in others if math.hypot(o.x - trolley.x, o.y - trolley.y) >= self.cfg.refine_match_m]
+        for p in reversed(self.panel_ends):
+            d = math.hypot(p.x - trolley.x, p.y - trolley.y)
+            if d < self.cfg.same_trolley_m and all(math.hypot(o.x - p.x, o.y - p.y) >= d for o in others):
+                return p
+        return None
+
+    def rear_from_panel(self, trolley: Pose2) -> bool:
+        """Whether rear-plane fits put this trolley hypothesis's rear where it says (see ``panel_end``)."""
+        p = self.panel_end(trolley)
+        return p is not None and abs(float(wrap_angle(p.yaw - trolley.yaw))) <= math.pi / 2
+
+    def oriented(self, trolley: Pose2) -> Pose2:
+        """``trolley``, half a turn round when rear-plane fits put its rear at the other end."""
+        return trolley if self.panel_end(trolley) is None or self.rear_from_panel(trolley) else flipped(trolley)
 
     def keep_end(self, seen: Pose2, method: str) -> Pose2:
         """``seen`` (map) of the target, half a turn round when it takes the other end for the rear

@@ -52,6 +52,7 @@ class Grasp(Task):
         if robot.grasp == "holding":
             ctx.world.forget_trolley(ctx.target)  # it leaves with us: its tracks would stay where it stood
             ctx.blind_stagings.clear()  # and so do the staging poses refine found blind
+            ctx.panel_ends.clear()  # and its fitted ends
             return RobotCommand(joints=joints), ("held", f"reach {closed[1] * 1000:.0f} mm")
         if robot.grasp == "refused" or (finished and robot.t - self.close_t > ctx.cfg.grasp_settle_s + self.mover.move.duration_s):
             ctx.retry = True

@@ -72,10 +72,11 @@ class Observe(Task):
         if found:
             # the nearest, a trolley given up before (a person stood in the way) only when no other is left
             tid, p = min(found, key=lambda c: (ctx.world.give_ups(c[1]), math.hypot(c[1].x - pose.x, c[1].y - pose.y)))
-            ctx.target_id, ctx.target = tid, p
-            ctx.restages, ctx.staging_scanned, ctx.target_from_panel, ctx.staged_for = 0, False, False, None
+            # a trolley refine fitted before (then lost it) keeps the end its panel named
+            ctx.target_id, ctx.target = tid, ctx.oriented(p)
+            ctx.restages, ctx.staging_scanned, ctx.staged_for = 0, False, None
             ctx.viewpoint, ctx.viewpoints_used = None, []
-            return RobotCommand(), ("trolley_found", f"track {tid} at ({p.x:.2f}, {p.y:.2f}) m, yaw {math.degrees(p.yaw):.0f} deg")
+            return RobotCommand(), ("trolley_found", f"track {tid} at ({p.x:.2f}, {p.y:.2f}) m, yaw {math.degrees(ctx.target.yaw):.0f} deg")
         view = self._next_viewpoint(ctx, pose)
         ctx.viewpoint = view[0] if view is not None else None
         if ctx.target is not None:  # searching for a target we lost: the machine counts the tries

@@ -63,12 +63,13 @@ class Plan(Task):
 
     @staticmethod
     def _rear_known(ctx: MissionContext) -> bool:
-        """Whether the target's rear is known from rear-plane fits: refine's own, or its track's
-        while no staging pose of it was found blind (a flat face of luggage on the basket passes
+        """Whether the target's rear is known from rear-plane fits: refine's own (kept for the
+        trolley across searches, ``MissionContext.panel_end``), or its track's while no staging
+        pose of it was found blind (a flat face of luggage on the basket passes
         for a panel when the keypoint yaw takes the front for the rear; refine's fits at the
         staging pose are the ones to trust then)."""
         tr = ctx.target_track()
-        return ctx.target_from_panel or (tr is not None and tr.method == "rear_plane" and not ctx.is_blind(ctx.target, either_end=True))
+        return ctx.rear_from_panel(ctx.target) or (tr is not None and tr.method == "rear_plane" and not ctx.is_blind(ctx.target, either_end=True))
 
     @staticmethod
     def _clear_m(ctx: MissionContext) -> float:

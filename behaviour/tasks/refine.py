@@ -55,7 +55,7 @@ class Refine(Task):
         t_fit = max(ctx.machine.entered_t, self.fit_t0, dock.fit_t)
         if len(dock.fits) >= cfg.refine_samples:
             ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target  # standing: the average
-            ctx.target_from_panel = True
+            ctx.note_panel()
             off = dock.staging_pose(ctx.target, ctx.staging_m).inverse().compose(pose)
             where = f"trolley at ({ctx.target.x:.3f}, {ctx.target.y:.3f}) m, {math.degrees(ctx.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
             if (abs(off.y) > cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > cfg.restage_yaw_deg) and ctx.restages < cfg.max_restages:
@@ -74,7 +74,8 @@ class Refine(Task):
             if len(dock.fits):
                 # a few fits, then none (someone stepped in): they place the trolley better than
                 # any keypoint pose, and say which end this is
-                ctx.target, ctx.target_from_panel = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target, True
+                ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target
+                ctx.note_panel()
                 ctx.mark_blind(False)
                 why = f"{len(dock.fits)} rear-plane fits, then none for {cfg.refine_restage_s:.0f} s (frames: {dock.outcomes_text()})"
                 return RobotCommand(), ("target_moved", f"{why}: new staging pose from the fits")

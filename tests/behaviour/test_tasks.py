@@ -252,10 +252,47 @@ def test_a_staging_pose_found_blind_with_the_end_not_in_doubt_or_known_moves_alo
     fit (a panel-like face hidden in part): the next staging pose is this end's next distance."""
     ctx = _context(State.PLAN)
     _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
-    ctx.target, ctx.target_from_panel = TROLLEY_AT, from_panel
+    ctx.target = TROLLEY_AT
+    if from_panel:
+        ctx.note_panel()
     ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m, from_panel)]
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
     assert _close(ctx.target, TROLLEY_AT)
+
+
+@pytest.mark.parametrize("found_yaw", [0.03, math.pi - 0.03])
+def test_a_trolley_whose_panel_refine_fitted_keeps_that_end_when_a_search_finds_it_again(found_yaw):
+    """Someone beside the line of sight: one fit, then none, so refine stages again from the fit,
+    and from there the network sees nothing, so a search finds the trolley again by keypoints
+    (whose yaw may name either end). The panel said which end is the rear: the next staging pose
+    is that end's next distance, not the other end."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    _plan_from(ctx, START)
+    ctx.staging_scanned = True
+    robot = _Robot(ctx, ctx.plan_goal, t=10.0)
+    ctx.machine.state, ctx.machine.entered_t = State.REFINE, robot.t
+    task = Refine()
+    task.enter(ctx, robot.state())
+    fitted = Pose2(0.02, -0.01, 0.01)
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, fitted), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
+    assert [e[1] for e in events] == ["target_moved"] and "new staging pose from the fits" in events[0][2]
+    ctx.machine.state = State.PLAN
+    assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(fitted, ctx.cfg.staging_fallbacks_m[0]))  # nearer on the axis
+    _blind_refine(ctx)  # there: no detection of the target
+    found = Pose2(0.1, 0.05, found_yaw)
+    ctx.world.candidates = lambda: [(7, found)]
+    ctx.machine.state = State.OBSERVE
+    events = _Robot(ctx, ctx.pose, t=20.0).run(Observe(), 400)
+    assert [e[1] for e in events] == ["trolley_found"]
+    assert math.cos(ctx.target.yaw) > 0.99 and abs(ctx.target.yaw) == pytest.approx(0.03)  # the panel's end
+    ctx.machine.state = State.PLAN
+    assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(ctx.target, ctx.cfg.staging_fallbacks_m[1]))
+    # a neighbour 0.75 m aside, tracked, is nearer to the record than the trolley asked about is
+    _see(ctx, [TROLLEY_AT, Pose2(0.0, 0.75, math.pi)], 30.0)
+    assert ctx.panel_end(Pose2(0.1, 0.7, math.pi)) is None and ctx.panel_end(found) is not None
 
 
 def test_a_refine_whose_keypoints_take_the_front_for_the_rear_keeps_the_end_and_leaves_it_in_doubt():
@@ -386,7 +423,7 @@ def test_refine_averages_the_fits_and_reports_the_refined_pose():
         ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, Pose2(0.003 * (-1) ** k, 0.0, 0.0)), [0], ctx.pose, ctx.target, ctx.odometry_m)
     events = robot.run(task, 5, enter=False)
     assert [e[1] for e in events] == ["refined"]
-    assert ctx.target_from_panel and abs(ctx.target.x) < 0.003 and abs(ctx.target.y) < 1e-9
+    assert ctx.rear_from_panel(ctx.target) and abs(ctx.target.x) < 0.003 and abs(ctx.target.y) < 1e-9
 
 
 def test_refine_waits_while_fits_keep_coming_and_once_none_came_for_the_restage_time_stages_again_from_them():
@@ -416,7 +453,7 @@ def test_refine_waits_while_fits_keep_coming_and_once_none_came_for_the_restage_
     events = robot2.run(task2, int(0.5 / DT), enter=False)
     assert [e[1] for e in events] == ["target_moved"] and "1 rear-plane fits, then none" in events[0][2] and "fit x1" in events[0][2]
     # the fit places the trolley, not the keypoint pose seen since; the end is not in doubt
-    assert math.hypot(ctx2.target.x - fitted.x, ctx2.target.y - fitted.y) < 1e-6 and ctx2.target_from_panel
+    assert math.hypot(ctx2.target.x - fitted.x, ctx2.target.y - fitted.y) < 1e-6 and ctx2.rear_from_panel(ctx2.target)
     assert ctx2.is_blind(TROLLEY_AT, PLANNING.staging_distance_m) and not ctx2.is_blind(TROLLEY_AT, in_doubt=True)
 
 
