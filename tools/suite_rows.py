@@ -2,10 +2,10 @@
 
     .venv/bin/python tools/suite_rows.py out/final/clutter/clutter/suite.json [more suite.json ...]
 
-Each row names the command, the wall time (from the suite's own runs when no sweep.json stands
-beside the suite folder), the success count with its 95 % interval, the p95 errors, the runs with
-a collision and the bar (occlusion, clutter, faults, generated: 95 %; paper_grid: 98 % and p95
-within 2 cm, 2 cm, 1 deg).
+Each row names the command, the sweep's wall time (when a sweep.json stands beside the suite
+folder), the success count with its 95 % interval, the p95 errors, the runs with a collision and
+the bar: the suite file's `bars` (paper_grid: 98 % and p95 within 2 cm, 2 cm, 1 deg), with issue
+20's 95 % success where the file sets none (clutter, faults, a generated suite).
 """
 
 from __future__ import annotations
@@ -14,8 +14,19 @@ import json
 import sys
 from pathlib import Path
 
-BARS = {"paper_grid": (0.98, 0.02, 0.02, 1.0)}  # success, lateral m, longitudinal m, yaw deg
-DEFAULT_BAR = (0.95, None, None, None)
+from trolleybot.config import ConfigError
+from trolleybot.sim.suites.scenarios import SuiteBars, load_suite
+
+ISSUE_SUCCESS = 0.95  # issue 20's bar for every suite whose file sets no success rate
+
+
+def _bar(name: str) -> tuple[float, float | None, float | None, float | None]:
+    """(success, lateral m, longitudinal m, yaw deg) p95 limits of the suite ``name``."""
+    try:
+        b = load_suite(name).bars
+    except ConfigError:  # a generated suite has no shipped file
+        b = SuiteBars()
+    return (b.success_rate if b.success_rate is not None else ISSUE_SUCCESS, b.lateral_m_p95, b.longitudinal_m_p95, b.yaw_deg_p95)
 
 
 def _pct(v: float) -> str:
@@ -29,7 +40,7 @@ def rows(path: Path) -> tuple[str, str]:
     name = s["suite"]
     lo, hi = s["success_rate_ci95"]
     collided = [r["name"] for r in s["results"] if r.get("collisions")]
-    bar = BARS.get(name, DEFAULT_BAR)
+    bar = _bar(name)
     met = s["success_rate"] >= bar[0] and not collided
     for value, limit in zip((s["lateral_m_p95"], s["longitudinal_m_p95"], s["yaw_deg_p95"]), bar[1:], strict=True):
         if limit is not None and (value is None or value > limit):
