@@ -46,7 +46,10 @@ def rows(path: Path) -> tuple[str, str]:
         if limit is not None and (value is None or value > limit):
             met = False
     ok = f"{s['successes']} / {s['runs']}, {_pct(s['success_rate'])} ({_pct(lo)[:-2]}-{_pct(hi)})"
-    p95 = f"{100 * s['lateral_m_p95']:.2f} cm | {100 * s['longitudinal_m_p95']:.2f} cm | {s['yaw_deg_p95']:.2f} deg"
+    def num(v: float | None, scale: float, unit: str) -> str:  # no successful dock: no p95
+        return "-" if v is None else f"{scale * v:.2f} {unit}"
+
+    p95 = f"{num(s['lateral_m_p95'], 100, 'cm')} | {num(s['longitudinal_m_p95'], 100, 'cm')} | {num(s['yaw_deg_p95'], 1, 'deg')}"
     when = f" ({wall:.0f} s)" if wall else ""
     bar_text = f">= {_pct(bar[0])}: {'met' if met else '**not met**'}"
     readme = f"| {name} | `{s['command']}`{when} | {s['runs']} | {ok} | {p95} | {len(collided)} | {bar_text} |"
