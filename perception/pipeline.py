@@ -24,6 +24,9 @@ from trolleybot.perception.rear_plane import RearPlaneConfig, RearPlaneResult, c
 # the fit does not confirm
 CUE_COVARIANCE = np.diag([0.05**2, 0.05**2, math.radians(3.0) ** 2])
 CUE_MATCH_M = 0.3  # a detection's panel fit this close to the cue is the cued trolley's
+# a detection whose keypoint pose is this close to the cue is of the cued trolley, and its fit may
+# take the cue's yaw for reference (a row's trolleys stand 0.75 m apart)
+CUE_PRIOR_M = 0.5
 
 
 @dataclass(frozen=True)
@@ -69,7 +72,9 @@ class Perception:
         ``cue`` is where the executive expects the trolley it docks to (base_link at the frame's
         time): when the network runs but no detection's rear-plane fit finds that panel (docking,
         the handle and wheels leave the image well before the panel does), the panel is fitted
-        where the cue puts it (``Percept.cue_fit``).
+        where the cue puts it (``Percept.cue_fit``). A detection of the cued trolley has its fit
+        checked against the cue's yaw as well as its own keypoint yaw (``refine_rear_plane``'s
+        ``prior_yaw``): close in, cut by the image's edges, the network's yaw goes 40-50 deg off.
 
         Raises
         ------
@@ -97,7 +102,8 @@ class Perception:
                 if not p:
                     continue
                 t1 = time.perf_counter()
-                r = refine_rear_plane(depth, d, p[0], self.camera, cfg=self.rear_cfg)
+                prior = cue.yaw if cue is not None and math.hypot(p[0].x_m - cue.x, p[0].y_m - cue.y) < CUE_PRIOR_M else None
+                r = refine_rear_plane(depth, d, p[0], self.camera, cfg=self.rear_cfg, prior_yaw=prior)
                 timings["rear_plane"] = timings.get("rear_plane", 0.0) + (time.perf_counter() - t1) * 1e3
                 poses.append(r.pose)
                 dets.append(d)

@@ -10,8 +10,8 @@ the distance along the trolley's axis; the lateral position comes from the panel
 when the whole width is seen, and stays the keypoint estimate otherwise.
 
 The refined pose is used only when the fit is good (enough points, high inlier ratio, a yaw close
-to the keypoint yaw) and the grasp bar stands where the fit puts it; the result always says which
-estimate was used and why.
+to the keypoint yaw, or to the yaw the caller expects of the trolley) and the grasp bar stands
+where the fit puts it; the result always says which estimate was used and why.
 
 The grasp-bar test is what tells the panel from a panel-like face at the trolley's front: a
 suitcase on the deck of a loaded trolley shows a flat vertical face about the panel's size, and a
@@ -234,6 +234,7 @@ def refine_rear_plane(
     camera: PinholeCamera,
     trolley: TrolleyConfig | None = None,
     cfg: RearPlaneConfig = RearPlaneConfig(),
+    prior_yaw: float | None = None,
 ) -> RearPlaneResult:
     """Refine ``pose`` (base_link) on the rear panel seen in ``depth (H, W)`` metres (NaN = no return).
 
@@ -241,9 +242,15 @@ def refine_rear_plane(
     the panel, so the fit is repeated on the region of its own result (up to ``cfg.passes``
     times) until it moves less than ``cfg.converged_m``. The keypoint yaw stays the reference
     for the plausibility check on every pass. Depth is taken only inside the detection's box.
+
+    ``prior_yaw`` (rad, base_link): the yaw the caller expects of this trolley, a second
+    reference; the fit's yaw need agree with only one of the two. Close in, with the trolley cut
+    by the image's edges, the network's yaw goes 40-50 deg off, while the executive's estimate
+    of the trolley it docks to (an average of sightings from farther away) does not; a partial
+    fit, the panel running out of the image, would be refused on the keypoint yaw alone.
     """
     check_depth(depth, camera)
-    return _refine(depth, np.asarray(detection.box, np.float64), pose, camera, trolley or default_trolley(), cfg, flip=True)
+    return _refine(depth, np.asarray(detection.box, np.float64), pose, camera, trolley or default_trolley(), cfg, flip=True, prior_yaw=prior_yaw)
 
 
 def refine_on_cue(
@@ -285,34 +292,40 @@ def panel_box(pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, 
     return np.array([x0, y0, x1, y1], np.float64)
 
 
-def _refine(depth: np.ndarray, box: np.ndarray, pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, cfg: RearPlaneConfig, flip: bool) -> RearPlaneResult:
+def _refine(depth: np.ndarray, box: np.ndarray, pose: TrolleyPose, camera: PinholeCamera, trolley: TrolleyConfig, cfg: RearPlaneConfig, flip: bool, prior_yaw: float | None = None) -> RearPlaneResult:
     """The refinement of :func:`refine_rear_plane` on depth inside ``box`` (xyxy pixels); ``flip``
-    tries the half-turned yaw when the panel seems to face away."""
+    tries the half-turned yaw when the panel seems to face away; ``prior_yaw`` as there."""
     x0, y0, x1, y1 = (int(v) for v in np.round(box))
     in_box = depth[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)]
     if not np.isfinite(in_box).any():
         return RearPlaneResult(pose, False, NO_DEPTH, 0.0, 0)
     keypoint_pose = pose
-    result = _refine_once(depth, box, pose, pose, camera, trolley, cfg)
+    result = _refine_once(depth, box, pose, pose, camera, trolley, cfg, prior_yaw)
     if result.plane_pose is not None:
         # a plane far from the keypoint yaw, seen on a region predicted with that (wrong) yaw,
         # rarely spans the whole panel: look again where the plane says the panel is, and take
         # it only if the panel's whole width is there
-        again = _refine_once(depth, box, result.plane_pose, pose, camera, trolley, cfg)
+        again = _refine_once(depth, box, result.plane_pose, pose, camera, trolley, cfg, prior_yaw)
         if again.used and again.lateral_from_plane:
+            result = again
+    if not result.used and prior_yaw is not None:
+        # a keypoint yaw 40-50 deg off can put the region beside the panel, or off the image:
+        # look where the expected yaw puts it
+        again = _refine_once(depth, box, replace(pose, yaw_rad=prior_yaw), pose, camera, trolley, cfg, prior_yaw)
+        if again.used:
             result = again
     if flip and not result.used and result.reason == FACING_AWAY:
         # the network's yaw is sometimes half a turn off (front and rear look alike from afar):
         # a panel that fits with the flipped yaw settles which side we are looking at
         flipped = replace(pose, yaw_rad=math.atan2(-math.sin(pose.yaw_rad), -math.cos(pose.yaw_rad)))
-        again = _refine_once(depth, box, flipped, flipped, camera, trolley, cfg)
+        again = _refine_once(depth, box, flipped, flipped, camera, trolley, cfg, prior_yaw)
         if not again.used:
             return result
         result, pose = again, flipped
     for _ in range(cfg.passes - 1):
         if not result.used:
             break
-        again = _refine_once(depth, box, result.pose, pose, camera, trolley, cfg)
+        again = _refine_once(depth, box, result.pose, pose, camera, trolley, cfg, prior_yaw)
         if not again.used:
             break
         moved = float(np.hypot(again.pose.x_m - result.pose.x_m, again.pose.y_m - result.pose.y_m))
@@ -335,8 +348,10 @@ def _refine_once(
     camera: PinholeCamera,
     trolley: TrolleyConfig,
     cfg: RearPlaneConfig,
+    prior_yaw: float | None = None,
 ) -> RearPlaneResult:
-    """One fit on the panel region that ``pose`` predicts; declines keep ``keypoint_pose``."""
+    """One fit on the panel region that ``pose`` predicts; declines keep ``keypoint_pose``. The
+    fit's yaw is checked against ``keypoint_pose``'s and ``prior_yaw`` (when given): the nearer."""
 
     def keep(reason: str, ratio: float = 0.0, n: int = 0) -> RearPlaneResult:
         return RearPlaneResult(keypoint_pose, False, reason, ratio, n)
@@ -385,10 +400,12 @@ def _refine_once(
     width = 2 * trolley.panel_half_width_m
     # the frame's uprights stand just behind the panel's side edges, so the span may be a little wider
     full_width = bool(cfg.full_width_fraction * width <= hi - lo <= 1.3 * width)
-    dyaw = math.degrees(abs(math.atan2(math.sin(yaw - keypoint_pose.yaw_rad), math.cos(yaw - keypoint_pose.yaw_rad))))
+    references = (keypoint_pose.yaw_rad,) if prior_yaw is None else (keypoint_pose.yaw_rad, prior_yaw)
+    dyaw = min(math.degrees(abs(math.atan2(math.sin(yaw - ref), math.cos(yaw - ref)))) for ref in references)
     refused = None
     if dyaw > (cfg.max_yaw_change_full_width_deg if full_width else cfg.max_yaw_change_deg):
-        refused = keep(f"plane yaw differs from the keypoint yaw by {dyaw:.1f} deg", ratio, len(pts))
+        also = "" if prior_yaw is None else " and from the expected yaw"
+        refused = keep(f"plane yaw differs from the keypoint yaw{also} by {dyaw:.1f} deg", ratio, len(pts))
         if dyaw > cfg.max_yaw_change_full_width_deg:
             return refused
     face_x = trolley.panel_rear_face_x_m()

@@ -38,8 +38,9 @@ class Follow(Task):
 
     @staticmethod
     def _target_moved(ctx: MissionContext, pose: Pose2) -> tuple[str, str] | None:
-        """Take the target's track as its estimate; the event to plan again on (its staging pose
-        moved ``replan_shift_m`` or ``replan_turn_deg`` while the robot is still far), or None.
+        """Take the target's track as its estimate while the robot is still far (beyond
+        ``replan_min_distance_m`` of the staging pose); the event to plan again on (its staging
+        pose moved ``replan_shift_m`` or ``replan_turn_deg``), or None.
 
         ``target_moved`` when the trolley's position moved ``replan_shift_m`` from the one
         planned for; else ``estimate_turned``: keypoint yaws from afar swing by 20-30 deg while a
@@ -52,18 +53,22 @@ class Follow(Task):
         planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target
         moved = math.hypot(seen.x - planned.x, seen.y - planned.y)
         far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
-        if not far and moved > ctx.cfg.replan_shift_m:
-            # near the staging pose, the target's track jumped: close in the network loses the
-            # target (its handle leaves the image) while it finds a neighbour at the image's edge,
-            # whose keypoint pose can pull the unseen target's track aside and merge it with the
-            # neighbour's (clutter/row_of_three, 0.75 m apart). Refine looks where the plan said.
-            ctx.let_go_of_target_track()
+        if not far:
+            # near the staging pose refine fits the panel where the target's estimate puts it (the
+            # cue), and close in the trolley, cut by the image's edges, gives keypoint yaws 40-60
+            # deg off: the estimate from afar stands until the fits correct it
+            if moved > ctx.cfg.replan_shift_m:
+                # the target's track jumped: close in the network loses the target (its handle
+                # leaves the image) while it finds a neighbour at the image's edge, whose keypoint
+                # pose can pull the unseen target's track aside and merge it with the neighbour's
+                # (clutter/row_of_three, 0.75 m apart). Refine looks where the plan said.
+                ctx.let_go_of_target_track()
             return None
         ctx.target = seen
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
         shift = math.hypot(goal.x - ctx.plan_goal.x, goal.y - ctx.plan_goal.y)
         turn = abs(math.degrees(float(wrap_angle(goal.yaw - ctx.plan_goal.yaw))))
-        if not far or (shift <= ctx.cfg.replan_shift_m and turn <= ctx.cfg.replan_turn_deg):
+        if shift <= ctx.cfg.replan_shift_m and turn <= ctx.cfg.replan_turn_deg:
             return None
         detail = f"staging pose moved {shift:.2f} m, {turn:.0f} deg ({tr.method}); the trolley {moved:.2f} m"
         return ("target_moved" if moved > ctx.cfg.replan_shift_m else "estimate_turned"), detail

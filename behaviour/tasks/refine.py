@@ -90,13 +90,15 @@ class Refine(Task):
             if lost:
                 return RobotCommand(), ("target_lost", f"no detection of the target at the staging pose (frames: {dock.outcomes_text()})")
             ctx.target = seen
-            return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}; frames: {dock.outcomes_text()}): new staging pose from the keypoint estimate")
+            return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}; frames: {dock.outcomes_text()}): new staging pose from the last sighting")
         return RobotCommand(), None
 
     def _way_held(self, ctx: MissionContext, robot: RobotState):
         """``(hold, event)``: hold while remembered points block the drive to the dock pose, for
-        ``dock_way_wait_s``; then the event ``path_blocked``."""
-        why = ctx.dock.way_blocked(ctx.pose, ctx.target, ctx.world.remembered_points(), ctx.world, ctx.held_at())
+        ``dock_way_wait_s``; then the event ``path_blocked``. The target's points are those at
+        its estimate and at its last sighting here: with no fit yet, a staging pose planned from
+        a keypoint estimate 30-40 cm off leaves the trolley's own points beside the estimate."""
+        why = ctx.dock.way_blocked(ctx.pose, ctx.target, ctx.world.remembered_points(), ctx.world, ctx.held_at(), (ctx.dock.seen_pose,))
         if not why:
             self.way.reset()
             return False, None

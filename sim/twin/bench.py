@@ -17,10 +17,11 @@ def _stats_ms(samples_s: list[float]) -> dict[str, float]:
     return stats(samples_s, scale=1e3, suffix="_ms", which=("median", "p90", "n"))
 
 
-def bench_render(renderer: str, frames: int, seed: int, scene: str) -> dict:
-    """Time full RGB + depth + segmentation renders (including the depth noise model)."""
+def bench_render(renderer: str, frames: int, seed: int, scene: str, realism: str = "ideal") -> dict:
+    """Time full RGB + depth + segmentation renders, including the sensor models of the
+    ``realism`` profile (``d435i``: the stereo depth model and the colour effects)."""
     camera = dataclasses.replace(load_camera(), renderer=renderer)
-    with Twin(camera=camera) as twin:
+    with Twin(camera=camera, realism=realism) as twin:
         twin.reset(seed, scene)
         twin.render()  # first frame pays for uploading textures
         samples = []
@@ -28,7 +29,7 @@ def bench_render(renderer: str, frames: int, seed: int, scene: str) -> dict:
             t0 = time.perf_counter()
             twin.render()
             samples.append(time.perf_counter() - t0)
-        return {"renderer": twin.renderer, **_stats_ms(samples)}
+        return {"renderer": twin.renderer, "realism": realism, **_stats_ms(samples)}
 
 
 def bench_physics(steps: int, seed: int, scene: str) -> dict:
@@ -69,7 +70,7 @@ def bench_realtime(sim_seconds: float, seed: int, scene: str) -> dict:
 
 def run_bench_sim(out: Path, frames: int = 30, physics_steps: int = 2400, sim_seconds: float = 20.0, seed: int = 0, scene: str = "default") -> dict:
     """Run the three measurements and write ``out/sim.json``."""
-    renders = [bench_render("auto", frames, seed, scene)]
+    renders = [bench_render("auto", frames, seed, scene), bench_render("auto", frames, seed, scene, realism="d435i")]
     if renders[0]["renderer"] != "tiny":
         renders.append(bench_render("tiny", frames, seed, scene))
     report = {

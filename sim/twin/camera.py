@@ -105,13 +105,13 @@ def add_depth_noise(depth: np.ndarray, cfg: DepthNoiseConfig, rng: np.random.Gen
     (the ``d435i`` realism profile), the noise, edges and holes are a stereo pair's instead
     (``realism.stereo_depth``, camera focal length ``fx_px``).
     """
-    z = np.minimum(depth.astype(np.float64), 1e6)  # inf (nothing hit) -> far beyond range
     if stereo is not None:
         noisy = stereo_depth(depth, fx_px, stereo, cfg.edge_threshold_m, cfg.edge_dropout_prob, rng)
-        drop = rng.random(z.shape) < cfg.random_dropout_prob
-        drop |= (z < cfg.min_range_m) | (z > cfg.max_range_m)
+        drop = rng.random(depth.shape, dtype=np.float32) < cfg.random_dropout_prob
+        drop |= (depth < cfg.min_range_m) | (depth > cfg.max_range_m)  # inf (nothing hit) is beyond range
         noisy[drop] = np.nan
-        return noisy.astype(np.float32)
+        return noisy
+    z = np.minimum(depth.astype(np.float64), 1e6)  # inf (nothing hit) -> far beyond range
     sigma = cfg.sigma_base_m + cfg.sigma_quadratic_per_m * z**2
     noisy = z + rng.standard_normal(z.shape) * sigma
     step = np.zeros_like(z)
@@ -183,9 +183,10 @@ class SimCamera:
                 **kwargs,
             )
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3].copy()
-        d = np.asarray(depth_buffer, dtype=np.float64).reshape(camera.height, camera.width)
-        near, far = self.cfg.near_m, self.cfg.far_m
-        depth_true = (far * near / (far - (far - near) * d)).astype(np.float32)
+        # the buffer is float32 (24 bits of depth): linearised in float32, it loses nothing
+        d = np.asarray(depth_buffer, dtype=np.float32).reshape(camera.height, camera.width)
+        near, far = np.float32(self.cfg.near_m), np.float32(self.cfg.far_m)
+        depth_true = far * near / (far - (far - near) * d)
         depth_true[d >= 1.0] = np.inf
         seg = np.asarray(seg, dtype=np.int32).reshape(camera.height, camera.width)
         depth = add_depth_noise(depth_true, self.cfg.depth, rng, self.stereo, float(camera.K[0, 0])) if depth_noise else depth_true

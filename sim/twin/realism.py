@@ -23,6 +23,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Literal
 
+import cv2
 import numpy as np
 
 from trolleybot.config import ConfigError, config_path, load, quantity
@@ -119,21 +120,23 @@ def mount_error(cfg: MountErrorConfig, seed: int) -> np.ndarray:
 
 
 def correlated_field(shape: tuple[int, int], scale_px: float, rng: np.random.Generator) -> np.ndarray:
-    """A zero-mean, unit-variance noise field ``(H, W)`` correlated over about ``scale_px``:
-    white noise on a grid ``scale_px`` apart, interpolated bilinearly, then normalised."""
+    """A zero-mean, unit-variance noise field ``(H, W)`` float32 correlated over about
+    ``scale_px``: white noise on a grid ``scale_px`` apart, interpolated bilinearly, then normalised.
+
+    Bilinear interpolation is separable: the grid is interpolated down the rows first (a small
+    ``(H, gw)`` array), then along them, which keeps the full-size work to two products."""
     h, w = shape
     gh, gw = int(math.ceil(h / scale_px)) + 2, int(math.ceil(w / scale_px)) + 2
-    grid = rng.standard_normal((gh, gw))
-    y = (np.arange(h) + 0.5) / scale_px
-    x = (np.arange(w) + 0.5) / scale_px
+    grid = rng.standard_normal((gh, gw), dtype=np.float32)
+    y = (np.arange(h, dtype=np.float32) + 0.5) / np.float32(scale_px)
+    x = (np.arange(w, dtype=np.float32) + 0.5) / np.float32(scale_px)
+    fy, fx = (y - np.floor(y))[:, None], (x - np.floor(x))[None, :]
     y0, x0 = np.floor(y).astype(int), np.floor(x).astype(int)
-    fy, fx = (y - y0)[:, None], (x - x0)[None, :]
-    a, b = grid[y0][:, x0], grid[y0][:, x0 + 1]
-    c, d = grid[y0 + 1][:, x0], grid[y0 + 1][:, x0 + 1]
-    field = (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d)
+    rows = (1 - fy) * grid[y0] + fy * grid[y0 + 1]  # (H, gw), C-ordered (a column gather is not)
+    field = np.ascontiguousarray(rows[:, x0]) * (1 - fx) + np.ascontiguousarray(rows[:, x0 + 1]) * fx
     # bilinear interpolation of unit white noise has a variance below one between the nodes
-    var = ((1 - fy) ** 2 + fy**2) * ((1 - fx) ** 2 + fx**2)
-    return field / np.sqrt(var)
+    field /= np.sqrt((1 - fy) ** 2 + fy**2) * np.sqrt((1 - fx) ** 2 + fx**2)
+    return field
 
 
 def occlusion_shadow(z: np.ndarray, fx_px: float, baseline_m: float) -> np.ndarray:
@@ -142,35 +145,42 @@ def occlusion_shadow(z: np.ndarray, fx_px: float, baseline_m: float) -> np.ndarr
     image (disparity ``d = fx * B / z``); a pixel ``j > i`` that lands at or left of it there is
     nearer and hides it."""
     h, w = z.shape
-    d = fx_px * baseline_m / np.maximum(z, 1e-6)
-    col = np.arange(w)[None, :] - d  # where each pixel lands in the second image
+    d = np.float32(fx_px * baseline_m) / np.maximum(z, np.float32(1e-6))
+    col = np.arange(w, dtype=np.float32)[None, :] - d  # where each pixel lands in the second image
     # min over j > i of col[j]: a suffix minimum, shifted by one
     suffix = np.minimum.accumulate(col[:, ::-1], axis=1)[:, ::-1]
-    right = np.concatenate((suffix[:, 1:], np.full((h, 1), np.inf)), axis=1)
+    right = np.concatenate((suffix[:, 1:], np.full((h, 1), np.inf, np.float32)), axis=1)
     return right <= col - 0.5  # half a pixel: a plane seen at a slant is not its own shadow
 
 
+_CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))  # a pixel and its 4 neighbours
+
+
 def stereo_depth(z_true: np.ndarray, fx_px: float, cfg: StereoDepthConfig, edge_threshold_m: float, edge_dropout_prob: float, rng: np.random.Generator) -> np.ndarray:
-    """Depth ``(H, W)`` (m, float64; NaN where the matcher gives nothing) from the true depth
+    """Depth ``(H, W)`` (m, float32; NaN where the matcher gives nothing) from the true depth
     ``z_true`` (inf where nothing was hit): disparity error, flying pixels and dropouts at edges,
-    occlusion holes. Range limits and random dropouts are the caller's (``add_depth_noise``)."""
-    z = np.minimum(z_true.astype(np.float64), 1e6)
-    fb = fx_px * cfg.baseline_m
-    d = fb / z
+    occlusion holes. Range limits and random dropouts are the caller's (``add_depth_noise``).
+
+    float32 throughout (a frame is 300 k pixels, 10 times a second): its 7 significant digits
+    are far below the millimetres of a disparity error."""
+    z = np.minimum(z_true.astype(np.float32), np.float32(1e6))
+    fb = np.float32(fx_px * cfg.baseline_m)
     a = cfg.correlated_fraction
-    noise = math.sqrt(a) * correlated_field(z.shape, cfg.correlation_px, rng) + math.sqrt(1 - a) * rng.standard_normal(z.shape)
-    noisy = fb / np.maximum(d + cfg.subpixel_px * noise, 1e-6)
-    # edges: the matcher's window straddles two depths
-    lo, hi = z.copy(), z.copy()
-    for axis in (0, 1):
-        for shift in (1, -1):
-            nb = np.roll(z, shift, axis=axis)
-            lo, hi = np.minimum(lo, nb), np.maximum(hi, nb)
+    noise = correlated_field(z.shape, cfg.correlation_px, rng)
+    noise *= np.float32(math.sqrt(a))
+    noise += np.float32(math.sqrt(1 - a)) * rng.standard_normal(z.shape, dtype=np.float32)
+    noise *= np.float32(cfg.subpixel_px)
+    noise += fb / z  # the disparity, with its error
+    noisy = fb / np.maximum(noise, np.float32(1e-6))
+    # edges: the matcher's window straddles two depths (the 4-neighbourhood's extremes)
+    lo, hi = cv2.erode(z, _CROSS, borderType=cv2.BORDER_REPLICATE), cv2.dilate(z, _CROSS, borderType=cv2.BORDER_REPLICATE)
     edge = (hi - lo) > edge_threshold_m
     edge[0, :] = edge[-1, :] = edge[:, 0] = edge[:, -1] = False
-    drop = edge & (rng.random(z.shape) < edge_dropout_prob)
-    fly = edge & ~drop & (rng.random(z.shape) < cfg.flying_pixel_prob) & (hi < 1e5)
-    noisy[fly] = (lo + rng.random(z.shape) * (hi - lo))[fly]
+    u = rng.random(z.shape, dtype=np.float32)
+    drop = edge & (u < edge_dropout_prob)
+    # the same draw decides a flying pixel among the edge pixels kept (u above the dropout share)
+    fly = edge & ~drop & (u < edge_dropout_prob + (1 - edge_dropout_prob) * cfg.flying_pixel_prob) & (hi < 1e5)
+    noisy[fly] = lo[fly] + rng.random(int(fly.sum()), dtype=np.float32) * (hi[fly] - lo[fly])
     if cfg.shadows:
         drop |= occlusion_shadow(z, fx_px, cfg.baseline_m)
     noisy[drop] = np.nan
@@ -196,17 +206,16 @@ def run_colour_gains(cfg: ColourConfig, seed: int) -> np.ndarray:
 
 def colour_effects(rgb: np.ndarray, cfg: ColourConfig, gains: np.ndarray, omega_rad_s: float, fx_px: float, rng: np.random.Generator) -> np.ndarray:
     """The colour image ``(H, W, 3)`` uint8 as the sensor gives it: smeared sideways by the turn
-    during the exposure (a box filter ``|omega| * exposure * fx`` px long), scaled by the run's
-    channel gains, with Gaussian noise, clipped to 8 bits."""
+    during the exposure (a box filter ``|omega| * exposure * fx`` px long, the image's edge
+    columns repeated beyond it), scaled by the run's channel gains, with Gaussian noise, clipped
+    to 8 bits."""
     img = rgb.astype(np.float32)
     length = abs(omega_rad_s) * cfg.exposure_s * fx_px
     if length >= 1.0:
         n = int(round(length))
-        kernel = np.ones(n, np.float32) / n
-        pad = np.pad(img, ((0, 0), (n // 2, n - 1 - n // 2), (0, 0)), mode="edge")
-        c = np.cumsum(np.concatenate((np.zeros_like(pad[:, :1]), pad), axis=1), axis=1)
-        img = (c[:, n:] - c[:, :-n]) * kernel[0]
-    img = img * gains[None, None, :]
+        # cv2.blur centres an even kernel as the pad (n // 2 before, n - 1 - n // 2 after) does
+        img = cv2.blur(img, (n, 1), anchor=(n // 2, 0), borderType=cv2.BORDER_REPLICATE)
+    img *= gains.astype(np.float32)[None, None, :]
     if cfg.noise_dn > 0:
-        img = img + rng.standard_normal(img.shape).astype(np.float32) * cfg.noise_dn
+        img += rng.standard_normal(img.shape, dtype=np.float32) * np.float32(cfg.noise_dn)
     return np.clip(np.rint(img), 0, 255).astype(np.uint8)

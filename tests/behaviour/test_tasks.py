@@ -350,6 +350,27 @@ def test_the_approach_plans_again_on_a_moved_estimate_counted_only_when_the_trol
     assert (got[0] if got else None) == event, got
 
 
+def test_near_the_staging_pose_the_estimate_from_afar_stands_against_close_keypoint_yaws():
+    """dir015_d06.0_yaw210 (paper_grid): a metre from the staging pose the trolley runs out of the
+    image and its track's yaw swings 40-60 deg, 20 cm aside; refine fits the panel where the
+    estimate says it stands, so the estimate the approach planned for stays, and the track's
+    swing neither turns it nor plans again."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    goal = _plan_from(ctx, START)
+    ctx.machine.state = State.APPROACH
+    near = goal.compose(Pose2(-0.8, 0.0, 0.0))
+    swung = Pose2(0.1, -0.2, math.radians(-50.0))
+    pose = TrolleyPose(*near.inverse().compose(swung).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 1, 0.8)
+    for k in range(3):
+        ctx.world.tracker.update(1.0 + 0.1 * k, [pose], ctx.world.start.inverse().compose(near))
+    assert Follow._target_moved(ctx, near) is None
+    assert _close(ctx.target, TROLLEY_AT), ctx.target
+    far = goal.compose(Pose2(-3.0, 0.0, 0.0))  # the same swing from afar moves the estimate
+    assert Follow._target_moved(ctx, far) is not None and not _close(ctx.target, TROLLEY_AT)
+
+
 # -- observe -----------------------------------------------------------------------------------
 
 
@@ -512,6 +533,32 @@ def test_refine_without_fits_stages_again_from_the_keypoint_pose_or_reports_the_
     ctx2.machine.entered_t = robot2.t
     events = robot2.run(Refine(), steps)  # nothing seen at all
     assert [e[1] for e in events] == ["target_lost"]
+
+
+def test_refine_staged_off_a_keypoint_estimate_40_cm_out_stages_again_from_the_sighting_not_waiting_on_the_trolley():
+    # the approach's keypoint estimate put the trolley 40 cm out (35 cm aside, 20 cm too far) and
+    # 12 deg round from where it stands; in refine the network sees it (a partial fit, the panel running out of the image).
+    # The depth of the trolley's near side crosses the drive to the estimate's dock pose: it is
+    # the trolley's, not someone in the way to wait for, and the robot stages again from the sighting
+    ctx, robot = _at_staging()
+    task = Refine()
+    task.enter(ctx, robot.state())
+    truth = Pose2(-0.2, -0.35, math.radians(-12.0))
+    hx, hy = TROLLEY.length_m / 2, TROLLEY.width_m / 2
+    outline = [(-hx, y) for y in np.linspace(-hy, hy, 12)] + [(x, hy) for x in np.linspace(-hx, hx, 18)]  # rear and near side
+    points = truth.transform_points(np.array(outline))
+    odom = ctx.world.start.inverse()
+    for dt in np.arange(0.0, 1.0, 0.1):
+        ctx.world.memory.add(robot.t - 1.0 + dt, odom.transform_points(points), odom.compose(ctx.pose))
+    remembered = ctx.world.remembered_points()
+    assert ctx.dock.way_blocked(ctx.pose, ctx.target, remembered, ctx.world, None), "the premise: the estimate alone leaves the trolley's points in the way"
+    assert ctx.dock.way_blocked(ctx.pose, ctx.target, remembered, ctx.world, None, (truth,)) == ""
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, truth, used=False, reason="the panel's edges were not both seen"), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    ctx.machine.entered_t = robot.t
+    ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s  # still in view when the clock runs out
+    events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
+    assert [e[1] for e in events] == ["target_moved"] and "from the last sighting" in events[0][2], events
+    assert math.hypot(ctx.target.x - truth.x, ctx.target.y - truth.y) < 1e-9 and abs(ctx.target.yaw - truth.yaw) < 1e-9
 
 
 # -- dock --------------------------------------------------------------------------------------

@@ -197,6 +197,55 @@ def test_a_partial_fit_far_from_the_keypoint_yaw_is_refused(twin):
     assert not result.used and "keypoint yaw" in result.reason, result
 
 
+def _yaw_error_deg(pose: TrolleyPose, truth: Pose2) -> float:
+    return abs(math.degrees(math.atan2(math.sin(pose.yaw_rad - truth.yaw), math.cos(pose.yaw_rad - truth.yaw))))
+
+
+@pytest.mark.parametrize("dyaw", [-45.0, 45.0])
+def test_a_partial_fit_agreeing_with_the_expected_yaw_is_taken_though_the_keypoint_yaw_is_45_deg_off(twin, dyaw):
+    # 1.1 m ahead and 23 cm aside the panel runs out of the image on the right and every keypoint
+    # is out of view: the network's yaw goes 40-50 deg off. The executive's yaw, 8 deg off, is
+    # reference enough for the fit (and, at +45 deg, where the keypoint region misses the image,
+    # the place to look); one 30 deg off is not
+    image, det, truth = _view(twin, 0.6, -0.23, -3.0)
+    start = _pose(truth, 0.03, -0.04, dyaw)
+    alone = refine_rear_plane(image.depth, det, start, twin.camera_model)
+    assert not alone.used, alone
+    result = refine_rear_plane(image.depth, det, start, twin.camera_model, prior_yaw=truth.yaw + math.radians(8.0))
+    assert result.used and not result.lateral_from_plane, result.reason
+    assert _yaw_error_deg(result.pose, truth) < 1.0
+    assert abs((result.pose.xy - truth.as_array()[:2]) @ np.array([math.cos(truth.yaw), math.sin(truth.yaw)])) < 0.02  # range along the axis
+    far = refine_rear_plane(image.depth, det, start, twin.camera_model, prior_yaw=truth.yaw + math.radians(30.0))
+    assert not far.used, far
+
+
+class _Given:
+    """A detector that finds what it is given."""
+
+    def __init__(self, found: list[Detection]) -> None:
+        self.found = found
+
+    def detect(self, image, stages=None):
+        return list(self.found)
+
+
+def test_the_pipeline_checks_a_detection_of_the_cued_trolley_against_the_cue_s_yaw(twin):
+    # the same close view; the network's yaw 45 deg off, the executive's estimate 30 cm aside and
+    # 10 deg off: the fit is taken with the cue, refused without, and a cue 0.8 m away is of
+    # another trolley
+    image, det, truth = _view(twin, 0.6, -0.23, -3.0)
+    camera_yaw = math.degrees(math.atan2(*twin.camera_model.optical2base[1::-1, 2]))
+    det = dataclasses.replace(det, yaw_target="camera", yaw_deg=math.degrees(truth.yaw) - 45.0 - camera_yaw, keypoint_conf=np.ones(6))
+    perception = Perception(_Given([det]), twin.camera_model)
+    near = Pose2(truth.x + 0.05, truth.y + 0.3, truth.yaw + math.radians(10.0))
+    far = Pose2(truth.x, truth.y + 0.8, truth.yaw)
+    without, cued, other = (perception.process(0.0, image.rgb, image.depth, cue=c).rear_plane[0] for c in (None, near, far))
+    assert not without.used and "keypoint yaw" in without.reason, without
+    assert cued.used, cued.reason
+    assert _yaw_error_deg(cued.pose, truth) < 1.0
+    assert not other.used, other
+
+
 class _Blind:
     """A detector that finds nothing: the network with the handle and wheels out of view."""
 

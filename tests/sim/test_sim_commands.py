@@ -29,6 +29,7 @@ def test_bench_sim_writes_the_report_keys(tmp_path):
     assert main(["bench", "sim", "--out", str(tmp_path), "--frames", "2", "--sim-seconds", "1"]) == 0
     report = json.loads((tmp_path / "sim.json").read_text())
     assert report["render_ms_per_frame"] > 0
+    assert [r["realism"] for r in report["render"][:2]] == ["ideal", "d435i"] and all(r["median_ms"] > 0 for r in report["render"])
     assert report["physics_us_per_step"] > 0
     assert report["real_time_factor"] > 0
     assert report["realtime"]["frames"] == 10  # 1 s at 10 Hz
