@@ -93,6 +93,7 @@ def run_mission(
     timing = load_mission().timing
     seed_planners(seed)
     with Twin(realism=realism) as twin:
+        twin.segmentation = False  # ground truth here is poses, never a frame's labels
         obs = twin.reset(seed, scene)
         odometry = WheelGyroOdometry(load_odometry())  # the robot's odometry: wheel travel, the gyro's heading
         odom = odometry.update(obs.t, obs.odom, obs.odom_twist, obs.gyro_z)

@@ -57,14 +57,15 @@ class RenderTruth:
     Attributes
     ----------
     segmentation
-        ``(H, W)`` int32 PyBullet body id per pixel (-1 where nothing was hit).
+        ``(H, W)`` int32 PyBullet body id per pixel (-1 where nothing was hit); None for a
+        render made without it (``SimCamera.render``'s ``segmentation``).
     depth
         ``(H, W)`` float32 noise-free depth (m); inf where nothing was hit.
     world2optical
         ``(4, 4)`` transform from world to the optical frame at the exposure.
     """
 
-    segmentation: np.ndarray
+    segmentation: np.ndarray | None
     depth: np.ndarray
     world2optical: np.ndarray
 
@@ -154,11 +155,13 @@ class SimCamera:
         rng: np.random.Generator,
         lighting: Lighting = Lighting(),
         depth_noise: bool = True,
+        segmentation: bool = True,
     ) -> tuple[RgbdImage, RenderTruth]:
         """Render one frame from the optical frame pose ``optical2world`` ``(4, 4)``.
 
         ``depth_noise=False`` skips the sensor model (the image's depth is then the true depth),
-        for renders that only serve ground truth.
+        for renders that only serve ground truth. ``segmentation=False`` skips the segmentation
+        pass (a sixth of the render on the CPU): the truth's ``segmentation`` is then None.
         """
         world2optical = np.linalg.inv(optical2world)
         view = optical2gl @ world2optical
@@ -180,6 +183,7 @@ class SimCamera:
                 lightDirection=list(lighting.direction),
                 lightColor=list(lighting.colour),
                 renderer=pybullet.ER_BULLET_HARDWARE_OPENGL if self.renderer == "egl" else pybullet.ER_TINY_RENDERER,
+                flags=0 if segmentation else pybullet.ER_NO_SEGMENTATION_MASK,
                 **kwargs,
             )
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3].copy()
@@ -188,6 +192,6 @@ class SimCamera:
         near, far = np.float32(self.cfg.near_m), np.float32(self.cfg.far_m)
         depth_true = far * near / (far - (far - near) * d)
         depth_true[d >= 1.0] = np.inf
-        seg = np.asarray(seg, dtype=np.int32).reshape(camera.height, camera.width)
+        seg = np.asarray(seg, dtype=np.int32).reshape(camera.height, camera.width) if segmentation else None
         depth = add_depth_noise(depth_true, self.cfg.depth, rng, self.stereo, float(camera.K[0, 0])) if depth_noise else depth_true
         return RgbdImage(rgb, depth, stamp), RenderTruth(seg, depth_true, world2optical)

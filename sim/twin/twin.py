@@ -201,6 +201,9 @@ class Twin:
         self.camera_every = round(ratio)
         # oracle runs (planning and control alone) switch the camera off: no rendering cost
         self.camera_enabled = True
+        # the segmentation pass serves ground truth alone (``frame_truth``): a mission, which
+        # never reads it, switches it off
+        self.segmentation = True
         with quiet_stdout():
             self.client = BulletClient(connection_mode=pybullet.DIRECT)
         self._workdir = new_workdir()
@@ -337,7 +340,7 @@ class Twin:
         """Render the robot's camera now; ``camera`` overrides the camera model for this frame."""
         ep = self._episode()
         camera = camera or self.camera_model
-        image, truth = self.camera.render(camera, self._optical2world(camera), ep.t, ep.rng, self.lighting)
+        image, truth = self.camera.render(camera, self._optical2world(camera), ep.t, ep.rng, self.lighting, segmentation=self.segmentation)
         if self._colour_gains is not None:
             omega = float(self.client.getBaseVelocity(ep.robot.body)[1][2])
             image = dataclasses.replace(image, rgb=colour_effects(image.rgb, self.realism.colour, self._colour_gains, omega, float(camera.K[0, 0]), ep.rng))
@@ -425,6 +428,8 @@ class Twin:
         ep = self._episode()
         if ep.last_render is None:
             raise TwinError("no frame rendered yet")
+        if ep.last_render.segmentation is None:
+            raise TwinError("the last frame was rendered without segmentation (Twin.segmentation is False)")
         tol = [t.build.keypoint_tolerances() for t in ep.trolleys]
         labels = tuple(keypoint_labels(ep.last_camera, ep.last_render, t, tol[t.index]) for t in ep.last_render_trolleys)
         return FrameTruth(ep.last_render, ep.last_camera, labels, tuple(t.body for t in ep.trolleys))

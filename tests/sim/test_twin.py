@@ -215,6 +215,22 @@ def test_keypoints_out_of_frame_are_labelled_so(twin):
     assert (twin.frame_truth().keypoints[0].visibility == 0).all()
 
 
+def test_a_render_without_segmentation_has_the_same_images_and_no_frame_labels(twin):
+    # a mission switches the segmentation pass off: the camera's images do not change
+    scene = scene_with(trolleys=[(ROBOT_START[0] + 3.0, 0.0, 0.0)])
+    twin.reset(0, scene)
+    twin.render()  # the first frame after loading differs by a few levels in 5 % of its pixels
+    twin.reset(0, scene)
+    full = twin.render()
+    twin.segmentation = False
+    twin.reset(0, scene)
+    bare = twin.render()
+    np.testing.assert_array_equal(full.rgb, bare.rgb)
+    np.testing.assert_array_equal(full.depth, bare.depth)
+    with pytest.raises(TwinError, match="without segmentation"):
+        twin.frame_truth()
+
+
 def test_depth_is_metric_and_aligned(twin):
     twin.reset(0, scene_with(trolleys=[(ROBOT_START[0] + 3.0, 0.0, 0.0)]))
     truth = twin.frame_truth()
