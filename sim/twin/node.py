@@ -97,6 +97,7 @@ class TwinBridge(LifecycleNode):
         except ConfigError as e:
             self.get_logger().error(f"parameter realism: {e}")
             return TransitionCallbackReturn.FAILURE
+        self.twin.segmentation = False  # the bridge publishes poses for truth, never a frame's labels
         self.obs = self.twin.reset(int(p["seed"]), p["scene"])
         cam = self.twin.camera_model
         self.info = CameraInfo(width=cam.width, height=cam.height, distortion_model="plumb_bob", d=[0.0] * 5)

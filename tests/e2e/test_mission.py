@@ -78,19 +78,15 @@ def _check_bag(path, report) -> None:
         assert msg.header.frame_id == "odom" and msg.child_frame_id == "base_link"
 
 
-def test_a_one_second_dropout_during_the_approach_is_ridden_out(tmp_path):
-    faults = Faults(dropouts=(Dropout(start_s=15.0, duration_s=1.0),))
-    report = run_mission(tmp_path, _scene((-2.0, -1.0)), seed=1, max_sim_s=120, faults=faults, progress=False, stop_event="held")
-    assert report["perception"]["frames_dropped_by_fault"] == 10
-    assert report["outcome"] == "stopped" and "held" in _events(report)
-    assert report["collisions"] == []
-    _within_bars(report["trolleys"][0]["dock_error"])
-
-
-def test_a_trolley_nudged_during_the_approach_is_re_observed_and_re_planned(tmp_path):
-    faults = Faults(nudge=Nudge(after_s=1.5, dx_m=0.3, dy_m=0.5, dyaw_deg=25.0))
+def test_a_trolley_nudged_during_the_approach_and_a_second_s_dropout_after_are_ridden_out(tmp_path):
+    # one mission for two faults (each a mission of its own cost the CI ~3 min): the trolley is
+    # pushed 1.5 s into the approach, and the camera gives nothing for a second at 15 s, on the
+    # approach planned again for where the trolley went
+    faults = Faults(nudge=Nudge(after_s=1.5, dx_m=0.3, dy_m=0.5, dyaw_deg=25.0), dropouts=(Dropout(start_s=15.0, duration_s=1.0),))
     report = run_mission(tmp_path, _scene((-2.0, -1.0)), seed=2, max_sim_s=150, faults=faults, progress=False, stop_event="held")
     assert report["faults"][0]["fault"] == "nudge"
+    assert report["perception"]["frames_dropped_by_fault"] == 10
+    assert [e["to"] for e in report["events"] if e["t"] <= 15.0][-1] == "approach", report["events"]  # the dropout falls on the approach
     events = _events(report)
     assert "target_moved" in events
     assert report["outcome"] == "stopped" and "held" in events
