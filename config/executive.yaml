@@ -17,6 +17,7 @@ replan_shift_m: 0.4             # the target's staging pose moved this much: pla
                                 # against max_replans only when the trolley's position moved this much)
 replan_turn_deg: 25.0
 replan_min_distance_m: 1.2      # closer than this the dock corrects instead
+track_fresh_s: 1.0              # the target's track measured within this is news; an older one is not taken
 arrive_tolerance_m: 0.15        # end of a tracked path: close enough to the goal
 arrive_extra_s: 4.0             # after the reference ends, time to catch up with it
 
@@ -68,6 +69,11 @@ refine_seen_s: 1.0              # no fit by then, but the target detected within
 restage_lateral_m: 0.04
 restage_yaw_deg: 5.0
 max_restages: 2                 # per trolley
+# arrived at the staging pose, the target's estimate (its last update from afar) puts the staging
+# pose this far away: stage again before fitting. An update just short of replan_shift_m as the
+# approach closed in left the robot 0.4 m nearer than planned, too near for the network to see
+# the trolley whole (paper_grid under d435i)
+arrival_restage_m: 0.15
 refine_match_m: 0.5             # a fit belongs to the target within this distance
 dock_refresh_min_m: 0.45        # camera to panel: closer, depth is too near to fit
 dock_tolerance_m: 0.008         # odometry against the refined dock pose, to grasp

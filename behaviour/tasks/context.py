@@ -43,6 +43,15 @@ class TrolleyOutcome:
     cause: str = ""
 
 
+class EndSeen(Enum):
+    """What a refine without rear-plane fits saw of the trolley's end it was planned for; it
+    orders the staging poses tried next (``Plan._plan_to_staging``)."""
+
+    REAR = "rear"  # the target, its keypoints naming this end (a panel-like face hidden in part): this end's other distances first
+    DOUBT = "doubt"  # nothing, or keypoints naming the other end: the other end at the same distance next
+    FRONT = "front"  # the trolley's front: its panel facing away, or a face with no grasp bar below it: the other end first
+
+
 @dataclass
 class MissionContext:
     """The blackboard of one mission (map frame for every pose unless said otherwise).
@@ -76,10 +85,10 @@ class MissionContext:
     # own is gone must be newer (see ``target_track``)
     target_peers: tuple[int | None, int] = (None, -1)
     target: Pose2 | None = None  # best estimate of the trolley's pose
-    restages: int = 0  # staging poses planned again from a refined pose
+    restages: int = 0  # staging poses planned again by refine (from a refined pose, or the estimate on arrival)
     staged_for: tuple[Pose2, float] | None = None  # the plan's (trolley hypothesis, staging distance m) behind it
-    # the same, where refine got no rear-plane fit, and whether that left the end in doubt
-    blind_stagings: list[tuple[Pose2, float, bool]] = field(default_factory=list)
+    # the same, where refine got no rear-plane fit, and what it saw of that end there
+    blind_stagings: list[tuple[Pose2, float, EndSeen]] = field(default_factory=list)
     # trolley poses refine took from rear-plane fits, until a grasp: each says its trolley's rear
     # is at that end, whichever task takes the trolley for the target later (a search finds it
     # again by keypoints, whose yaw may name either end)
@@ -128,23 +137,23 @@ class MissionContext:
         """Robot front to trolley rear at the planned staging pose, m (None: planning.yaml's)."""
         return None if self.staged_for is None else self.staged_for[1]
 
-    def mark_blind(self, end_in_doubt: bool) -> None:
+    def mark_blind(self, seen: EndSeen) -> None:
         """Refine got no rear-plane fit from the planned staging pose: plan the next elsewhere;
-        ``end_in_doubt``: nothing there said this end is the rear (see ``Plan._plan_to_staging``)."""
+        ``seen``: what it saw of this end there (see ``Plan._plan_to_staging``)."""
         if self.staged_for is not None:
-            self.blind_stagings.append((*self.staged_for, end_in_doubt))
+            self.blind_stagings.append((*self.staged_for, seen))
 
-    def is_blind(self, trolley: Pose2, distance_m: float | None = None, either_end: bool = False, in_doubt: bool = False) -> bool:
+    def is_blind(self, trolley: Pose2, distance_m: float | None = None, either_end: bool = False, seen: EndSeen | None = None) -> bool:
         """Whether refine got no fit from ``distance_m`` (None: any distance) behind this trolley
         hypothesis before: the same trolley (estimates within ``same_trolley_m``), the same end
-        (within 90 deg; ``either_end``: either) and the same distance; ``in_doubt``: only where
-        that left the end in doubt."""
+        (within 90 deg; ``either_end``: either) and the same distance; ``seen``: only where it
+        saw that of the end."""
         return any(
             math.hypot(t.x - trolley.x, t.y - trolley.y) < self.cfg.same_trolley_m
             and (either_end or abs(float(wrap_angle(t.yaw - trolley.yaw))) < math.pi / 2)
             and (distance_m is None or math.isclose(d, distance_m, abs_tol=1e-3))
-            and (doubt or not in_doubt)
-            for t, d, doubt in self.blind_stagings
+            and (seen is None or kind is seen)
+            for t, d, kind in self.blind_stagings
         )
 
     def note_panel(self) -> None:

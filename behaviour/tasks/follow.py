@@ -26,7 +26,7 @@ class Follow(Task):
         if ctx.path_blocked(pose):
             return ctx.halt(), ("path_blocked", "an obstacle in depth on the path ahead")
         if ctx.machine.state == State.APPROACH:
-            moved = self._target_moved(ctx, pose)
+            moved = self._target_moved(ctx, pose, robot.t)
             if moved:
                 return ctx.halt(), moved
         cmd = ctx.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
@@ -37,17 +37,23 @@ class Follow(Task):
         return RobotCommand(cmd.v, cmd.omega), None
 
     @staticmethod
-    def _target_moved(ctx: MissionContext, pose: Pose2) -> tuple[str, str] | None:
+    def _target_moved(ctx: MissionContext, pose: Pose2, t: float) -> tuple[str, str] | None:
         """Take the target's track as its estimate while the robot is still far (beyond
-        ``replan_min_distance_m`` of the staging pose); the event to plan again on (its staging
-        pose moved ``replan_shift_m`` or ``replan_turn_deg``), or None.
+        ``replan_min_distance_m`` of the staging pose) and the track was measured within
+        ``track_fresh_s`` of ``t``; the event to plan again on (its staging pose moved
+        ``replan_shift_m`` or ``replan_turn_deg``), or None.
+
+        A track not measured since brings no news of the trolley, and may be older than the
+        estimate: a ghost of close-range keypoints (60-110 deg off) that took the target's track
+        over, then went unseen, sent the robot back from a staging pose planned on rear-plane
+        fits (paper_grid under ``d435i``).
 
         ``target_moved`` when the trolley's position moved ``replan_shift_m`` from the one
         planned for; else ``estimate_turned``: keypoint yaws from afar swing by 20-30 deg while a
         walker hides part of the trolley (occlusion/walking_along), and five such replans in ten
         seconds used to give the trolley up as "kept moving"."""
         tr = ctx.target_track()
-        if tr is None:
+        if tr is None or t - tr.last_t > ctx.cfg.track_fresh_s:
             return None
         seen = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
         planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target

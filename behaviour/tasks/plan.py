@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
-from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task, flipped
+from trolleybot.behaviour.tasks.context import EndSeen, MissionContext, Outcome, Task, flipped
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
 from trolleybot.planning.planner import GoalOccupied, Planner, PlanningError, StartOccupied
@@ -82,8 +82,9 @@ class Plan(Task):
         """A path to the first free staging pose behind ``trolley``: the configured distance, then
         ``staging_fallbacks_m`` in order. Staging poses from which refine got no fit before are
         passed over, and once one of them was, the trolley's other end is tried too, unless its
-        rear is known from the panel: right after the same distance on this end when that
-        refine left the end in doubt (nothing seen, or the front seen), else after this end's.
+        rear is known from the panel: before this end's distances when refine saw the front
+        here, right after the same distance on this end when it left the end in doubt (nothing
+        seen), else after this end's (``EndSeen``).
 
         Returns ``(path, goal, (trolley hypothesis, distance m))``; GoalOccupied for the first
         candidate when none is free. When every candidate was found blind, the record of them
@@ -93,10 +94,15 @@ class Plan(Task):
         candidates = [(trolley, d) for d in distances]
         if any(ctx.is_blind(t, d) for t, d in candidates) and not cls._rear_known(ctx):
             other = [(flipped(trolley), d) for d in distances]
-            # no refine there left the end in doubt: a panel-like face was seen, more likely hidden
-            # in part than the wrong end, so this end's distances come first
-            doubt = any(ctx.is_blind(t, d, in_doubt=True) for t, d in candidates)
-            candidates = [candidates[0], other[0], *candidates[1:], *other[1:]] if doubt else [*candidates, *other]
+            if ctx.is_blind(trolley, seen=EndSeen.FRONT):
+                # the front was seen at this end: its other distances show the front again
+                candidates = [*other, *candidates]
+            elif any(ctx.is_blind(t, d, seen=EndSeen.DOUBT) for t, d in candidates):
+                candidates = [candidates[0], other[0], *candidates[1:], *other[1:]]
+            else:
+                # a panel-like face was seen, more likely hidden in part than the wrong end, so
+                # this end's distances come first
+                candidates = [*candidates, *other]
         seen = [c for c in candidates if not ctx.is_blind(*c)]
         if not seen:
             ctx.blind_stagings = [b for b in ctx.blind_stagings if math.hypot(b[0].x - trolley.x, b[0].y - trolley.y) >= ctx.cfg.same_trolley_m]

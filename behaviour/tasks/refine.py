@@ -10,15 +10,19 @@ from __future__ import annotations
 import math
 from enum import Enum
 
+import numpy as np
+
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
-from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Scan, Task
+from trolleybot.behaviour.tasks.context import EndSeen, MissionContext, Outcome, Scan, Task
 from trolleybot.behaviour.tasks.dock import WayClock
+from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.perception.rear_plane import FACING_AWAY, NO_GRASP_BAR
 
 
 class RefinePhase(Enum):
-    FIT = "fit"  # facing the trolley, collecting fits
     SCAN = "scan"  # the staging scan first
+    FACE = "face"  # then turning to face the target, when it stands off the image's centre
+    FIT = "fit"  # facing the trolley, collecting fits
 
 
 class Refine(Task):
@@ -29,10 +33,13 @@ class Refine(Task):
         self.phase = RefinePhase.FIT
         self.scan = Scan(0.0)
         self.fit_t0 = -math.inf  # s, when the fits' clock could start (facing the trolley)
+        self.face_t0 = -math.inf  # s, when the turn to face the target began
+        self.arrival_checked = False  # the staging pose checked against the target's estimate
         self.way = WayClock()
 
     def enter(self, ctx: MissionContext, robot: RobotState) -> None:
-        self.phase, self.fit_t0 = RefinePhase.FIT, -math.inf
+        self.phase, self.fit_t0 = RefinePhase.FACE, -math.inf
+        self.face_t0, self.arrival_checked = robot.t, False
         self.way.reset()
         ctx.controller.stop()
         ctx.dock.start_refine(ctx.target)
@@ -47,9 +54,21 @@ class Refine(Task):
             if not self.scan.advance(pose.yaw):
                 return RobotCommand(0.0, cfg.scan_rate_rad_s), None
             ctx.relocalise(robot.t)
-            self.phase, self.fit_t0 = RefinePhase.FIT, robot.t
+            self.phase, self.face_t0 = RefinePhase.FACE, robot.t
             ctx.controller.stop()
             return RobotCommand(), None
+        if self.phase is RefinePhase.FACE:
+            if not self.arrival_checked and not len(dock.fits) and ctx.restages < cfg.max_restages:
+                goal = dock.staging_pose(ctx.target, ctx.staging_m)
+                off = math.hypot(goal.x - pose.x, goal.y - pose.y)
+                self.arrival_checked = True
+                if off > cfg.arrival_restage_m:
+                    ctx.restages += 1
+                    return RobotCommand(), ("target_moved", f"the estimate puts the staging pose {off:.2f} m from here: stage again")
+            turn = self._face(ctx, robot)
+            if turn is not None:
+                return turn, None
+            self.phase, self.fit_t0 = RefinePhase.FIT, robot.t
         # the clock runs from the last fit taken: a panel half hidden (someone beside the line of
         # sight) gives a fit now and then, and those are worth waiting for
         t_fit = max(ctx.machine.entered_t, self.fit_t0, dock.fit_t)
@@ -76,7 +95,7 @@ class Refine(Task):
                 # any keypoint pose, and say which end this is
                 ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target
                 ctx.note_panel()
-                ctx.mark_blind(False)
+                ctx.mark_blind(EndSeen.REAR)
                 why = f"{len(dock.fits)} rear-plane fits, then none for {cfg.refine_restage_s:.0f} s (frames: {dock.outcomes_text()})"
                 return RobotCommand(), ("target_moved", f"{why}: new staging pose from the fits")
             # the next staging pose for this trolley is another (plan.py); the end planned for is in
@@ -85,13 +104,31 @@ class Refine(Task):
             # the trolley's front)
             lost = robot.t - dock.seen_t > cfg.refine_seen_s
             seen = ctx.keep_end(dock.seen_pose, "keypoints")
-            other_end = dock.rear_reason == FACING_AWAY or dock.rear_reason.startswith(NO_GRASP_BAR)
-            ctx.mark_blind(lost or seen != dock.seen_pose or other_end)
+            front = dock.rear_reason == FACING_AWAY or dock.rear_reason.startswith(NO_GRASP_BAR)
+            ctx.mark_blind(EndSeen.FRONT if front else EndSeen.DOUBT if lost or seen != dock.seen_pose else EndSeen.REAR)
             if lost:
                 return RobotCommand(), ("target_lost", f"no detection of the target at the staging pose (frames: {dock.outcomes_text()})")
             ctx.target = seen
             return RobotCommand(), ("target_moved", f"no rear-plane fit from here ({dock.rear_reason}; frames: {dock.outcomes_text()}): new staging pose from the last sighting")
         return RobotCommand(), None
+
+    def _face(self, ctx: MissionContext, robot: RobotState) -> RobotCommand | None:
+        """The turn in place that puts the target's estimate on the camera's axis, or None once
+        it is within ``look_aligned_deg`` (or after ``look_turn_s``, or once a fit came).
+
+        The staging pose was planned for an earlier estimate of the target (and the staging scan
+        ends a few degrees off): 15-20 deg off the axis at 1.2 m, the trolley runs out of the
+        image, and the network, which needs most of it in view, found nothing there for the
+        fits' whole wait (paper_grid under ``d435i``)."""
+        if len(ctx.dock.fits) or robot.t - self.face_t0 > ctx.cfg.look_turn_s:
+            return None
+        pose, mount = ctx.pose, ctx.robot_cfg.camera_mount
+        cam = pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
+        err = float(wrap_angle(math.atan2(ctx.target.y - cam.y, ctx.target.x - cam.x) - pose.yaw))
+        if abs(err) <= math.radians(ctx.cfg.look_aligned_deg):
+            return None
+        rate = ctx.cfg.scan_rate_rad_s
+        return RobotCommand(0.0, float(np.clip(ctx.cfg.look_gain_per_s * err, -rate, rate)))
 
     def _way_held(self, ctx: MissionContext, robot: RobotState):
         """``(hold, event)``: hold while remembered points block the drive to the dock pose, for

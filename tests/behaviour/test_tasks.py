@@ -17,7 +17,7 @@ import pytest
 from trolleybot.behaviour.executive import MissionExecutive, RobotCommand, RobotState
 from trolleybot.behaviour.state_machine import State
 from trolleybot.behaviour.tasks.back_off import BackOff
-from trolleybot.behaviour.tasks.context import MissionContext, TrolleyOutcome
+from trolleybot.behaviour.tasks.context import EndSeen, MissionContext, TrolleyOutcome
 from trolleybot.behaviour.tasks.dock import Dock
 from trolleybot.behaviour.tasks.follow import Follow
 from trolleybot.behaviour.tasks.grasp import Grasp, GraspPhase
@@ -145,13 +145,13 @@ def test_near_the_staging_pose_a_target_track_that_jumped_to_a_neighbour_is_let_
     near = goal.compose(Pose2(-0.5, 0.0, 0.0))  # 0.5 m short of the staging pose
     own = next(tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id)
     own.mean = ctx.world.start.inverse().compose(row[0]).as_array()  # now on the neighbour
-    assert Follow._target_moved(ctx, near) is None
+    assert Follow._target_moved(ctx, near, _now(ctx)) is None
     assert _close(ctx.target, ctx.staged_for[0]) and ctx.target_id is None
     own.mean = ctx.world.start.inverse().compose(Pose2(row[1].x, row[1].y - 0.3, 0.0)).as_array()  # nearest the estimate again
     assert ctx.target_track() is None  # but it stood there when it was let go: not taken back
     own.mean = ctx.world.start.inverse().compose(row[0]).as_array()
     _see(ctx, [row[1]], 1.0)  # the target seen again: a track of its own
-    assert Follow._target_moved(ctx, near) is None
+    assert Follow._target_moved(ctx, near, _now(ctx)) is None
     assert ctx.target_id is not None and ctx.target_id != own.id and math.hypot(ctx.target.x - row[1].x, ctx.target.y - row[1].y) < 0.05
 
 
@@ -215,6 +215,11 @@ def _blind_refine(ctx: MissionContext) -> None:
     assert [e[1] for e in events] == ["target_lost"]
 
 
+def _now(ctx: MissionContext) -> float:
+    """The time of the tracker's newest measurement, s."""
+    return max(tr.last_t for tr in ctx.world.tracker.tracks)
+
+
 def _close(a: Pose2, b: Pose2) -> bool:
     return math.hypot(a.x - b.x, a.y - b.y) < 1e-6 and abs(math.remainder(a.yaw - b.yaw, 2 * math.pi)) < 1e-6
 
@@ -239,11 +244,11 @@ def test_a_staging_pose_refine_found_blind_is_not_planned_again_the_trolley_s_ot
     # both ends blind at the configured distance: this end at the first fallback distance
     assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
     # every candidate blind: the record of this trolley goes and the configured order starts again
-    ctx.blind_stagings = [(t, d, True) for t in (TROLLEY_AT, flipped) for d in (PLANNING.staging_distance_m, *ctx.cfg.staging_fallbacks_m)]
-    ctx.blind_stagings.append((Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, True))  # another trolley's
+    ctx.blind_stagings = [(t, d, EndSeen.DOUBT) for t in (TROLLEY_AT, flipped) for d in (PLANNING.staging_distance_m, *ctx.cfg.staging_fallbacks_m)]
+    ctx.blind_stagings.append((Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, EndSeen.DOUBT))  # another trolley's
     ctx.target, ctx.machine.state = TROLLEY_AT, State.PLAN
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT))
-    assert ctx.blind_stagings == [(Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, True)]
+    assert ctx.blind_stagings == [(Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, EndSeen.DOUBT)]
 
 
 @pytest.mark.parametrize("from_panel", [True, False])
@@ -255,9 +260,35 @@ def test_a_staging_pose_found_blind_with_the_end_not_in_doubt_or_known_moves_alo
     ctx.target = TROLLEY_AT
     if from_panel:
         ctx.note_panel()
-    ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m, from_panel)]
+    ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m, EndSeen.DOUBT if from_panel else EndSeen.REAR)]
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
     assert _close(ctx.target, TROLLEY_AT)
+
+
+def test_a_refine_that_saw_the_trolley_s_front_sends_the_next_staging_pose_to_the_other_end():
+    """The rear's staging pose found blind with the target lost there (the end in doubt), so the
+    front was tried next; there the panel faced away from the camera (the keypoints name the far
+    end, and no panel fits at this one). The front's other distances would show the front again:
+    the next staging pose is the rear at its next distance."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    _plan_from(ctx, START)
+    _blind_refine(ctx)
+    ctx.machine.state = State.PLAN
+    front = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi)
+    assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(front))
+    robot = _Robot(ctx, ctx.plan_goal, t=30.0)
+    ctx.machine.state, ctx.machine.entered_t = State.REFINE, robot.t
+    task = Refine()
+    task.enter(ctx, robot.state())
+    ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT, used=False, reason=FACING_AWAY), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s
+    events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
+    assert [e[1] for e in events] == ["target_moved"] and FACING_AWAY in events[0][2]
+    assert ctx.blind_stagings[-1][2] is EndSeen.FRONT
+    ctx.machine.state = State.PLAN
+    assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
 
 
 @pytest.mark.parametrize("found_yaw", [0.03, math.pi - 0.03])
@@ -307,14 +338,14 @@ def test_a_refine_whose_keypoints_take_the_front_for_the_rear_keeps_the_end_and_
     events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
     assert [e[1] for e in events] == ["target_moved"]
     assert _close(ctx.target, Pose2(0.05, 0.0, -0.1))  # this end kept, the keypoints' position taken
-    assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, True)]
+    assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, EndSeen.DOUBT)]
 
 
 @pytest.mark.parametrize(
-    "reason, in_doubt",
-    [(f"{NO_GRASP_BAR} (0% of the band on the bar, 96% flush with the face)", True), (FACING_AWAY, True), ("inlier ratio 0.5 below 0.6", False)],
+    "reason, seen",
+    [(f"{NO_GRASP_BAR} (0% of the band on the bar, 96% flush with the face)", EndSeen.FRONT), (FACING_AWAY, EndSeen.FRONT), ("inlier ratio 0.5 below 0.6", EndSeen.REAR)],
 )
-def test_a_refine_whose_fits_were_refused_as_the_trolley_s_front_leaves_the_end_in_doubt(reason, in_doubt):
+def test_a_refine_whose_fits_were_refused_as_the_trolley_s_front_says_it_saw_the_front(reason, seen):
     """A face with no grasp bar below it (a suitcase at a loaded trolley's front) or a panel facing
     away says the other end is the rear: that end is tried next; a fit refused for a weak plane
     says nothing of the end."""
@@ -327,7 +358,7 @@ def test_a_refine_whose_fits_were_refused_as_the_trolley_s_front_leaves_the_end_
     ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s
     events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
     assert [e[1] for e in events] == ["target_moved"] and reason in events[0][2]
-    assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, in_doubt)]
+    assert ctx.blind_stagings == [(TROLLEY_AT, PLANNING.staging_distance_m, seen)]
     kind = re.sub(r"[-+]?\d+(\.\d+)?", "#", reason)
     assert f"frames: {kind} x1" in events[0][2]  # numbers left out, so that frames of one kind count together
 
@@ -346,8 +377,25 @@ def test_the_approach_plans_again_on_a_moved_estimate_counted_only_when_the_trol
     ctx.world.tracker.tracks.clear()  # the target's track now: the new estimate's
     for k in range(3):
         ctx.world.tracker.update(1.0 + 0.1 * k, [pose], ctx.world.start.inverse().compose(START))
-    got = Follow._target_moved(ctx, START)
+    got = Follow._target_moved(ctx, START, 1.2)
     assert (got[0] if got else None) == event, got
+    # the same track with no measurement for longer than track_fresh_s brings no news
+    assert Follow._target_moved(ctx, START, 1.2 + ctx.cfg.track_fresh_s + 0.1) is None
+
+
+def test_a_stale_target_track_does_not_pull_an_estimate_from_rear_plane_fits_back():
+    """paper_grid/dir000_d04.5_yaw300 under d435i: a ghost of close-range keypoints (its yaw 100
+    deg off, 0.5 m aside) took the target's track over and then went unseen; refine's fits placed
+    the trolley and the robot staged again, and the approach took the stale track back, twice."""
+    ctx = _context(State.PLAN)
+    ghost = Pose2(-0.4, 0.3, math.radians(100.0))
+    _confirmed_trolleys(ctx, [(ghost, 0.9)])  # measured at 0.0-0.2 s
+    ctx.target = TROLLEY_AT  # from rear-plane fits, at 30 s
+    ctx.target_track()
+    _plan_from(ctx, START)
+    ctx.machine.state = State.APPROACH
+    assert Follow._target_moved(ctx, START, 30.0) is None and _close(ctx.target, TROLLEY_AT)
+    assert Follow._target_moved(ctx, START, 0.2) is not None  # measured just now, it would be taken
 
 
 def test_near_the_staging_pose_the_estimate_from_afar_stands_against_close_keypoint_yaws():
@@ -365,10 +413,10 @@ def test_near_the_staging_pose_the_estimate_from_afar_stands_against_close_keypo
     pose = TrolleyPose(*near.inverse().compose(swung).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 1, 0.8)
     for k in range(3):
         ctx.world.tracker.update(1.0 + 0.1 * k, [pose], ctx.world.start.inverse().compose(near))
-    assert Follow._target_moved(ctx, near) is None
+    assert Follow._target_moved(ctx, near, _now(ctx)) is None
     assert _close(ctx.target, TROLLEY_AT), ctx.target
     far = goal.compose(Pose2(-3.0, 0.0, 0.0))  # the same swing from afar moves the estimate
-    assert Follow._target_moved(ctx, far) is not None and not _close(ctx.target, TROLLEY_AT)
+    assert Follow._target_moved(ctx, far, _now(ctx)) is not None and not _close(ctx.target, TROLLEY_AT)
 
 
 # -- observe -----------------------------------------------------------------------------------
@@ -475,7 +523,7 @@ def test_refine_waits_while_fits_keep_coming_and_once_none_came_for_the_restage_
     assert [e[1] for e in events] == ["target_moved"] and "1 rear-plane fits, then none" in events[0][2] and "fit x1" in events[0][2]
     # the fit places the trolley, not the keypoint pose seen since; the end is not in doubt
     assert math.hypot(ctx2.target.x - fitted.x, ctx2.target.y - fitted.y) < 1e-6 and ctx2.rear_from_panel(ctx2.target)
-    assert ctx2.is_blind(TROLLEY_AT, PLANNING.staging_distance_m) and not ctx2.is_blind(TROLLEY_AT, in_doubt=True)
+    assert ctx2.is_blind(TROLLEY_AT, PLANNING.staging_distance_m) and not ctx2.is_blind(TROLLEY_AT, seen=EndSeen.DOUBT)
 
 
 def test_refine_refuses_fits_from_too_close_and_fits_of_another_trolley():
@@ -656,3 +704,35 @@ def test_a_search_drives_to_a_viewpoint_only_when_it_can_turn_there_within_the_t
     events = robot.run(Observe(), int(limit / DT))
     assert [e[1] for e in events] == ["none_left"] and events[0][0] < limit
     assert math.hypot(ctx.pose.x - START.x, ctx.pose.y - START.y) < 0.05
+
+
+def test_refine_turns_to_face_a_target_off_the_camera_s_axis_and_its_fits_clock_starts_then():
+    """At 1.2 m a trolley 15-20 deg off the camera's axis runs out of the image and the network
+    finds nothing: refine first turns to face the target's estimate."""
+    ctx, _ = _at_staging()
+    staging = ctx.dock.staging_pose(TROLLEY_AT)
+    robot = _Robot(ctx, Pose2(staging.x, staging.y, staging.yaw + math.radians(20.0)), t=10.0)
+    task = Refine()
+    assert robot.run(task, int(2.0 / DT)) == []
+    mount = ROBOT.camera_mount
+    cam = ctx.pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
+    bearing = math.atan2(TROLLEY_AT.y - cam.y, TROLLEY_AT.x - cam.x) - ctx.pose.yaw
+    assert abs(math.degrees(math.remainder(bearing, 2 * math.pi))) <= ctx.cfg.look_aligned_deg
+    faced_t = task.fit_t0
+    assert 10.0 < faced_t < 12.0
+    events = robot.run(task, int((ctx.cfg.refine_restage_s + 0.5) / DT), enter=False)
+    assert [e[1] for e in events] == ["target_lost"] and events[0][0] - faced_t >= ctx.cfg.refine_restage_s
+
+
+@pytest.mark.parametrize("nearer_m, restaged", [(0.4, True), (0.1, False)])
+def test_arrived_where_the_estimate_no_longer_puts_the_staging_pose_refine_stages_again_first(nearer_m, restaged):
+    """The estimate's last update from afar, just short of ``replan_shift_m``, left the staging
+    pose planned 0.4 m nearer the trolley than the estimate puts it: too near to see the trolley
+    whole. Refine stages again before it waits for fits; 10 cm off, it does not."""
+    ctx, _ = _at_staging()
+    robot = _Robot(ctx, ctx.dock.staging_pose(TROLLEY_AT).compose(Pose2(nearer_m, 0.0, 0.0)), t=10.0)
+    events = robot.run(Refine(), 3)
+    if restaged:
+        assert [e[1] for e in events] == ["target_moved"] and "0.40 m from here" in events[0][2] and ctx.restages == 1
+    else:
+        assert events == [] and ctx.restages == 0
