@@ -70,6 +70,8 @@ class ExecutiveConfig:
     replan_turn_deg: float = quantity("deg", gt=0)
     replan_min_distance_m: float = quantity("m", ge=0)  # closer than this the dock corrects instead
     track_fresh_s: float = quantity("s", gt=0)  # the target's track measured within this: news for the approach
+    keypoint_min_range_m: float = quantity("m", ge=0)  # camera to the target's estimate: closer, the approach keeps its estimate
+    keypoint_max_bearing_deg: float = quantity("deg", gt=0, le=180)  # the target's estimate this far off the camera's axis: the approach keeps its estimate
     arrive_tolerance_m: float = quantity("m", gt=0)  # end of a tracked path: close enough to the goal
     arrive_extra_s: float = quantity("s", ge=0)  # after the reference ends, time to catch up with it
     block_lookahead_m: float = quantity("m", gt=0)  # path ahead checked against depth obstacles
@@ -93,6 +95,8 @@ class ExecutiveConfig:
     restage_lateral_m: float = quantity("m", gt=0)  # the robot this far off the refined axis: stage again
     restage_yaw_deg: float = quantity("deg", gt=0)
     max_restages: int = quantity("", ge=0)  # per trolley
+    dock_capture_lateral_m: float = quantity("m", gt=0)  # the robot this far off the refined axis never docks: it stages again
+    dock_capture_yaw_deg: float = quantity("deg", gt=0)
     arrival_restage_m: float = quantity("m", gt=0)  # arrived, the estimate's staging pose this far away: stage again before fitting
     refine_seen_s: float = quantity("s", gt=0)  # no fit, but the target detected within this: stage again from its pose
     refine_match_m: float = quantity("m", gt=0)  # a fit belongs to the target within this distance

@@ -18,6 +18,15 @@ replan_shift_m: 0.4             # the target's staging pose moved this much: pla
 replan_turn_deg: 25.0
 replan_min_distance_m: 1.2      # closer than this the dock corrects instead
 track_fresh_s: 1.0              # the target's track measured within this is news; an older one is not taken
+# the camera this close to the target's estimate (its centre): the trolley runs out of the image
+# and keypoint poses come 40-110 deg off in yaw; one taken sent the robot to the trolley's side
+# while a restage's path passed near it (paper_grid, generated under d435i). The estimate stands
+# until refine's fits correct it
+keypoint_min_range_m: 2.5
+# nor while the target's estimate stands this far off the camera's axis: 28-31 deg off (the
+# camera's half field of view is 27.5 deg: the trolley cut by the edge), 3 m away, a keypoint yaw came 83 deg off twice
+# in one run (paper_grid/dir060_d09.0_yaw000). A trolley 0.8 m long spans +-8 deg at 3 m
+keypoint_max_bearing_deg: 18.0
 arrive_tolerance_m: 0.15        # end of a tracked path: close enough to the goal
 arrive_extra_s: 4.0             # after the reference ends, time to catch up with it
 
@@ -69,6 +78,11 @@ refine_seen_s: 1.0              # no fit by then, but the target detected within
 restage_lateral_m: 0.04
 restage_yaw_deg: 5.0
 max_restages: 2                 # per trolley
+# past max_restages the dock corrects what is left, but not from this far off the refined axis:
+# from 52 cm and 43 deg the dock drove the chassis into the trolley's frame (generated under
+# d435i); the robot stages again (bounded by the machine's max_replans) instead
+dock_capture_lateral_m: 0.10
+dock_capture_yaw_deg: 10.0
 # arrived at the staging pose, the target's estimate (its last update from afar) puts the staging
 # pose this far away: stage again before fitting. An update just short of replan_shift_m as the
 # approach closed in left the robot 0.4 m nearer than planned, too near for the network to see

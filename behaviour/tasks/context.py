@@ -85,7 +85,7 @@ class MissionContext:
     # own is gone must be newer (see ``target_track``)
     target_peers: tuple[int | None, int] = (None, -1)
     target: Pose2 | None = None  # best estimate of the trolley's pose
-    restages: int = 0  # staging poses planned again by refine (from a refined pose, or the estimate on arrival)
+    restages: int = 0  # staging poses planned again by refine from a refined pose (max_restages)
     staged_for: tuple[Pose2, float] | None = None  # the plan's (trolley hypothesis, staging distance m) behind it
     # the same, where refine got no rear-plane fit, and what it saw of that end there
     blind_stagings: list[tuple[Pose2, float, EndSeen]] = field(default_factory=list)
@@ -136,6 +136,18 @@ class MissionContext:
     def staging_m(self) -> float | None:
         """Robot front to trolley rear at the planned staging pose, m (None: planning.yaml's)."""
         return None if self.staged_for is None else self.staged_for[1]
+
+    def look_turn(self, x: float, y: float) -> RobotCommand | None:
+        """The turn in place (proportional, ``look_gain_per_s``, at most ``scan_rate_rad_s``)
+        that puts the map point ``(x, y)`` (m) on the camera's axis, or None once it is within
+        ``look_aligned_deg``; callers bound how long they turn."""
+        mount = self.robot_cfg.camera_mount
+        cam = self.pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
+        err = float(wrap_angle(math.atan2(y - cam.y, x - cam.x) - self.pose.yaw))
+        if abs(err) <= math.radians(self.cfg.look_aligned_deg):
+            return None
+        rate = self.cfg.scan_rate_rad_s
+        return RobotCommand(0.0, float(np.clip(self.cfg.look_gain_per_s * err, -rate, rate)))
 
     def mark_blind(self, seen: EndSeen) -> None:
         """Refine got no rear-plane fit from the planned staging pose: plan the next elsewhere;

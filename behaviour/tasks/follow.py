@@ -39,9 +39,15 @@ class Follow(Task):
     @staticmethod
     def _target_moved(ctx: MissionContext, pose: Pose2, t: float) -> tuple[str, str] | None:
         """Take the target's track as its estimate while the robot is still far (beyond
-        ``replan_min_distance_m`` of the staging pose) and the track was measured within
+        ``replan_min_distance_m`` of the staging pose, and the camera beyond
+        ``keypoint_min_range_m`` of the target's estimate) and the track was measured within
         ``track_fresh_s`` of ``t``; the event to plan again on (its staging pose moved
         ``replan_shift_m`` or ``replan_turn_deg``), or None.
+
+        Both distances count, and the bearing: a restage's path may loop away from the staging
+        pose while it passes close to the trolley or turns it to the image's edge, and there
+        keypoint poses came 54-83 deg off and sent the robot to the trolley's side (paper_grid,
+        generated under ``d435i``).
 
         A track not measured since brings no news of the trolley, and may be older than the
         estimate: a ghost of close-range keypoints (60-110 deg off) that took the target's track
@@ -58,7 +64,7 @@ class Follow(Task):
         seen = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
         planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target
         moved = math.hypot(seen.x - planned.x, seen.y - planned.y)
-        far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
+        far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m and Follow._in_full_view(ctx, pose)
         if not far:
             # near the staging pose refine fits the panel where the target's estimate puts it (the
             # cue), and close in the trolley, cut by the image's edges, gives keypoint yaws 40-60
@@ -78,3 +84,17 @@ class Follow(Task):
             return None
         detail = f"staging pose moved {shift:.2f} m, {turn:.0f} deg ({tr.method}); the trolley {moved:.2f} m"
         return ("target_moved" if moved > ctx.cfg.replan_shift_m else "estimate_turned"), detail
+
+    @staticmethod
+    def _in_full_view(ctx: MissionContext, pose: Pose2) -> bool:
+        """Whether the target's estimate stands where the network sees the trolley whole: beyond
+        ``keypoint_min_range_m`` of the camera and within ``keypoint_max_bearing_deg`` of its axis
+        (the robot at ``pose``, map). Nearer, or at the image's edge, the trolley is cut and its
+        keypoint yaws come 40-110 deg off."""
+        if ctx.target is None:
+            return True
+        mount = ctx.robot_cfg.camera_mount
+        cam = pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
+        dx, dy = ctx.target.x - cam.x, ctx.target.y - cam.y
+        bearing = abs(math.degrees(float(wrap_angle(math.atan2(dy, dx) - pose.yaw))))
+        return math.hypot(dx, dy) > ctx.cfg.keypoint_min_range_m and bearing <= ctx.cfg.keypoint_max_bearing_deg

@@ -97,7 +97,7 @@ class Plan(Task):
             if ctx.is_blind(trolley, seen=EndSeen.FRONT):
                 # the front was seen at this end: its other distances show the front again
                 candidates = [*other, *candidates]
-            elif any(ctx.is_blind(t, d, seen=EndSeen.DOUBT) for t, d in candidates):
+            elif ctx.is_blind(trolley, seen=EndSeen.DOUBT):
                 candidates = [candidates[0], other[0], *candidates[1:], *other[1:]]
             else:
                 # a panel-like face was seen, more likely hidden in part than the wrong end, so

@@ -10,12 +10,9 @@ from __future__ import annotations
 import math
 from enum import Enum
 
-import numpy as np
-
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import EndSeen, MissionContext, Outcome, Scan, Task
 from trolleybot.behaviour.tasks.dock import WayClock
-from trolleybot.frames import Pose2, wrap_angle
 from trolleybot.perception.rear_plane import FACING_AWAY, NO_GRASP_BAR
 
 
@@ -58,12 +55,14 @@ class Refine(Task):
             ctx.controller.stop()
             return RobotCommand(), None
         if self.phase is RefinePhase.FACE:
-            if not self.arrival_checked and not len(dock.fits) and ctx.restages < cfg.max_restages:
+            if not self.arrival_checked and not len(dock.fits):
+                # not counted against max_restages, which is the budget of the fits' restages:
+                # two arrival restages once used it up, and the robot docked from 52 cm off the
+                # refined axis (generated under d435i). The machine's max_replans bounds these
                 goal = dock.staging_pose(ctx.target, ctx.staging_m)
                 off = math.hypot(goal.x - pose.x, goal.y - pose.y)
                 self.arrival_checked = True
                 if off > cfg.arrival_restage_m:
-                    ctx.restages += 1
                     return RobotCommand(), ("target_moved", f"the estimate puts the staging pose {off:.2f} m from here: stage again")
             turn = self._face(ctx, robot)
             if turn is not None:
@@ -77,7 +76,9 @@ class Refine(Task):
             ctx.note_panel()
             off = dock.staging_pose(ctx.target, ctx.staging_m).inverse().compose(pose)
             where = f"trolley at ({ctx.target.x:.3f}, {ctx.target.y:.3f}) m, {math.degrees(ctx.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
-            if (abs(off.y) > cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > cfg.restage_yaw_deg) and ctx.restages < cfg.max_restages:
+            wide = abs(off.y) > cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > cfg.restage_yaw_deg
+            beyond_capture = abs(off.y) > cfg.dock_capture_lateral_m or abs(math.degrees(off.yaw)) > cfg.dock_capture_yaw_deg
+            if (wide and ctx.restages < cfg.max_restages) or beyond_capture:
                 ctx.restages += 1
                 return RobotCommand(), ("target_moved", f"refined: {where}: stage again")
             held, event = self._way_held(ctx, robot)
@@ -122,13 +123,7 @@ class Refine(Task):
         fits' whole wait (paper_grid under ``d435i``)."""
         if len(ctx.dock.fits) or robot.t - self.face_t0 > ctx.cfg.look_turn_s:
             return None
-        pose, mount = ctx.pose, ctx.robot_cfg.camera_mount
-        cam = pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
-        err = float(wrap_angle(math.atan2(ctx.target.y - cam.y, ctx.target.x - cam.x) - pose.yaw))
-        if abs(err) <= math.radians(ctx.cfg.look_aligned_deg):
-            return None
-        rate = ctx.cfg.scan_rate_rad_s
-        return RobotCommand(0.0, float(np.clip(ctx.cfg.look_gain_per_s * err, -rate, rate)))
+        return ctx.look_turn(ctx.target.x, ctx.target.y)
 
     def _way_held(self, ctx: MissionContext, robot: RobotState):
         """``(hold, event)``: hold while remembered points block the drive to the dock pose, for

@@ -18,7 +18,7 @@ from trolleybot.behaviour.executive_config import RobotCommand, RobotState
 from trolleybot.behaviour.state_machine import State
 from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
 from trolleybot.control.collision import straight_line
-from trolleybot.frames import Pose2, wrap_angle
+from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint
 
 
@@ -56,11 +56,9 @@ class Wait(Task):
             ctx.controller.stop()
             self.phase, self.since_t = WaitPhase.WAIT, robot.t
         if self.phase is WaitPhase.LOOK:
-            cam = pose.compose(Pose2(ctx.robot_cfg.camera_mount.x_m, ctx.robot_cfg.camera_mount.y_m, 0.0))
-            err = float(wrap_angle(math.atan2(ctx.look_at[1] - cam.y, ctx.look_at[0] - cam.x) - pose.yaw))
-            if abs(err) > math.radians(ctx.cfg.look_aligned_deg) and robot.t - ctx.machine.entered_t < ctx.cfg.look_turn_s:
-                rate = ctx.cfg.scan_rate_rad_s
-                return RobotCommand(0.0, float(np.clip(ctx.cfg.look_gain_per_s * err, -rate, rate))), None
+            turn = ctx.look_turn(float(ctx.look_at[0]), float(ctx.look_at[1]))
+            if turn is not None and robot.t - ctx.machine.entered_t < ctx.cfg.look_turn_s:
+                return turn, None
             self.phase, self.since_t, ctx.look_at = WaitPhase.WAIT, robot.t, None
         if robot.t - self.since_t >= ctx.cfg.wait_s:
             return RobotCommand(), ("wait_over", "")

@@ -23,7 +23,7 @@ from trolleybot.behaviour.tasks.follow import Follow
 from trolleybot.behaviour.tasks.grasp import Grasp, GraspPhase
 from trolleybot.behaviour.tasks.observe import Observe
 from trolleybot.behaviour.tasks.plan import Plan
-from trolleybot.behaviour.tasks.refine import Refine
+from trolleybot.behaviour.tasks.refine import Refine, RefinePhase
 from trolleybot.behaviour.tasks.release import Release
 from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
@@ -728,11 +728,67 @@ def test_refine_turns_to_face_a_target_off_the_camera_s_axis_and_its_fits_clock_
 def test_arrived_where_the_estimate_no_longer_puts_the_staging_pose_refine_stages_again_first(nearer_m, restaged):
     """The estimate's last update from afar, just short of ``replan_shift_m``, left the staging
     pose planned 0.4 m nearer the trolley than the estimate puts it: too near to see the trolley
-    whole. Refine stages again before it waits for fits; 10 cm off, it does not."""
+    whole. Refine stages again before it waits for fits; 10 cm off, it does not. Either way the
+    fits' restage budget is left whole, also when it is spent (``max_restages``): the machine's
+    replans bound these."""
+    for used in (0, 2):
+        ctx, _ = _at_staging()
+        ctx.restages = used
+        robot = _Robot(ctx, ctx.dock.staging_pose(TROLLEY_AT).compose(Pose2(nearer_m, 0.0, 0.0)), t=10.0)
+        events = robot.run(Refine(), 3)
+        if restaged:
+            assert [e[1] for e in events] == ["target_moved"] and "0.40 m from here" in events[0][2]
+        else:
+            assert events == []
+        assert ctx.restages == used
+
+
+@pytest.mark.parametrize("off, restaged", [(Pose2(0.0, 0.06, 0.0), False), (Pose2(0.0, 0.52, 0.0), True), (Pose2(0.0, 0.0, math.radians(15.0)), True)])
+def test_with_its_restages_spent_refine_docks_only_within_the_dock_s_capture(off, restaged):
+    """generated seed 3141 scene gen038 under d435i: two restages spent, the fits put the robot
+    52 cm and 43 deg off the refined axis and it docked from there, driving its chassis into the
+    trolley's frame. With ``max_restages`` used, 6 cm off is left to the dock; 52 cm or 15 deg off
+    (beyond ``dock_capture_lateral_m`` / ``dock_capture_yaw_deg``) stages again."""
     ctx, _ = _at_staging()
-    robot = _Robot(ctx, ctx.dock.staging_pose(TROLLEY_AT).compose(Pose2(nearer_m, 0.0, 0.0)), t=10.0)
-    events = robot.run(Refine(), 3)
-    if restaged:
-        assert [e[1] for e in events] == ["target_moved"] and "0.40 m from here" in events[0][2] and ctx.restages == 1
-    else:
-        assert events == [] and ctx.restages == 0
+    ctx.restages = ctx.cfg.max_restages
+    robot = _Robot(ctx, ctx.dock.staging_pose(TROLLEY_AT).compose(off), t=10.0)
+    task = Refine()
+    task.enter(ctx, robot.state())
+    task.phase = RefinePhase.FIT  # facing done: the fits' outcome alone is under test
+    for _k in range(ctx.cfg.refine_samples):
+        ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    events = robot.run(task, 2, enter=False)
+    assert [e[1] for e in events] == (["target_moved"] if restaged else ["refined"]), events
+    assert ("stage again" in events[0][2]) == restaged
+
+
+def test_close_to_the_trolley_or_at_the_image_s_edge_a_keypoint_yaw_far_off_is_not_taken_even_far_from_the_staging_pose():
+    """paper_grid/dir060_d09.0_yaw000 under d435i: a 0.4 m restage was planned as a loop, and on
+    it, 1.5 m beside the trolley but 2 m from the staging pose, a keypoint pose 83 deg off took
+    the target over and sent the robot to the trolley's side. Within ``keypoint_min_range_m`` of
+    the camera the estimate stands, whatever the distance to the staging pose."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    goal = _plan_from(ctx, START)
+    ctx.machine.state = State.APPROACH
+    beside = Pose2(TROLLEY_AT.x - 0.3, TROLLEY_AT.y + 1.8, -math.pi / 2)
+    assert math.hypot(beside.x - goal.x, beside.y - goal.y) > ctx.cfg.replan_min_distance_m
+    assert math.hypot(beside.x - TROLLEY_AT.x, beside.y - TROLLEY_AT.y) < ctx.cfg.keypoint_min_range_m
+    turned = Pose2(0.1, 0.2, math.radians(83.0))
+    pose = TrolleyPose(*beside.inverse().compose(turned).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, 0.8)
+    for k in range(3):
+        ctx.world.tracker.update(1.0 + 0.1 * k, [pose], ctx.world.start.inverse().compose(beside))
+    assert Follow._target_moved(ctx, beside, _now(ctx)) is None
+    assert _close(ctx.target, TROLLEY_AT), ctx.target
+    # 3.5 m away, but with the trolley 30 deg off the camera's axis, at the image's edge: kept too
+    aside = Pose2(TROLLEY_AT.x - 3.0, TROLLEY_AT.y - 1.8, 0.0).compose(Pose2(0.0, 0.0, math.radians(60.0)))
+    for k in range(3):
+        ctx.world.tracker.update(2.0 + 0.1 * k, [TrolleyPose(*aside.inverse().compose(turned).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, 0.8)], ctx.world.start.inverse().compose(aside))
+    assert math.hypot(aside.x - TROLLEY_AT.x, aside.y - TROLLEY_AT.y) > ctx.cfg.keypoint_min_range_m
+    assert Follow._target_moved(ctx, aside, _now(ctx)) is None and _close(ctx.target, TROLLEY_AT), ctx.target
+    # the same swing seen with the trolley on the camera's axis from afar is taken
+    ahead = Pose2(TROLLEY_AT.x - 3.5, TROLLEY_AT.y, 0.0)
+    for k in range(3):
+        ctx.world.tracker.update(3.0 + 0.1 * k, [TrolleyPose(*ahead.inverse().compose(turned).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, 0.8)], ctx.world.start.inverse().compose(ahead))
+    assert Follow._target_moved(ctx, ahead, _now(ctx)) is not None and not _close(ctx.target, TROLLEY_AT)
