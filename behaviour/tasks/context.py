@@ -137,13 +137,19 @@ class MissionContext:
         """Robot front to trolley rear at the planned staging pose, m (None: planning.yaml's)."""
         return None if self.staged_for is None else self.staged_for[1]
 
+    def sight(self, x: float, y: float, pose: Pose2 | None = None) -> tuple[float, float]:
+        """``(range m, bearing rad)`` of the map point ``(x, y)`` from the camera of the robot at
+        ``pose`` (map; default: the robot now), the bearing from the camera's axis, left positive."""
+        pose = self.pose if pose is None else pose
+        mount = self.robot_cfg.camera_mount
+        cam = pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
+        return math.hypot(x - cam.x, y - cam.y), float(wrap_angle(math.atan2(y - cam.y, x - cam.x) - pose.yaw))
+
     def look_turn(self, x: float, y: float) -> RobotCommand | None:
         """The turn in place (proportional, ``look_gain_per_s``, at most ``scan_rate_rad_s``)
         that puts the map point ``(x, y)`` (m) on the camera's axis, or None once it is within
         ``look_aligned_deg``; callers bound how long they turn."""
-        mount = self.robot_cfg.camera_mount
-        cam = self.pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
-        err = float(wrap_angle(math.atan2(y - cam.y, x - cam.x) - self.pose.yaw))
+        _, err = self.sight(x, y)
         if abs(err) <= math.radians(self.cfg.look_aligned_deg):
             return None
         rate = self.cfg.scan_rate_rad_s

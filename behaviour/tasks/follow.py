@@ -64,11 +64,11 @@ class Follow(Task):
         seen = ctx.keep_end(ctx.world.track_pose(tr), tr.method)  # the front/rear hypothesis of plan.py
         planned = ctx.staged_for[0] if ctx.staged_for is not None else ctx.target
         moved = math.hypot(seen.x - planned.x, seen.y - planned.y)
-        far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m and Follow._in_full_view(ctx, pose)
-        if not far:
+        far = math.hypot(pose.x - ctx.plan_goal.x, pose.y - ctx.plan_goal.y) > ctx.cfg.replan_min_distance_m
+        if not (far and Follow._in_full_view(ctx, pose)):
             # near the staging pose refine fits the panel where the target's estimate puts it (the
-            # cue), and close in the trolley, cut by the image's edges, gives keypoint yaws 40-60
-            # deg off: the estimate from afar stands until the fits correct it
+            # cue), and close in, or at the image's edge, the trolley is cut and gives keypoint
+            # yaws 40-110 deg off: the estimate from afar stands until the fits correct it
             if moved > ctx.cfg.replan_shift_m:
                 # the target's track jumped: close in the network loses the target (its handle
                 # leaves the image) while it finds a neighbour at the image's edge, whose keypoint
@@ -93,8 +93,5 @@ class Follow(Task):
         keypoint yaws come 40-110 deg off."""
         if ctx.target is None:
             return True
-        mount = ctx.robot_cfg.camera_mount
-        cam = pose.compose(Pose2(mount.x_m, mount.y_m, 0.0))
-        dx, dy = ctx.target.x - cam.x, ctx.target.y - cam.y
-        bearing = abs(math.degrees(float(wrap_angle(math.atan2(dy, dx) - pose.yaw))))
-        return math.hypot(dx, dy) > ctx.cfg.keypoint_min_range_m and bearing <= ctx.cfg.keypoint_max_bearing_deg
+        d, bearing = ctx.sight(ctx.target.x, ctx.target.y, pose)
+        return d > ctx.cfg.keypoint_min_range_m and abs(math.degrees(bearing)) <= ctx.cfg.keypoint_max_bearing_deg

@@ -13,7 +13,14 @@ from enum import Enum
 from trolleybot.behaviour.executive_config import RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import EndSeen, MissionContext, Outcome, Scan, Task
 from trolleybot.behaviour.tasks.dock import WayClock
+from trolleybot.frames import Pose2
 from trolleybot.perception.rear_plane import FACING_AWAY, NO_GRASP_BAR
+
+
+def _beyond(off: Pose2, lateral_m: float, yaw_deg: float) -> bool:
+    """Whether the robot's pose ``off`` in the staging pose's frame is more than ``lateral_m``
+    aside of the trolley's axis or ``yaw_deg`` turned from it."""
+    return abs(off.y) > lateral_m or abs(math.degrees(off.yaw)) > yaw_deg
 
 
 class RefinePhase(Enum):
@@ -76,9 +83,8 @@ class Refine(Task):
             ctx.note_panel()
             off = dock.staging_pose(ctx.target, ctx.staging_m).inverse().compose(pose)
             where = f"trolley at ({ctx.target.x:.3f}, {ctx.target.y:.3f}) m, {math.degrees(ctx.target.yaw):.1f} deg; robot {off.y * 100:+.1f} cm, {math.degrees(off.yaw):+.1f} deg off its axis"
-            wide = abs(off.y) > cfg.restage_lateral_m or abs(math.degrees(off.yaw)) > cfg.restage_yaw_deg
-            beyond_capture = abs(off.y) > cfg.dock_capture_lateral_m or abs(math.degrees(off.yaw)) > cfg.dock_capture_yaw_deg
-            if (wide and ctx.restages < cfg.max_restages) or beyond_capture:
+            wide = _beyond(off, cfg.restage_lateral_m, cfg.restage_yaw_deg)
+            if (wide and ctx.restages < cfg.max_restages) or _beyond(off, cfg.dock_capture_lateral_m, cfg.dock_capture_yaw_deg):
                 ctx.restages += 1
                 return RobotCommand(), ("target_moved", f"refined: {where}: stage again")
             held, event = self._way_held(ctx, robot)
