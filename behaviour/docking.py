@@ -138,7 +138,7 @@ class TrolleyDock:
         """The grasp bar of the trolley at ``target`` seen from the robot at ``pose`` (both map)."""
         m = self.robot_cfg.manipulator
         bar = pose.inverse().compose(target).transform_points(np.array([self.trolley_cfg.grasp_feature_m[:2]]))[0]
-        reach = bar[0] - self.robot_cfg.base.length_m / 2 - m.finger_length_m
+        reach = bar[0] - self.robot_cfg.base.length_m / 2  # the fingertips' distance ahead of the front face
         feasible = abs(bar[1]) <= self.cfg.grasp_lateral_max_m and m.reach_range_m[0] <= reach <= m.reach_range_m[1]
         return GraspReach(float(bar[0]), float(bar[1]), float(reach), self.trolley_cfg.grasp_feature_m[2], bool(feasible))
 

@@ -18,7 +18,10 @@ from trolleybot.planning.profile import ProfileLimits
 from trolleybot.planning.viewpoints import ViewpointConfig
 from trolleybot.planning.world_model import WorldModelConfig
 
-GRASP_STATES = ("open", "closing", "holding", "refused")  # what the grasp switch reports
+# What the grasp switch reports. ``in_jaws``: the gripper is open and something breaks the beam
+# across its jaws' tips (the grasp bar, reached blind); the jaws are open in both of the first two.
+GRASP_STATES = ("open", "in_jaws", "closing", "holding", "refused")
+GRIPPER_OPEN = ("open", "in_jaws")
 
 
 @dataclass(frozen=True)
@@ -31,7 +34,7 @@ class RobotState:
     odom : base_link in odom (odom = base_link at the start)
     twist : (v m/s, omega rad/s) measured
     joints : (lift, reach, gripper) m, measured
-    grasp : the grasp switch: ``open``, ``closing``, ``holding`` or ``refused``
+    grasp : the grasp switch, one of ``GRASP_STATES``
     """
 
     t: float
@@ -109,6 +112,8 @@ class ExecutiveConfig:
     dock_drift: DockDriftConfig  # the dock target carried through odometry drift (dock_fits.py)
     grasp_lateral_max_m: float = quantity("m", gt=0)  # grasp bar off the gripper axis beyond this: do not try
     grasp_settle_s: float = quantity("s", ge=0)  # after closing, time for the switch to say holding
+    grasp_search_m: float = quantity("m", gt=0)  # the jaw beam is sought from this short of the bar's estimate to this beyond it
+    grasp_search_speed_m_s: float = quantity("m/s", gt=0)  # reach speed while seeking it
     back_off_m: float = quantity("m", ge=0)  # from the dock gap back to the staging distance
     back_off_tolerance_m: float = quantity("m", gt=0)  # backed off: this close to the back-off pose
     back_off_extra_s: float = quantity("s", ge=0)  # or this long after the reference ended

@@ -23,10 +23,12 @@ track_fresh_s: 1.0              # the target's track measured within this is new
 # while a restage's path passed near it (paper_grid, generated under d435i). The estimate stands
 # until refine's fits correct it
 keypoint_min_range_m: 2.5
-# nor while the target's estimate stands this far off the camera's axis: 28-31 deg off (the
-# camera's half field of view is 27.5 deg: the trolley cut by the edge), 3 m away, a keypoint yaw came 83 deg off twice
-# in one run (paper_grid/dir060_d09.0_yaw000). A trolley 0.8 m long spans +-8 deg at 3 m
-keypoint_max_bearing_deg: 18.0
+# nor while the trolley's far edge (the estimate's bearing plus the trolley's angular half extent,
+# its half diagonal over the range: 3 deg at 9 m, 10 deg at 2.7 m) stands this far off the camera's
+# axis (half field of view 27.5 deg): 28-31 deg off, 3 m away, a keypoint yaw came 83 deg off twice
+# in one run (paper_grid/dir060_d09.0_yaw000); a gate of 18 deg on the centre alone dropped every
+# update from 9 m, 20 deg off, in paper_grid/dir015_d09.0_yaw090
+keypoint_max_bearing_deg: 26.0
 arrive_tolerance_m: 0.15        # end of a tracked path: close enough to the goal
 arrive_extra_s: 4.0             # after the reference ends, time to catch up with it
 
@@ -108,6 +110,12 @@ dock_drift:
 # grasp, transport, release
 grasp_lateral_max_m: 0.012      # grasp bar off the gripper axis beyond this: do not try
 grasp_settle_s: 1.0             # after closing, time for the switch to say holding
+# The bar's estimate is off by the camera's unknown mounting error and the fits' error (d435i docks
+# read -15..+10 mm), about the window the jaws allow (fingertips -15 mm short of the bar's axis to
+# +12 mm past it, where the arm meets the bar); so the arm reaches fast to this short of the
+# estimate, then slowly on until the beam across the jaws' tips breaks on the bar's near side.
+grasp_search_m: 0.035
+grasp_search_speed_m_s: 0.02    # 1 mm per control period: the beam's reading lags the arm by that
 back_off_m: 0.75                # from the dock gap back to the staging distance
 back_off_tolerance_m: 0.05      # backed off: this close to the back-off pose
 back_off_extra_s: 2.0           # or this long after the reverse reference ended

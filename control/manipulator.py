@@ -36,8 +36,9 @@ class JointMove:
         return (float(pos[0]), float(pos[1]), float(pos[2]))
 
 
-def plan_move(start: tuple[float, float, float], target: tuple[float, float, float], cfg: ManipulatorConfig) -> JointMove:
-    """A rest-to-rest move from ``start`` to ``target`` (lift, reach, gripper in m)."""
+def plan_move(start: tuple[float, float, float], target: tuple[float, float, float], cfg: ManipulatorConfig, reach_speed_m_s: float | None = None) -> JointMove:
+    """A rest-to-rest move from ``start`` to ``target`` (lift, reach, gripper in m); the reach
+    no faster than ``reach_speed_m_s`` when given (m/s; never above the configured speed)."""
     from ruckig import InputParameter, Result, Ruckig, Trajectory
 
     if not all(math.isfinite(v) for v in (*start, *target)):
@@ -55,7 +56,10 @@ def plan_move(start: tuple[float, float, float], target: tuple[float, float, flo
     inp.target_position = list(target)
     inp.target_velocity = [0.0, 0.0, 0.0]
     inp.target_acceleration = [0.0, 0.0, 0.0]
-    inp.max_velocity = [cfg.lift_speed_m_s, cfg.reach_speed_m_s, cfg.gripper_speed_m_s]
+    reach_speed = cfg.reach_speed_m_s if reach_speed_m_s is None else min(cfg.reach_speed_m_s, reach_speed_m_s)
+    if not (math.isfinite(reach_speed) and reach_speed > 0):
+        raise ManipulatorError(f"reach speed must be finite and > 0, got {reach_speed_m_s!r} m/s")
+    inp.max_velocity = [cfg.lift_speed_m_s, reach_speed, cfg.gripper_speed_m_s]
     inp.max_acceleration = [cfg.accel_max_m_s2] * 3
     inp.max_jerk = [cfg.jerk_max_m_s3] * 3
     traj = Trajectory(3)

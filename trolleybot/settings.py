@@ -110,8 +110,9 @@ class ManipulatorConfig:
     """Lift + reach + gripper at the robot's front.
 
     The lift moves a carriage vertically on the front face; the reach slides an arm forward
-    from the carriage; the gripper closes two fingers at the arm's tip. The grasp point is the
-    centre between the fingertips: ``(front + reach + finger_length_m, 0, lift)`` in base_link.
+    from the carriage; the gripper closes two fingers at the arm's tip. At reach 0 the fingers lie
+    in a slot of the front face, tips flush with it. The grasp point is the centre between the
+    fingertips: ``(front + reach, 0, lift)`` in base_link.
     """
 
     lift_range_m: tuple[float, float] = quantity("m", ge=0)  # carriage height, min and max

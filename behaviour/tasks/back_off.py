@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from enum import Enum
 
-from trolleybot.behaviour.executive_config import RobotCommand, RobotState
+from trolleybot.behaviour.executive_config import GRIPPER_OPEN, RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import Arrival, MissionContext, Outcome, Task
 from trolleybot.behaviour.tasks.manipulator import JointMover, opened
 from trolleybot.control.collision import straight_line
@@ -35,7 +35,7 @@ class BackOff(Task):
         pose, cfg = ctx.pose, ctx.cfg
         if self.phase is BackOffPhase.RETRACT:
             joints, finished = self.mover.command(ctx, robot, self.open_at)
-            if finished and robot.grasp == "open":
+            if finished and robot.grasp in GRIPPER_OPEN:
                 ctx.follow_line(straight_line(pose, -cfg.back_off_m), robot.t)
                 self.phase = BackOffPhase.REVERSE
             return RobotCommand(joints=joints), None

@@ -88,10 +88,13 @@ class Follow(Task):
     @staticmethod
     def _in_full_view(ctx: MissionContext, pose: Pose2) -> bool:
         """Whether the target's estimate stands where the network sees the trolley whole: beyond
-        ``keypoint_min_range_m`` of the camera and within ``keypoint_max_bearing_deg`` of its axis
-        (the robot at ``pose``, map). Nearer, or at the image's edge, the trolley is cut and its
+        ``keypoint_min_range_m`` of the camera, and its far edge (the bearing of its centre plus
+        its angular half extent) within ``keypoint_max_bearing_deg`` of the camera's axis (the
+        robot at ``pose``, map). Nearer, or at the image's edge, the trolley is cut and its
         keypoint yaws come 40-110 deg off."""
         if ctx.target is None:
             return True
         d, bearing = ctx.sight(ctx.target.x, ctx.target.y, pose)
-        return d > ctx.cfg.keypoint_min_range_m and abs(math.degrees(bearing)) <= ctx.cfg.keypoint_max_bearing_deg
+        # the trolley's angular half extent: its half diagonal seen from d (3 deg at 9 m, 10 at 2.7)
+        extent = math.degrees(math.atan2(math.hypot(ctx.trolley_cfg.length_m, ctx.trolley_cfg.width_m) / 2, d))
+        return d > ctx.cfg.keypoint_min_range_m and abs(math.degrees(bearing)) + extent <= ctx.cfg.keypoint_max_bearing_deg

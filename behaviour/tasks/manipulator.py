@@ -17,11 +17,12 @@ class JointMover:
     def reset(self) -> None:
         self.move = None
 
-    def command(self, ctx: MissionContext, robot: RobotState, target: tuple[float, float, float]) -> tuple[tuple[float, float, float], bool]:
+    def command(self, ctx: MissionContext, robot: RobotState, target: tuple[float, float, float], reach_speed_m_s: float | None = None) -> tuple[tuple[float, float, float], bool]:
         """This period's targets (lift, reach, gripper; m) towards ``target`` (also kept in
-        ``ctx.joints``), and True once the move has ended."""
+        ``ctx.joints``), the reach no faster than ``reach_speed_m_s`` (m/s) when given, and True
+        once the move has ended."""
         if self.move is None or self.move.target != target:
-            self.move, self.t0 = plan_move(robot.joints, target, ctx.robot_cfg.manipulator), robot.t
+            self.move, self.t0 = plan_move(robot.joints, target, ctx.robot_cfg.manipulator, reach_speed_m_s), robot.t
         ctx.joints = self.move.at(robot.t - self.t0)
         return ctx.joints, robot.t - self.t0 >= self.move.duration_s
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from trolleybot.behaviour.executive_config import RobotCommand, RobotState
+from trolleybot.behaviour.executive_config import GRIPPER_OPEN, RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task, TrolleyOutcome
 from trolleybot.behaviour.tasks.manipulator import JointMover, opened
 
@@ -21,7 +21,7 @@ class Release(Task):
 
     def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:
         joints, finished = self.mover.command(ctx, robot, self.open_at)
-        if finished and robot.grasp == "open":
+        if finished and robot.grasp in GRIPPER_OPEN:
             slot = ctx.slots[ctx.slots_used]
             ctx.world.delivered.append(slot)
             ctx.outcomes.append(TrolleyOutcome(ctx.target_id if ctx.target_id is not None else -1, "delivered", slot=slot))

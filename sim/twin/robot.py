@@ -12,6 +12,7 @@ from pybullet_utils.bullet_client import BulletClient
 from trolleybot.frames import Pose2, wrap_angle, yaw_from_rotation
 from trolleybot.settings import RobotConfig
 from trolleybot.sim.twin.bullet import base_frame, joint_indices, link_frame
+from trolleybot.sim.twin.urdf import FINGER_THICKNESS_M
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,9 @@ class JointStates:
     lift_m: float
     reach_m: float
     gripper_m: float
+
+
+JAW_BEAM_INSET_M = 0.003  # the jaw beam runs this far inside the fingers' tips
 
 
 def wheel_speeds(v: float, omega: float, track: float, radius: float) -> tuple[float, float]:
@@ -129,9 +133,7 @@ class SimRobot:
     def stop(self) -> None:
         """Drop the commanded twist to zero at once (an emergency stop, not rate limited)."""
         self.v = self.omega = 0.0
-        self.client.setJointMotorControlArray(
-            self.body, [self.left, self.right], pybullet.VELOCITY_CONTROL, targetVelocities=[0.0, 0.0], forces=[self.cfg.wheels.max_torque_nm] * 2
-        )
+        self.client.setJointMotorControlArray(self.body, [self.left, self.right], pybullet.VELOCITY_CONTROL, targetVelocities=[0.0, 0.0], forces=[self.cfg.wheels.max_torque_nm] * 2)
 
     def apply_joint_targets(self, targets: JointTargets) -> None:
         """Position-control the manipulator joints toward ``targets`` (clipped to their ranges)."""
@@ -145,6 +147,24 @@ class SimRobot:
         c.setJointMotorControl2(b, self.reach, pybullet.POSITION_CONTROL, targetPosition=reach, maxVelocity=m.reach_speed_m_s, force=400.0)
         for f in self.fingers:
             c.setJointMotorControl2(b, f, pybullet.POSITION_CONTROL, targetPosition=grip / 2, maxVelocity=m.gripper_speed_m_s / 2, force=100.0)
+
+    def jaw_beam_broken(self) -> bool:
+        """Whether something other than the robot breaks the light beam across the jaws' tips.
+
+        The beam runs from the upper finger to the lower one, just inside their tips (a throat
+        sensor, as grippers that take a bar blind carry): reaching forward with the jaws open,
+        it breaks when the tips reach the near side of the bar, whatever the camera's estimate
+        of the bar said. With the jaws closed there is no gap and nothing to see.
+        """
+        tip = self.cfg.manipulator.finger_length_m - JAW_BEAM_INSET_M
+        upper, lower = (link_frame(self.client, self.body, f) for f in self.fingers)
+        # from just outside each finger's inner face (a ray starting inside a shape may miss it)
+        start = upper @ np.array([tip, 0.0, -FINGER_THICKNESS_M / 2 - 0.001, 1.0])
+        end = lower @ np.array([tip, 0.0, FINGER_THICKNESS_M / 2 + 0.001, 1.0])
+        if start[2] - end[2] < 0.002:
+            return False
+        hit = self.client.rayTest(start[:3].tolist(), end[:3].tolist())[0]
+        return hit[0] >= 0 and hit[0] != self.body
 
     def joint_states(self) -> JointStates:
         c, b = self.client, self.body

@@ -51,7 +51,7 @@ from trolleybot.sim.twin.trolley import SimTrolley, TrolleyTruth
 from trolleybot.sim.twin.trolley_build import TrolleyBuild
 from trolleybot.sim.twin.urdf import robot_urdf
 
-GraspState = Literal["open", "closing", "holding", "refused"]
+GraspState = Literal["open", "in_jaws", "closing", "holding", "refused"]
 
 
 class TwinError(RuntimeError):
@@ -86,8 +86,9 @@ class Observation:
     joints
         Measured manipulator joint positions.
     grasp
-        The gripper's grasp switch: open, closing, holding a trolley, or refused (closed on
-        nothing within tolerance).
+        The gripper's grasp switch: open, in_jaws (open, and something breaks the beam across
+        the jaws' tips), closing, holding a trolley, or refused (closed on nothing within
+        tolerance).
     image
         The camera frame exposed during this step, or None (the camera runs slower than control).
     gyro_z
@@ -360,9 +361,10 @@ class Twin:
         if not closing:
             if ep.constraint is not None:
                 self.client.removeConstraint(ep.constraint)
-            ep.constraint, ep.held, ep.grasp = None, None, "open"
+            ep.constraint, ep.held = None, None
+            ep.grasp = "in_jaws" if ep.robot.jaw_beam_broken() else "open"
             return
-        if ep.grasp == "open":
+        if ep.grasp in ("open", "in_jaws"):
             ep.grasp = "closing"
         if ep.grasp != "closing" or ep.robot.joint_states().gripper_m > ep.robot.targets.gripper_m + 0.002:
             return

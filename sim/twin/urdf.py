@@ -101,6 +101,7 @@ def joint(
 
 
 FINGER_WIDTH_M = 0.03  # of the gripper's jaws, across the robot (along the grasp bar)
+FINGER_THICKNESS_M = 0.01  # of each jaw, up and down
 
 
 def robot_urdf(cfg: RobotConfig) -> str:
@@ -150,10 +151,15 @@ def robot_urdf(cfg: RobotConfig) -> str:
     parts.append(link("lift_carriage", [Shape("box", (0.03, 0.16, 0.08), (-0.015, 0.0, 0.0), rgba=accent)], 0.8))
     parts.append(joint("lift_joint", "prismatic", "base_link", "lift_carriage", (front, 0.0, 0.0), (0, 0, 1), (lift_lo, lift_hi), damping=5.0))
     parts.append(link("reach_arm", [Shape("box", (arm_len, 0.05, 0.04), (-arm_len / 2, 0.0, 0.0), rgba=grey)], 0.5))
-    parts.append(joint("reach_joint", "prismatic", "lift_carriage", "reach_arm", (0.0, 0.0, 0.0), (1, 0, 0), (reach_lo, reach_hi), damping=5.0))
+    # At reach 0 the jaws lie in a slot of the front face, their tips flush with it: nothing sticks
+    # out while the robot drives, and a reach search can begin short of a bar that is nearer than
+    # its estimate. The reach is the fingertips' distance ahead of the front face.
+    parts.append(
+        joint("reach_joint", "prismatic", "lift_carriage", "reach_arm", (-m.finger_length_m, 0.0, 0.0), (1, 0, 0), (reach_lo, reach_hi), damping=5.0)
+    )
     # Two jaws close from above and below around the grasp bar, a tube across the trolley: they
     # hold wherever along the tube they land (the twin's grasp test is the distance to its axis).
-    finger = Shape("box", (m.finger_length_m, FINGER_WIDTH_M, 0.01), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark)
+    finger = Shape("box", (m.finger_length_m, FINGER_WIDTH_M, FINGER_THICKNESS_M), (m.finger_length_m / 2, 0.0, 0.0), rgba=dark)
     gap = m.gripper_open_m
     for side, sign in (("upper", 1.0), ("lower", -1.0)):
         parts.append(link(f"finger_{side}", [finger], 0.05))

@@ -638,10 +638,37 @@ def test_dock_settled_out_of_tolerance_asks_for_a_retry():
 # -- grasp and back off ------------------------------------------------------------------------
 
 
-def _docked(target: Pose2) -> tuple[MissionContext, _Robot]:
+class _Jaws(_Robot):
+    """The robot with a grasp switch: the jaw beam breaks once the open fingertips reach the
+    near side of a bar whose axis is at reach ``bar_reach_m``; closing holds within the twin's
+    tolerance of it. ``touched`` records a reach that put the arm against the bar."""
+
+    def __init__(self, ctx: MissionContext, at: Pose2, t: float, bar_reach_m: float | None) -> None:
+        super().__init__(ctx, at, t)
+        self.bar_reach_m, self.touched, self.holds = bar_reach_m, False, True
+
+    def apply(self, cmd: RobotCommand) -> None:
+        super().apply(cmd)
+        m, r = ROBOT.manipulator, TROLLEY.tube_radius_m
+        if self.bar_reach_m is None or self.grasp == "holding":
+            return
+        reach, gap = self.joints[1], self.joints[2]
+        # the arm's face is finger_length behind the tips: it meets the bar's near side there
+        self.touched |= reach - m.finger_length_m >= self.bar_reach_m - r
+        if gap >= m.gripper_open_m / 2:
+            self.grasp = "in_jaws" if reach >= self.bar_reach_m - r else "open"
+        elif self.holds and gap <= 0.001 and abs(reach - self.bar_reach_m) <= m.grasp_tolerance_m:
+            self.grasp = "holding"
+
+
+def _docked(target: Pose2, bar_off_m: float | None = 0.0) -> tuple[MissionContext, _Jaws]:
+    """The robot at the dock pose of the target it believes at ``target``; the true bar
+    ``bar_off_m`` farther than that belief puts it (None: no bar)."""
     ctx = _context(State.GRASP)
     ctx.target = target
-    return ctx, _Robot(ctx, ctx.dock.dock_pose(TROLLEY_AT), t=30.0)
+    at = ctx.dock.dock_pose(TROLLEY_AT)
+    believed = ctx.dock.grasp_reach(at, TROLLEY_AT).reach_m
+    return ctx, _Jaws(ctx, at, 30.0, None if bar_off_m is None else believed + bar_off_m)
 
 
 def test_grasp_refuses_a_bar_off_the_gripper_axis_then_takes_it_once_docked_again():
@@ -653,23 +680,42 @@ def test_grasp_refuses_a_bar_off_the_gripper_axis_then_takes_it_once_docked_agai
     ctx.target = TROLLEY_AT
     task.enter(ctx, robot.state())
     assert task.phase is GraspPhase.REACH
-    for _ in range(200):  # reach to the bar
+    phases = []
+    for _ in range(400):  # reach, search, seat, close
         cmd, event = task.step(ctx, robot.state())
-        assert event is None
-        robot.apply(cmd)
-        if task.phase is GraspPhase.CLOSE:
+        phases.append(task.phase)
+        if event is not None:
             break
-    assert task.phase is GraspPhase.CLOSE
-    robot.run(task, 10, enter=False)  # closing
-    assert robot.joints[2] < ROBOT.manipulator.gripper_open_m
-    robot.grasp = "holding"
-    events = robot.run(task, 1, enter=False)
-    assert [e[1] for e in events] == ["held"]
+        robot.apply(cmd)
+    assert event[0] == "held" and not robot.touched
+    assert [p for k, p in enumerate(phases) if k == 0 or p is not phases[k - 1]][:4] == [GraspPhase.REACH, GraspPhase.SEARCH, GraspPhase.SEAT, GraspPhase.CLOSE]
+
+
+def test_grasp_finds_the_bar_with_the_jaw_beam_where_its_estimate_is_off():
+    """The estimate off by the camera's mounting error and more, either way: the tips still
+    close on the bar's axis and the arm never meets the bar (it would at +12 mm aimed blind)."""
+    m = ROBOT.manipulator
+    for off_mm in (-18.0, -15.0, -5.0, 0.0, 12.0, 25.0, 30.0):  # the dock leaves 20 mm of reach short of the estimate
+        ctx, robot = _docked(TROLLEY_AT, off_mm / 1000)
+        events = robot.run(Grasp(), 600)
+        assert [e[1] for e in events] == ["held"], (off_mm, events)
+        assert abs(robot.joints[1] - robot.bar_reach_m) < 0.003, off_mm  # one search period of lag, at most
+        found = float(re.search(r"the bar ([-+][\d.]+) mm from its estimate", events[0][2]).group(1))
+        assert abs(found - off_mm) < 3.0, (off_mm, events)
+        assert not robot.touched and robot.joints[1] <= m.reach_range_m[1]
+
+
+def test_grasp_refuses_when_the_jaw_beam_never_breaks():
+    ctx, robot = _docked(TROLLEY_AT, bar_off_m=None)
+    events = robot.run(Grasp(), 600)
+    assert [e[1] for e in events] == ["grasp_refused"] and "jaw beam did not break" in events[0][2] and ctx.retry
+    assert robot.joints[2] == ROBOT.manipulator.gripper_open_m  # it never closed on nothing
 
 
 def test_grasp_that_closes_on_nothing_is_refused_after_the_settle_time():
     ctx, robot = _docked(TROLLEY_AT)
-    events = robot.run(Grasp(), 400)  # the switch never says holding
+    robot.holds = False  # the beam breaks, but the switch never says holding
+    events = robot.run(Grasp(), 600)
     assert [e[1] for e in events] == ["grasp_refused"] and events[0][2] == "the gripper closed on nothing" and ctx.retry
 
 
@@ -792,3 +838,16 @@ def test_close_to_the_trolley_or_at_the_image_s_edge_a_keypoint_yaw_far_off_is_n
     for k in range(3):
         ctx.world.tracker.update(3.0 + 0.1 * k, [TrolleyPose(*ahead.inverse().compose(turned).as_array(), np.diag([0.05**2, 0.05**2, 0.01]), "umcp", 6, 0.8)], ctx.world.start.inverse().compose(ahead))
     assert Follow._target_moved(ctx, ahead, _now(ctx)) is not None and not _close(ctx.target, TROLLEY_AT)
+
+
+@pytest.mark.parametrize(("range_m", "bearing_deg", "whole"), [(9.0, 0.0, True), (9.0, 20.0, True), (9.0, 25.0, False), (3.0, 12.0, True), (3.0, 20.0, False), (2.0, 0.0, False)])
+def test_the_full_view_gate_bounds_the_trolley_s_far_edge_not_its_centre(range_m, bearing_deg, whole):
+    """paper_grid/dir015_d09.0_yaw090: with the gate on the estimate's centre (18 deg) every
+    approach update from 9 m was dropped, 20 deg off, and the robot staged a metre beside the
+    trolley. The trolley's angular half extent shrinks with range: 20 deg off is whole at 9 m,
+    cut at 3 m; nearer than ``keypoint_min_range_m`` it is never whole."""
+    ctx = _context(State.APPROACH)
+    cam = ROBOT.camera_mount.x_m
+    ctx.target = Pose2(cam + range_m * math.cos(math.radians(bearing_deg)), range_m * math.sin(math.radians(bearing_deg)), 0.0)
+    assert Follow._in_full_view(ctx, Pose2(0.0, 0.0, 0.0)) is whole
+    assert Follow._in_full_view(ctx, Pose2(0.0, 0.0, math.radians(bearing_deg))) is (range_m > ctx.cfg.keypoint_min_range_m)  # faced

@@ -251,7 +251,7 @@ def _docking_geometry(twin: Twin, gap: float = 0.05) -> tuple[float, float, floa
     front = robot.base.length_m / 2
     gx, _, gz = trolley.grasp_feature_m
     trolley_x = ROBOT_START[0] + front + gap + trolley.length_m / 2
-    reach = (trolley_x + gx) - (ROBOT_START[0] + front + robot.manipulator.finger_length_m)
+    reach = (trolley_x + gx) - (ROBOT_START[0] + front)
     return trolley_x, gz, reach
 
 
@@ -328,6 +328,24 @@ def test_an_arm_driven_into_the_grasp_bar_is_a_manipulator_collision(twin):
     assert events[0].body == twin.truth().trolleys[0].body
     ours, theirs = events[0].links  # the link pair names the parts that met
     assert ours in {"lift_carriage", "reach_arm", "finger_upper", "finger_lower"} and theirs in {"grasp_bar", "trolley_base"}, events[0].links
+
+
+def test_the_jaw_beam_breaks_once_the_open_tips_pass_the_bar_s_near_side(twin):
+    """The grasp switch's ``in_jaws``: open jaws whose tips stop 5 mm short of the bar's near
+    side read open; 5 mm past it, in_jaws; the beam is the fingers' own (closed: nothing)."""
+    m = twin.robot_cfg.manipulator
+    r = twin.trolley_cfg.tube_radius_m
+    trolley_x, gz, reach = _docking_geometry(twin)
+    for tips, gap, expect in ((-r - 0.005, m.gripper_open_m, "open"), (-r + 0.005, m.gripper_open_m, "in_jaws"), (0.0, m.gripper_open_m, "in_jaws")):
+        twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+        for _ in range(60):
+            obs = twin.step(Command(joints=JointTargets(gz, reach + tips, gap)))
+        assert obs.grasp == expect, (tips, obs.grasp)
+    twin.reset(0, scene_with())  # no trolley: nothing between the jaws at any reach
+    for _ in range(60):
+        obs = twin.step(Command(joints=JointTargets(gz, m.reach_range_m[1], m.gripper_open_m)))
+    assert obs.grasp == "open"
+    assert twin.truth().collisions == ()
 
 
 def test_trolley_casters_roll_and_swivel(twin):
