@@ -4,6 +4,14 @@ UMCP finds trolleys; everything else the robot must not drive into (people, a ba
 map lacks) it sees only in depth. Pixels on a coarse grid are back-projected to base_link and
 kept when they stand above the floor and below the robot's height; the mission checks its path
 against these points and stops when one lies on it.
+
+"Above the floor" is measured from the floor the frame shows, not from z = 0 of base_link: a
+camera tilted half a degree from its nominal mounting (the d435i profile draws up to that per
+run, unknown to the robot) or a chassis rocking on its casters lifts the floor 3-4 cm at 4 m,
+and with the depth noise there the far floor read as a band of obstacles across the hall
+(paper_grid/dir015_d09.0_yaw090: a plan around it to the staging pose twice as long). So each
+frame fits a plane to the samples near the nominal floor (:func:`floor_plane`) and heights are
+taken above it; a frame that shows too little floor keeps the nominal one.
 """
 
 from __future__ import annotations
@@ -31,6 +39,15 @@ class ObstacleConfig:
     neighbour_px: int = 2
     agree_rel: float = 0.03
     agree_abs_m: float = 0.02
+    # the floor fit: samples within floor_band_m of the nominal floor, the plane refitted to those
+    # within floor_inlier_m of it; taken if it rests on floor_min_samples spread over
+    # floor_min_spread_m of range and tilts and lifts no more than a mounting error could
+    floor_band_m: float = 0.10
+    floor_inlier_m: float = 0.025
+    floor_min_samples: int = 200
+    floor_min_spread_m: float = 1.0
+    floor_max_tilt_deg: float = 2.0
+    floor_max_offset_m: float = 0.05
 
 
 def depth_obstacles(depth: np.ndarray, camera: PinholeCamera, cfg: ObstacleConfig = ObstacleConfig()) -> np.ndarray:
@@ -50,8 +67,29 @@ def depth_obstacles(depth: np.ndarray, camera: PinholeCamera, cfg: ObstacleConfi
     K = camera.K
     opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))
     pts = opt @ camera.optical2base[:3, :3].T + camera.optical2base[:3, 3]
-    keep = (pts[:, 2] > cfg.min_height_m) & (pts[:, 2] < cfg.max_height_m)
+    a, b, c = floor_plane(pts, cfg)
+    height = pts[:, 2] - (a + b * pts[:, 0] + c * pts[:, 1])
+    keep = (height > cfg.min_height_m) & (height < cfg.max_height_m)
     return np.ascontiguousarray(pts[keep, :2])
+
+
+def floor_plane(pts: np.ndarray, cfg: ObstacleConfig = ObstacleConfig()) -> tuple[float, float, float]:
+    """The floor ``z = a + b x + c y`` (base_link, metres) that depth samples ``pts (N, 3)``
+    (base_link) show, or ``(0, 0, 0)`` (the nominal floor) when too few of them lie on a floor
+    near the nominal one, or the plane fitted tilts or lifts more than a mounting error could."""
+    nominal = (0.0, 0.0, 0.0)
+    on = np.abs(pts[:, 2]) < cfg.floor_band_m
+    coef = np.zeros(3)
+    for _ in range(2):  # fit, then refit to the samples on the first plane (a low box's top drops out)
+        if on.sum() < cfg.floor_min_samples or np.ptp(pts[on, 0]) < cfg.floor_min_spread_m:
+            return nominal
+        A = np.column_stack((np.ones(int(on.sum())), pts[on, 0], pts[on, 1]))
+        coef = np.linalg.lstsq(A, pts[on, 2], rcond=None)[0]
+        on &= np.abs(pts[:, 2] - (coef[0] + coef[1] * pts[:, 0] + coef[2] * pts[:, 1])) < cfg.floor_inlier_m
+    tilt = np.degrees(np.arctan(np.hypot(coef[1], coef[2])))
+    if tilt > cfg.floor_max_tilt_deg or abs(coef[0]) > cfg.floor_max_offset_m:
+        return nominal
+    return float(coef[0]), float(coef[1]), float(coef[2])
 
 
 def _on_a_surface(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, z: np.ndarray, cfg: ObstacleConfig) -> np.ndarray:
