@@ -36,7 +36,9 @@ def overfit(tiny_dataset):
     opt = torch.optim.AdamW(model.parameters(), lr=4e-3, weight_decay=0.0)
     batch = make_batch(split, np.arange(len(split)), TargetSpec("observation", "kl", 3.0), None)
     losses = []
-    for _ in range(70):
+    # 70 steps left PCK@0.01 at 0.58-0.6+: a one-pixel change of two renders (the robot's URDF) flipped
+    # it; 100 steps give 0.83 for 4 s more
+    for _ in range(100):
         model.train()
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=resolve_bf16(None)):
             out = model(batch["images"])
@@ -45,7 +47,7 @@ def overfit(tiny_dataset):
         loss.backward()
         opt.step()
         losses.append(float(loss.detach()))
-    # 70 steps are too few for BN running averages: recompute them on the batch
+    # 100 steps are too few for BN running averages: recompute them on the batch
     for m in model.modules():
         if isinstance(m, torch.nn.BatchNorm2d):
             m.reset_running_stats()

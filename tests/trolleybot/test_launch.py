@@ -69,11 +69,12 @@ def test_stop_escalates_until_every_process_is_gone(ignores):
     code = f"import signal, time\nfor s in (signal.{ignores},): signal.signal(s, signal.SIG_IGN)\nprint('ready', flush=True)\ntime.sleep(60)"
     out = io.StringIO()
     # the polite stub, like a node (rclpy installs its own handlers), takes SIGINT even when the
-    # test runs in a background job that inherited it ignored
-    polite = "import signal, time\nsignal.signal(signal.SIGINT, signal.default_int_handler)\ntime.sleep(60)"
+    # test runs in a background job that inherited it ignored; stop only once it has (under load the
+    # SIGINT came before the handler, was ignored, and SIGTERM ended it)
+    polite = "import signal, time\nsignal.signal(signal.SIGINT, signal.default_int_handler)\nprint('ready', flush=True)\ntime.sleep(60)"
     sup = Supervisor([ProcessSpec("stubborn", (PY, "-c", code)), ProcessSpec("polite", (PY, "-c", polite))], FAST, out)
     sup.start()
-    assert _wait(lambda: "[stubborn] ready" in out.getvalue())
+    assert _wait(lambda: "[stubborn] ready" in out.getvalue() and "[polite] ready" in out.getvalue())
     pids = [sup.pid("stubborn"), sup.pid("polite")]
     t0 = time.monotonic()
     codes = sup.stop()
