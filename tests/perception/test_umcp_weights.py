@@ -123,7 +123,10 @@ def test_a_time_budget_stops_training_in_time_and_records_the_leg(tiny_dataset, 
     elapsed = time.perf_counter() - start
     summary = json.loads((run / "summary.json").read_text())
     assert summary["epochs"] < 50
-    assert elapsed < 30 + 60, f"a 30 s budget took {elapsed:.0f} s (validation, saving and export included)"
+    # validation, saving and export come on top of the budget; 60 s of slack held on an idle 2-core
+    # machine, and a suite run sharing the cores doubled it (95 s). Ignoring the budget would take
+    # the 50 + 50 epochs, many minutes
+    assert elapsed < 30 + 150, f"a 30 s budget took {elapsed:.0f} s (validation, saving and export included)"
     _, ck = load_weights(run / "weights.pt")
     shipped_legs = load_weights(MODELS / "umcp_weights.pt")[1]["legs"]
     assert ck["legs"][:-1] == shipped_legs, "the shipped weights' legs, then this one"
@@ -139,10 +142,12 @@ def test_the_cpu_budget_clock_counts_compute_not_waiting():
     t0 = clock()
     time.sleep(0.3)  # a machine busy with other work: this process gets no CPU
     assert clock() - t0 < 0.05
-    t0, w0 = clock(), time.perf_counter()
-    while time.perf_counter() - w0 < 0.3:  # one thread busy: half of a 2-thread second per second
+    # one thread busy for 0.3 s of its own CPU time (not wall time: on a loaded machine it gets less
+    # than the wall clock): half of that on a 2-thread budget
+    t0, c0 = clock(), time.process_time()
+    while time.process_time() - c0 < 0.3:
         pass
-    assert 0.05 < clock() - t0 < 0.2
+    assert 0.1 < clock() - t0 < 0.2
     assert budget_clock("wall", 2) is time.perf_counter
     with pytest.raises(ValueError, match="budget_clock must be"):
         budget_clock("sundial", 2)
