@@ -37,6 +37,7 @@ class GraspReach:
     lift_m: float
     feasible: bool
 
+
 _NUMBER = re.compile(r"[-+]?\d+(\.\d+)?")  # left out of a reason, so that frames of one kind count together
 
 

@@ -46,3 +46,4 @@ manipulator:
   accel_max_m_s2: 0.5
   jerk_max_m_s3: 3.0
   grasp_tolerance_m: 0.015
+  jaw_beam_inset_m: 0.003

@@ -59,6 +59,19 @@ def depth_obstacles(depth: np.ndarray, camera: PinholeCamera, cfg: ObstacleConfi
         When ``depth`` is not a float ``(H, W)`` map of the camera's size.
     """
     check_depth(depth, camera)
+    pts = sample_points(depth, camera, cfg)
+    a, b, c = floor_plane(pts, cfg)
+    height = pts[:, 2] - (a + b * pts[:, 0] + c * pts[:, 1])
+    keep = (height > cfg.min_height_m) & (height < cfg.max_height_m)
+    return np.ascontiguousarray(pts[keep, :2])
+
+
+def sample_points(depth: np.ndarray, camera: PinholeCamera, cfg: ObstacleConfig = ObstacleConfig()) -> np.ndarray:
+    """The depth samples the obstacle check looks at, back-projected: ``(N, 3)`` base_link metres.
+
+    Every ``stride_px``-th pixel of ``depth (H, W)`` (metres, NaN = none, already checked) that is
+    finite, positive, nearer than ``max_range_m`` and on a surface (not a flying pixel).
+    """
     s = cfg.stride_px
     z = depth[s // 2 :: s, s // 2 :: s]
     rows, cols = np.mgrid[s // 2 : depth.shape[0] : s, s // 2 : depth.shape[1] : s]
@@ -66,11 +79,7 @@ def depth_obstacles(depth: np.ndarray, camera: PinholeCamera, cfg: ObstacleConfi
     z, rows, cols = z[good], rows[good], cols[good]
     K = camera.K
     opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))
-    pts = opt @ camera.optical2base[:3, :3].T + camera.optical2base[:3, 3]
-    a, b, c = floor_plane(pts, cfg)
-    height = pts[:, 2] - (a + b * pts[:, 0] + c * pts[:, 1])
-    keep = (height > cfg.min_height_m) & (height < cfg.max_height_m)
-    return np.ascontiguousarray(pts[keep, :2])
+    return opt @ camera.optical2base[:3, :3].T + camera.optical2base[:3, 3]
 
 
 def floor_plane(pts: np.ndarray, cfg: ObstacleConfig = ObstacleConfig()) -> tuple[float, float, float]:

@@ -2,7 +2,7 @@
 
 Detect, localise (UMCP geometry) and, where a depth map is given and the trolley is close, refine on
 the rear plane. Prints JSON and writes an annotated PNG. Also ``bench perceive``: the per-frame
-latency of that chain on rendered frames.
+latency of that chain, and of the depth obstacle step beside it, on rendered frames.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from trolleybot.camera_model import PinholeCamera
 from trolleybot.perception.detector import Detection, Detector, ImageError
 from trolleybot.perception.image_file import read_colour
 from trolleybot.perception.localise import TrolleyPose, localise
+from trolleybot.perception.obstacles import ObstacleConfig, depth_obstacles, floor_plane, sample_points
 from trolleybot.perception.rear_plane import (
     RearPlaneResult,
     check_depth,
@@ -152,9 +153,29 @@ def _time_frames(detector: Detector, images: list[np.ndarray], cam) -> dict[str,
     return {k: {"median_ms": 1000 * float(np.median(v)), "p90_ms": 1000 * float(np.percentile(v, 90))} for k, v in times.items()}
 
 
+def _time_obstacles(depths: list[np.ndarray], cam: PinholeCamera) -> dict[str, dict[str, float]]:
+    """Median / p90 ms of the depth obstacle step over ``depths`` and, within it, of the floor
+    fit (``floor_plane`` on the step's samples), after one warm-up pass; the default config."""
+    cfg = ObstacleConfig()
+    times: dict[str, list[float]] = {"obstacles": [], "floor_plane": []}
+    for i, depth in enumerate(depths * 2):
+        t0 = time.perf_counter()
+        depth_obstacles(depth, cam, cfg)
+        t1 = time.perf_counter()
+        pts = sample_points(depth, cam, cfg)
+        t2 = time.perf_counter()
+        floor_plane(pts, cfg)
+        t3 = time.perf_counter()
+        if i >= len(depths):
+            times["obstacles"].append(t1 - t0)
+            times["floor_plane"].append(t3 - t2)
+    return {k: {"median_ms": 1000 * float(np.median(v)), "p90_ms": 1000 * float(np.percentile(v, 90))} for k, v in times.items()}
+
+
 def run_bench_perceive(
     out: Path,
     images: list[np.ndarray],
+    depths: list[np.ndarray],
     cam: PinholeCamera,
     model: Path | None = None,
     threads: int = 2,
@@ -162,13 +183,17 @@ def run_bench_perceive(
     sweep: bool = False,
 ) -> dict:
     """Latency of detect + localise per frame of ``images`` (RGB ``(H, W, 3)``, taken by ``cam``;
-    the CLI renders them from the twin's default scene; render excluded).
+    the CLI renders them from the twin's default scene; render excluded), and of the depth
+    obstacle step on their ``depths`` (``(H, W)`` metres), which runs on every frame beside it.
 
     With ``sweep``, every combination of 1 / 2 threads and spinning on / off is timed too, in
     turn over the same frames, so the settings can be chosen by measurement on this machine.
     """
+    if len(depths) != len(images):
+        raise ValueError(f"{len(images)} images but {len(depths)} depth maps")
     detector = Detector(model, threads=threads, spinning=spinning)
     stats = _time_frames(detector, images, cam)
+    depth_stats = _time_obstacles(depths, cam)
     settings = []
     if sweep:
         for t in (1, 2):
@@ -185,6 +210,7 @@ def run_bench_perceive(
         "per_frame": stats,
         "median_ms": stats["total"]["median_ms"],
         "p90_ms": stats["total"]["p90_ms"],
+        "depth": depth_stats,
         "sweep": settings,
     }
     write_json(out / "perceive.json", report)

@@ -477,9 +477,9 @@ def _cmd_bench_perceive(args: argparse.Namespace) -> int:
     from trolleybot.perception.perceive import run_bench_perceive
     from trolleybot.sim.twin.views import drive_frames
 
-    images, cam = drive_frames(args.frames, args.seed)
-    report = run_bench_perceive(Path(args.out), images, cam, Path(args.model) if args.model else None, args.threads, not args.no_spinning, args.sweep)
-    print(json.dumps({"session_options": report["session_options"], "per_frame": report["per_frame"], "sweep": report["sweep"]}, indent=2))
+    images, depths, cam = drive_frames(args.frames, args.seed)
+    report = run_bench_perceive(Path(args.out), images, depths, cam, Path(args.model) if args.model else None, args.threads, not args.no_spinning, args.sweep)
+    print(json.dumps({"session_options": report["session_options"], "per_frame": report["per_frame"], "depth": report["depth"], "sweep": report["sweep"]}, indent=2))
     print(f"wrote {Path(args.out) / 'perceive.json'}")
     return 0
 

@@ -125,6 +125,9 @@ class ManipulatorConfig:
     accel_max_m_s2: float = quantity("m/s^2", gt=0)
     jerk_max_m_s3: float = quantity("m/s^3", gt=0)
     grasp_tolerance_m: float = quantity("m", gt=0)  # grasp point to grasp feature, to hold
+    # the throat sensor's light beam crosses the jaws this far inside the fingertips: when it
+    # breaks on a bar's near side, the tips are already that far past it
+    jaw_beam_inset_m: float = quantity("m", ge=0)
 
     def __post_init__(self) -> None:
         for key in ("lift_range_m", "reach_range_m"):

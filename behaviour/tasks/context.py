@@ -168,7 +168,7 @@ class MissionContext:
         saw that of the end."""
         return any(
             math.hypot(t.x - trolley.x, t.y - trolley.y) < self.cfg.same_trolley_m
-            and (either_end or abs(float(wrap_angle(t.yaw - trolley.yaw))) < math.pi / 2)
+            and (either_end or same_end(t, trolley))
             and (distance_m is None or math.isclose(d, distance_m, abs_tol=1e-3))
             and (seen is None or kind is seen)
             for t, d, kind in self.blind_stagings
@@ -193,7 +193,7 @@ class MissionContext:
     def rear_from_panel(self, trolley: Pose2) -> bool:
         """Whether rear-plane fits put this trolley hypothesis's rear where it says (see ``panel_end``)."""
         p = self.panel_end(trolley)
-        return p is not None and abs(float(wrap_angle(p.yaw - trolley.yaw))) <= math.pi / 2
+        return p is not None and same_end(p, trolley)
 
     def oriented(self, trolley: Pose2) -> Pose2:
         """``trolley``, half a turn round when rear-plane fits put its rear at the other end."""
@@ -204,7 +204,7 @@ class MissionContext:
         than ``target`` does: keypoint yaws flip now and then (front and rear look alike from afar,
         and a half-hidden trolley's from frame to frame), so the hypothesis planned for stays. A
         rear-plane fit (``method``) settles the end, unless refine found no panel at the end it names."""
-        if self.target is None or abs(float(wrap_angle(seen.yaw - self.target.yaw))) <= math.pi / 2:
+        if self.target is None or same_end(seen, self.target):
             return seen
         if method == "rear_plane" and not self.is_blind(seen):
             return seen
@@ -264,6 +264,11 @@ class MissionContext:
 def flipped(trolley: Pose2) -> Pose2:
     """The same trolley facing the other way: its front taken for its rear."""
     return Pose2(trolley.x, trolley.y, float(wrap_angle(trolley.yaw + math.pi)))
+
+
+def same_end(a: Pose2, b: Pose2) -> bool:
+    """Whether two poses of a trolley take the same end for its rear (yaws within 90 deg)."""
+    return abs(float(wrap_angle(a.yaw - b.yaw))) <= math.pi / 2
 
 
 class Arrival:

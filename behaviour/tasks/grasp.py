@@ -54,9 +54,10 @@ class Grasp(Task):
         self.phase = GraspPhase.REACH
 
     def _found(self, ctx: MissionContext, robot: RobotState) -> None:
-        """The beam broke at the measured reach: seat the tips a tube radius further on."""
+        """The beam broke at the measured reach: the tips are the beam's inset past the bar's near
+        side; seat them on its axis, a tube radius past that side."""
         m = ctx.robot_cfg.manipulator
-        self.seat_m = float(np.clip(robot.joints[1] + ctx.trolley_cfg.tube_radius_m, *m.reach_range_m))
+        self.seat_m = float(np.clip(robot.joints[1] + ctx.trolley_cfg.tube_radius_m - m.jaw_beam_inset_m, *m.reach_range_m))
         self.phase = GraspPhase.SEAT
 
     def step(self, ctx: MissionContext, robot: RobotState) -> Outcome:

@@ -35,14 +35,15 @@ class OdometryError(ValueError):
 class OdometryFusionConfig:
     """When the robot counts as standing, and how the gyro's offset is taken.
 
-    ``use_gyro`` False gives plain wheel odometry (the heading from the wheels).
+    ``use_gyro`` False gives plain wheel odometry (the heading from the wheels). The values live
+    in ``config/odometry.yaml`` alone (:func:`load_odometry`).
     """
 
-    use_gyro: bool = True
-    still_speed_m_s: float = quantity("m/s", default=0.002, ge=0)  # wheel speed below this: standing
-    still_rate_rad_s: float = quantity("rad/s", default=0.004, ge=0)  # wheel turn rate below this
-    still_min_s: float = quantity("s", default=0.5, gt=0)  # standing this long before the offset is taken
-    offset_window_s: float = quantity("s", default=5.0, gt=0)  # the offset is the mean rate over this much standing
+    use_gyro: bool
+    still_speed_m_s: float = quantity("m/s", ge=0)  # wheel speed below this: standing
+    still_rate_rad_s: float = quantity("rad/s", ge=0)  # wheel turn rate below this
+    still_min_s: float = quantity("s", gt=0)  # standing this long before the offset is taken
+    offset_window_s: float = quantity("s", gt=0)  # the offset is the mean rate over this much standing
 
 
 def load_odometry(path: str | Path | None = None) -> OdometryFusionConfig:
@@ -58,7 +59,7 @@ class WheelGyroOdometry:
     are the fused odometry.
     """
 
-    def __init__(self, cfg: OdometryFusionConfig = OdometryFusionConfig()) -> None:
+    def __init__(self, cfg: OdometryFusionConfig) -> None:
         self.cfg = cfg
         self.pose = Pose2(0.0, 0.0, 0.0)
         self.twist = (0.0, 0.0)

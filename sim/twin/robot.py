@@ -33,9 +33,6 @@ class JointStates:
     gripper_m: float
 
 
-JAW_BEAM_INSET_M = 0.003  # the jaw beam runs this far inside the fingers' tips
-
-
 def wheel_speeds(v: float, omega: float, track: float, radius: float) -> tuple[float, float]:
     """Left and right wheel angular velocities (rad/s) for body twist ``v`` (m/s), ``omega`` (rad/s)."""
     return (v - omega * track / 2) / radius, (v + omega * track / 2) / radius
@@ -156,7 +153,7 @@ class SimRobot:
         it breaks when the tips reach the near side of the bar, whatever the camera's estimate
         of the bar said. With the jaws closed there is no gap and nothing to see.
         """
-        tip = self.cfg.manipulator.finger_length_m - JAW_BEAM_INSET_M
+        tip = self.cfg.manipulator.finger_length_m - self.cfg.manipulator.jaw_beam_inset_m
         upper, lower = (link_frame(self.client, self.body, f) for f in self.fingers)
         # from just outside each finger's inner face (a ray starting inside a shape may miss it)
         start = upper @ np.array([tip, 0.0, -FINGER_THICKNESS_M / 2 - 0.001, 1.0])

@@ -18,17 +18,18 @@ from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene
 from trolleybot.sim.twin.twin import Command, Twin
 
 
-def drive_frames(frames: int, seed: int) -> tuple[list[np.ndarray], PinholeCamera]:
-    """``frames`` RGB frames ``(H, W, 3)`` of the default scene while the robot drives a slow
-    curve, and the camera that took them."""
+def drive_frames(frames: int, seed: int) -> tuple[list[np.ndarray], list[np.ndarray], PinholeCamera]:
+    """``frames`` RGB frames ``(H, W, 3)`` uint8 and their depth maps ``(H, W)`` float32 metres
+    of the default scene while the robot drives a slow curve, and the camera that took them."""
     with Twin() as twin:
         twin.reset(seed, "default")
-        images = []
+        images, depths = [], []
         while len(images) < frames:
             obs = twin.step(Command(0.3, 0.15))
             if obs.image is not None:
                 images.append(obs.image.rgb)
-        return images, twin.camera_model
+                depths.append(obs.image.depth)
+        return images, depths, twin.camera_model
 
 
 @dataclass(frozen=True)

@@ -639,8 +639,8 @@ def test_dock_settled_out_of_tolerance_asks_for_a_retry():
 
 
 class _Jaws(_Robot):
-    """The robot with a grasp switch: the jaw beam breaks once the open fingertips reach the
-    near side of a bar whose axis is at reach ``bar_reach_m``; closing holds within the twin's
+    """The robot with a grasp switch: the jaw beam (the robot's inset inside the tips) breaks
+    once it reaches the near side of a bar whose axis is at reach ``bar_reach_m``; closing holds within the twin's
     tolerance of it. ``touched`` records a reach that put the arm against the bar."""
 
     def __init__(self, ctx: MissionContext, at: Pose2, t: float, bar_reach_m: float | None) -> None:
@@ -656,7 +656,7 @@ class _Jaws(_Robot):
         # the arm's face is finger_length behind the tips: it meets the bar's near side there
         self.touched |= reach - m.finger_length_m >= self.bar_reach_m - r
         if gap >= m.gripper_open_m / 2:
-            self.grasp = "in_jaws" if reach >= self.bar_reach_m - r else "open"
+            self.grasp = "in_jaws" if reach - m.jaw_beam_inset_m >= self.bar_reach_m - r else "open"
         elif self.holds and gap <= 0.001 and abs(reach - self.bar_reach_m) <= m.grasp_tolerance_m:
             self.grasp = "holding"
 

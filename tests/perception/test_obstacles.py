@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from trolleybot.perception import obstacles
 from trolleybot.perception.detector import ImageError
 from trolleybot.perception.obstacles import ObstacleConfig, depth_obstacles
 from trolleybot.perception.perceive import default_camera
@@ -94,35 +95,20 @@ def test_a_camera_tilted_from_its_mounting_does_not_see_the_far_floor_as_obstacl
     depth = _floor_from(cam, true)
     depth *= 1.0 + rng.normal(0.0, 0.005, depth.shape).astype(np.float32)
     # without the fit the floor's far band would be obstacles: check the premise
-    from trolleybot.perception import obstacles
-
     nominal = ObstacleConfig(floor_min_samples=10**9)  # never enough floor: the nominal one
     assert len(obstacles.depth_obstacles(depth, cam, nominal)) > 20
     assert len(depth_obstacles(depth, cam)) == 0
     depth[150:300, 280:360] = 2.5  # a face 2.5 m away
     pts = depth_obstacles(depth, cam)
     assert len(pts) > 30 and np.allclose(pts[:, 0], cam.optical2base[0, 3] + 2.5, atol=0.05)
-    a, b, c = obstacles.floor_plane(_points(depth, cam))
+    a, b, c = obstacles.floor_plane(obstacles.sample_points(depth, cam))
     assert abs(abs(np.degrees(np.arctan(b))) - 1.2) < 0.15 and abs(c) < 0.002 and abs(a - (0.01 - cam.optical2base[0, 3] * b)) < 0.005  # the tilt about the camera, recovered
 
 
 def test_a_frame_with_too_little_floor_keeps_the_nominal_one():
     cam = default_camera()
     depth = np.full((cam.height, cam.width), 1.5, np.float32)  # a wall 1.5 m ahead fills the view
-    from trolleybot.perception.obstacles import floor_plane
-
-    assert floor_plane(_points(depth, cam)) == (0.0, 0.0, 0.0)
+    assert obstacles.floor_plane(obstacles.sample_points(depth, cam)) == (0.0, 0.0, 0.0)
     pts = depth_obstacles(depth, cam)
-    z = _points(depth, cam)[:, 2]
+    z = obstacles.sample_points(depth, cam)[:, 2]
     assert len(pts) == int(np.sum((z > ObstacleConfig().min_height_m) & (z < ObstacleConfig().max_height_m)))
-
-
-def _points(depth: np.ndarray, cam) -> np.ndarray:
-    """Every finite sample of ``depth`` on the obstacle grid, back-projected to base_link ``(N, 3)``."""
-    s = ObstacleConfig().stride_px
-    z = depth[s // 2 :: s, s // 2 :: s]
-    rows, cols = np.mgrid[s // 2 : depth.shape[0] : s, s // 2 : depth.shape[1] : s]
-    good = np.isfinite(z) & (z < ObstacleConfig().max_range_m)
-    z, rows, cols = z[good], rows[good], cols[good]
-    opt = np.column_stack(((cols - cam.K[0, 2]) / cam.K[0, 0] * z, (rows - cam.K[1, 2]) / cam.K[1, 1] * z, z))
-    return opt @ cam.optical2base[:3, :3].T + cam.optical2base[:3, 3]

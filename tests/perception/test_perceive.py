@@ -157,10 +157,11 @@ def test_bench_perceive_records_its_session_options_and_sweeps_them(tmp_path):
     from trolleybot.perception.perceive import run_bench_perceive
     from trolleybot.sim.twin.views import drive_frames
 
-    images, cam = drive_frames(3, seed=0)
-    report = run_bench_perceive(tmp_path, images, cam, threads=1, spinning=False, sweep=True)
+    images, depths, cam = drive_frames(3, seed=0)
+    report = run_bench_perceive(tmp_path, images, depths, cam, threads=1, spinning=False, sweep=True)
     assert report["session_options"] == {"intra_op_num_threads": 1, "inter_op_num_threads": 1, "session.intra_op.allow_spinning": "0"}
     assert report["median_ms"] > 0 and report["per_frame"]["inference"]["median_ms"] > 0
+    assert report["depth"]["obstacles"]["median_ms"] > 0 and report["depth"]["floor_plane"]["median_ms"] > 0
     combos = {(s["session_options"]["intra_op_num_threads"], s["session_options"]["session.intra_op.allow_spinning"]) for s in report["sweep"]}
     assert combos == {(1, "1"), (1, "0"), (2, "1"), (2, "0")}
     assert (tmp_path / "perceive.json").is_file()

@@ -3,13 +3,14 @@ standing, bad inputs are named."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 from trolleybot.frames import Pose2
-from trolleybot.planning.odometry import OdometryError, OdometryFusionConfig, WheelGyroOdometry, load_odometry
+from trolleybot.planning.odometry import OdometryError, WheelGyroOdometry, load_odometry
 
 DT = 0.05
 
@@ -29,7 +30,7 @@ def _drive(odo: WheelGyroOdometry, t0: float, seconds: float, v: float, wheel_tu
 def test_a_wheel_that_reads_long_bends_wheel_odometry_but_not_the_gyro_s_heading():
     # one wheel 1 % long: the wheels say the robot turns 0.03 rad per metre while it drives straight
     offset = math.radians(0.8)
-    fused, wheels_only = WheelGyroOdometry(), WheelGyroOdometry(OdometryFusionConfig(use_gyro=False))
+    fused, wheels_only = WheelGyroOdometry(load_odometry()), WheelGyroOdometry(dataclasses.replace(load_odometry(), use_gyro=False))
     for odo in (fused, wheels_only):
         t, wheel = _drive(odo, 0.0, 2.0, 0.0, 0.0, offset, Pose2(0.0, 0.0, 0.0))  # standing first: the offset is taken
         _drive(odo, t, 10.0, 0.7, 0.7 * 0.03, offset, wheel)  # 7 m straight
@@ -41,7 +42,7 @@ def test_a_wheel_that_reads_long_bends_wheel_odometry_but_not_the_gyro_s_heading
 
 def test_the_offset_is_the_mean_rate_standing_and_standing_does_not_turn():
     rng = np.random.default_rng(3)
-    odo = WheelGyroOdometry()
+    odo = WheelGyroOdometry(load_odometry())
     noise = 2.4e-4 / math.sqrt(DT)  # the configured gyro's noise over a control period
     t, wheel = _drive(odo, 0.0, 0.3, 0.0, 0.0, 0.02, Pose2(0.0, 0.0, 0.0), rng, noise)
     assert not odo.offset_known  # shorter than still_min_s
@@ -54,7 +55,7 @@ def test_the_offset_is_the_mean_rate_standing_and_standing_does_not_turn():
 
 
 def test_a_gyro_rate_that_is_not_finite_falls_back_to_the_wheels_and_bad_wheel_odometry_is_refused():
-    odo = WheelGyroOdometry()
+    odo = WheelGyroOdometry(load_odometry())
     odo.update(0.0, Pose2(0.0, 0.0, 0.0), (0.0, 0.0), 0.0)
     odo.update(DT, Pose2(0.02, 0.0, 0.01), (0.4, 0.2), float("nan"))
     assert odo.gyro_rejected == 1 and odo.pose.yaw == pytest.approx(0.01)

@@ -137,12 +137,12 @@ def test_odometry_drift_stays_within_its_noise_model():
 def test_the_gyro_reads_the_true_turn_and_keeps_a_long_wheel_s_drive_straight(twin):
     """One wheel reads 1 % long: wheel odometry bends a straight 5 m drive by ~8 deg; wheel
     travel with the gyro's heading (its offset taken standing first) stays within its noise."""
-    from trolleybot.planning.odometry import OdometryFusionConfig, WheelGyroOdometry
+    from trolleybot.planning.odometry import WheelGyroOdometry, load_odometry
 
     twin.reset(0, scene_with())
     twin.set_odometry_scale(1.01, 1.0)
     g = twin.robot_cfg.gyro
-    fused, wheels = WheelGyroOdometry(), WheelGyroOdometry(OdometryFusionConfig(use_gyro=False))
+    fused, wheels = WheelGyroOdometry(load_odometry()), WheelGyroOdometry(dataclasses.replace(load_odometry(), use_gyro=False))
     obs = twin.step(Command())
     start = twin.truth().robot
     rates, turns = [], []
