@@ -5,11 +5,16 @@ A generated suite is the same for the same seed and count. Each scene draws, fro
 the robot anywhere facing anywhere, one to three trolleys at any yaw 2.5-9 m from the robot
 (in view or not: the robot turns to find them), and people standing or walking. Nothing overlaps:
 every body keeps a clearance from the walls, the corral, the pillars and the others, and the
-robot's start is clear too. The suite is validated like any suite file before it is written.
+robot's start is clear too. Every trolley can be collected: the robot's footprint at its staging
+pose (behind its rear, where the robot refines and docks from) lies inside the hall and clear of
+the pillars, the other trolleys and the people standing; a walker may cross it. (A trolley 1.6 m
+from a wall with its rear to it passed the walls' clearance and could not be docked: seed 3141's
+gen006.) The suite is validated like any suite file before it is written.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -17,14 +22,17 @@ import numpy as np
 import yaml
 
 from trolleybot.config import from_mapping
+from trolleybot.frames import Pose2
+from trolleybot.planning.poses import staging_pose
 from trolleybot.report import write_text
-from trolleybot.settings import load_trolley
+from trolleybot.settings import load_planning, load_robot, load_trolley
 from trolleybot.sim.suites.scenarios import SuiteConfig, expand
 
 HALL_M = ((14.0, 26.0), (10.0, 18.0))  # width (x) and depth (y) ranges
 CORRAL_M = ((2.0, 3.0), (2.0, 3.0))  # depth and width ranges
 TROLLEY_RANGE_M = (2.5, 9.0)  # from the robot's start
-WALL_CLEAR_M = 1.2  # bodies keep this far from the walls (the robot must get behind a trolley)
+WALL_CLEAR_M = 1.2  # bodies keep this far from the walls (the robot must get round them)
+STAGING_WALL_CLEAR_M = 0.3  # the robot's footprint disc at a staging pose keeps this far from the walls
 CLEAR_M = {"trolley": 0.75, "robot": 0.45, "person": 0.35, "pillar": 0.3}  # footprint radius, about
 PERSON_HEIGHTS_M = (1.5, 1.95)
 MAX_TRIES = 400
@@ -34,11 +42,11 @@ class GenerateError(ValueError):
     """No valid scene came out of the draws (a hall too small for its bodies)."""
 
 
-def _free(xy: np.ndarray, r: float, bodies: list[tuple[np.ndarray, float]], hall: tuple[float, float], corral: tuple[np.ndarray, float]) -> bool:
-    """Whether a body of radius ``r`` at ``xy`` keeps clear of the walls, the corral (and the
-    room in front of it to drive in) and every body placed so far."""
+def _free(xy: np.ndarray, r: float, bodies: list[tuple[np.ndarray, float]], hall: tuple[float, float], corral: tuple[np.ndarray, float], wall_m: float = WALL_CLEAR_M) -> bool:
+    """Whether a body of radius ``r`` at ``xy`` keeps ``wall_m`` clear of the walls, clear of the
+    corral (and the room in front of it to drive in) and of every body placed so far."""
     w, d = hall
-    if abs(xy[0]) > w / 2 - WALL_CLEAR_M or abs(xy[1]) > d / 2 - WALL_CLEAR_M:
+    if abs(xy[0]) > w / 2 - wall_m or abs(xy[1]) > d / 2 - wall_m:
         return False
     if np.linalg.norm(xy - corral[0]) < corral[1] + r + 1.5:
         return False
@@ -49,6 +57,37 @@ def _way_clear(a: np.ndarray, b: np.ndarray, bodies: list[tuple[np.ndarray, floa
     """Whether a person walking from ``a`` to ``b`` passes every body by its clearance."""
     n = max(2, int(np.linalg.norm(b - a) / 0.2) + 1)
     return all(np.linalg.norm(p - c) >= rc + CLEAR_M["person"] + 0.3 for p in np.linspace(a, b, n) for c, rc in bodies)
+
+
+@functools.cache
+def _configs():
+    """The shipped robot, trolley and planning configs (the staging pose's geometry)."""
+    return load_robot(), load_trolley(), load_planning()
+
+
+def _staging_xy(xy: np.ndarray, yaw_deg: float) -> np.ndarray:
+    """Where the robot's centre stands at the nominal staging pose of a trolley at ``xy``, ``yaw_deg``."""
+    p = staging_pose(Pose2(float(xy[0]), float(xy[1]), math.radians(yaw_deg)), *_configs())
+    return np.array([p.x, p.y])
+
+
+def _robot_radius() -> float:
+    """Half the robot base's diagonal, m: its footprint turned any way."""
+    b = _configs()[0].base
+    return math.hypot(b.length_m, b.width_m) / 2
+
+
+def _place_trolley(rng: np.random.Generator, bodies, stagings, hall, corral, near: np.ndarray) -> tuple[np.ndarray, float]:
+    """A trolley's place and yaw (deg) 2.5-9 m from ``near``: clear like any body, its staging
+    footprint inside the hall and clear of ``bodies``, and itself clear of the ``stagings`` of the
+    trolleys placed before it."""
+    r, robot = CLEAR_M["trolley"], _robot_radius()
+    for _ in range(MAX_TRIES):
+        xy = _place(rng, r, bodies + stagings, hall, corral, near=near)
+        yaw = round(float(rng.uniform(-180, 180)), 1)
+        if _free(_staging_xy(xy, yaw), robot, bodies, hall, corral, wall_m=robot + STAGING_WALL_CLEAR_M):
+            return xy, yaw
+    raise GenerateError(f"no trolley place with a free staging pose in a {hall[0]:.1f} x {hall[1]:.1f} m hall after {MAX_TRIES} draws")
 
 
 def _place(rng: np.random.Generator, r: float, bodies, hall, corral, near: np.ndarray | None = None) -> np.ndarray:
@@ -105,17 +144,20 @@ def _bodies(rng: np.random.Generator, index: int, hall: tuple[float, float], cor
     start = _place(rng, CLEAR_M["robot"], bodies, hall, corral)
     bodies.append((start, CLEAR_M["robot"]))
     trolleys = []
+    stagings: list[tuple[np.ndarray, float]] = []  # the robot's footprint at each trolley's staging pose
     for _ in range(int(rng.integers(1, 4))):
-        xy = _place(rng, CLEAR_M["trolley"], bodies, hall, corral, near=start)
+        xy, yaw = _place_trolley(rng, bodies, stagings, hall, corral, near=start)
         bodies.append((xy, CLEAR_M["trolley"]))
-        trolleys.append({"pose": {"xy_m": _xy(xy), "yaw_deg": round(float(rng.uniform(-180, 180)), 1)}, "state": str(rng.choice(["idle", "occupied"])), "variant": str(rng.choice(variants))})
+        stagings.append((_staging_xy(xy, yaw), _robot_radius()))
+        trolleys.append({"pose": {"xy_m": _xy(xy), "yaw_deg": yaw}, "state": str(rng.choice(["idle", "occupied"])), "variant": str(rng.choice(variants))})
     people = []
     for _ in range(int(rng.integers(0, 4))):
-        points = [_place(rng, CLEAR_M["person"], bodies, hall, corral)]
+        # where a person stands (or turns back) is off the staging poses; a walk may cross them
+        points = [_place(rng, CLEAR_M["person"], bodies + stagings, hall, corral)]
         walks = bool(rng.random() < 0.5)
         if walks:  # to and fro between two places, the whole way clear of everything placed so far
             for _ in range(MAX_TRIES):
-                end = _place(rng, CLEAR_M["person"], bodies + [(points[0], CLEAR_M["person"])], hall, corral)
+                end = _place(rng, CLEAR_M["person"], bodies + stagings + [(points[0], CLEAR_M["person"])], hall, corral)
                 if _way_clear(points[0], end, bodies):
                     points.append(end)
                     break

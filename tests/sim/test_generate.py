@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from trolleybot.cli import main
-from trolleybot.sim.suites.generate import TROLLEY_RANGE_M, generate_suite
+from trolleybot.sim.suites.generate import TROLLEY_RANGE_M, _staging_xy, generate_suite
 from trolleybot.sim.suites.scenarios import expand, load_suite
 
 
@@ -37,6 +37,26 @@ def test_every_generated_scene_validates_and_nothing_overlaps(seed):
             assert abs(p[0]) < w / 2 and abs(p[1]) < d / 2
         for p, q in itertools.combinations(points, 2):
             assert np.linalg.norm(p - q) > 0.6, (sc["name"], p, q)
+        # every trolley can be collected: the robot fits at its staging pose, in the hall and off
+        # the pillars, the other trolleys and where people stand
+        for t in sc["trolleys"]:
+            at = np.array(t["pose"]["xy_m"])
+            staging = _staging_xy(at, t["pose"]["yaw_deg"])
+            assert w / 2 - abs(staging[0]) > 0.5 and d / 2 - abs(staging[1]) > 0.5, (sc["name"], staging)
+            others = [p for p in points if not np.allclose(p, at) and not np.allclose(p, start)]
+            walkers = {tuple(q) for p in sc["people"] if p["speed_m_s"] > 0 for q in p["waypoints_m"]}
+            assert all(np.linalg.norm(staging - p) > 0.6 for p in others if tuple(p) not in walkers), (sc["name"], staging)
+
+
+def test_a_trolley_with_its_rear_to_a_near_wall_is_not_drawn():
+    """Seed 3141's gen006 before the staging check: a trolley 1.6 m from the hall's +y wall with
+    its rear to it; the walls' clearance let it be, and no staging pose fitted behind it."""
+    suite = generate_suite(3141, 40)
+    half_depth = suite["scene"]["hall"]["size_m"][1] / 2
+    assert _staging_xy(np.array([3.761, 7.036]), -113.3)[1] > half_depth - 0.5  # the premise: the robot would stand at the wall
+    poses = [t["pose"] for sc in suite["scenarios"] for t in sc["trolleys"]]
+    assert {"xy_m": [3.761, 7.036], "yaw_deg": -113.3} not in poses
+    assert all(abs(_staging_xy(np.array(p["xy_m"]), p["yaw_deg"])[1]) < half_depth - 0.5 for p in poses)
 
 
 def load_suite_mapping(suite: dict):
