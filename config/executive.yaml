@@ -130,6 +130,12 @@ world:
   unseen_s: 1.5                   # a track in plain view and not detected this long is dropped
   unseen_range_m: [1.2, 6.0]      # "plain view": this range from the camera
   unseen_bearing_deg: 20.0        # and within this bearing (the image's half width is 27 deg)
+  # at any range, one undetected that long is dropped when depth sees through its box: this many
+  # rays cross it and end this far past it, and at most this share of that many end inside it
+  # (a real trolley stops most rays aimed at it; a bad detection's track none)
+  seen_through_min_rays: 50
+  seen_through_beyond_m: 0.3
+  seen_through_max_inside: 0.05
   # trolleys stand still, but far views are biased: the process noise lets closer views win
   tracker:
     position_noise_m_per_sqrt_s: 0.1

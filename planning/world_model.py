@@ -22,6 +22,7 @@ from trolleybot.perception.tracker import Track, Tracker, TrackerConfig
 from trolleybot.planning.footprint import held_trolley_points, points_in_box, trolley_offset_when_held
 from trolleybot.planning.obstacle_memory import ObstacleMemory, ObstacleMemoryConfig
 from trolleybot.planning.relocalise import RelocaliseConfig, match_scan
+from trolleybot.planning.seen_through import rays_through_box
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
 from trolleybot.settings import PlanningConfig, RobotConfig, SceneConfig, TrolleyConfig
 
@@ -36,6 +37,12 @@ class WorldModelConfig:
     unseen_s: float = quantity("s", gt=0)  # a track in plain view, undetected this long, is dropped
     unseen_range_m: tuple[float, float] = quantity("m", ge=0)  # "plain view": range from the camera
     unseen_bearing_deg: float = quantity("deg", gt=0, le=90)  # and bearing
+    # a track undetected for unseen_s is dropped at any range when depth sees through its box:
+    # seen_through_min_rays rays cross it and end seen_through_beyond_m past it, and no more
+    # than seen_through_max_inside of that many end inside it
+    seen_through_min_rays: int = quantity("", ge=1)
+    seen_through_beyond_m: float = quantity("m", ge=0)
+    seen_through_max_inside: float = quantity("", ge=0)
     tracker: TrackerConfig
     trolley_inflate_m: tuple[float, float] = quantity("m", ge=0)  # tracked trolleys grow by 2 sigma within these
     map_explained_m: float = quantity("m", ge=0)  # depth points this close to map structure are the map
@@ -141,20 +148,35 @@ class WorldModel:
         return keep
 
     def track(self, t: float, percept: Percept, keep: list[int], odom: Pose2) -> None:
-        """Update the tracker with the kept poses, then drop tracks in plain view that were not
-        detected for a while: the trolley was moved (or never was one). A person in front of it
-        only delays its return."""
+        """Update the tracker with the kept poses, then drop tracks that were not detected for a
+        while and that the frame shows empty: in plain view (the trolley was moved, or never was
+        one; a person in front of it only delays its return), or, at any range, where depth sees
+        through the track's box (:meth:`_seen_through`)."""
         self.tracker.update(t, [percept.poses[k] for k in keep], odom)
         cam = self.robot_cfg.camera_mount
         lo, hi = self.cfg.unseen_range_m
         gone = []
         for tr in self.tracker.confirmed():
+            if t - tr.last_t <= self.cfg.unseen_s:
+                continue
             q = odom.inverse().transform_points(tr.mean[None, :2])[0] - (cam.x_m, cam.y_m)
             bearing = abs(math.degrees(math.atan2(q[1], q[0])))
-            if lo <= math.hypot(*q) <= hi and bearing <= self.cfg.unseen_bearing_deg and t - tr.last_t > self.cfg.unseen_s:
+            if (lo <= math.hypot(*q) <= hi and bearing <= self.cfg.unseen_bearing_deg) or self._seen_through(tr, percept, odom):
                 gone.append(tr.id)
         if gone:
             self.tracker.forget(gone)
+
+    def _seen_through(self, tr: Track, percept: Percept, odom: Pose2) -> bool:
+        """Whether the frame's depth sees through the box of track ``tr``: a track left by a bad
+        detection beside a trolley, near the robot (nearer than "plain view", where the network
+        does not see a whole trolley) lay over the staging poses and was never dropped
+        (paper_grid/dir075_d07.5_yaw210: 480 rays through it per frame, none ending in it; the
+        target's own box beside it: none through, 2000 in)."""
+        cam = self.robot_cfg.camera_mount
+        here = odom.inverse().compose(Pose2(float(tr.mean[0]), float(tr.mean[1]), float(tr.mean[2])))
+        half = (self.trolley_cfg.length_m / 2, self.trolley_cfg.width_m / 2)
+        inside, through = rays_through_box(percept.obstacles, np.array([cam.x_m, cam.y_m]), np.array([here.x, here.y]), here.yaw, half, self.cfg.seen_through_beyond_m)
+        return through >= self.cfg.seen_through_min_rays and inside <= self.cfg.seen_through_max_inside * through
 
     def forget_trolley(self, at: Pose2) -> None:
         """The trolley at ``at`` (map) leaves with the robot: its tracks and depth points go too."""
