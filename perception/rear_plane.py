@@ -59,6 +59,10 @@ class RearPlaneConfig:
     # over a keypoint yaw this far off (the network's yaw is off by 25-40 deg now and then)
     max_yaw_change_full_width_deg: float = 60.0
     full_width_fraction: float = 0.9  # inliers spanning at least this much of the panel width fix the lateral position
+    # the panel is one face: inliers split across it by a gap wider than this are faces side by
+    # side in one plane (a row of trolleys' panels, 0.23 m apart), and the fit keeps the one with
+    # the most inliers (a tube in front of the panel hides ~3 cm of it)
+    max_face_gap_m: float = 0.06
     passes: int = 3  # fits, each on the region predicted from the previous fit's pose
     # the depth must agree with the image about how far the trolley is: a fitted range this far
     # from the keypoint pose's (the larger of the two bounds) is depth of something else
@@ -395,7 +399,9 @@ def _refine_once(
     d2 = float(pts[inl, :2].mean(0) @ n2)
     yaw = math.atan2(n2[1], n2[0])
     along = np.array([-n2[1], n2[0]])  # across the panel
-    s = pts[inl, :2] @ along
+    s = np.sort(pts[inl, :2] @ along)
+    faces = np.split(s, np.flatnonzero(np.diff(s) > cfg.max_face_gap_m) + 1)
+    s = max(faces, key=len)  # a neighbour's panel beside this one, in the same plane, is not its edge
     lo, hi = np.percentile(s, [1, 99])
     width = 2 * trolley.panel_half_width_m
     # the frame's uprights stand just behind the panel's side edges, so the span may be a little wider

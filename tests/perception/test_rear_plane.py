@@ -284,3 +284,38 @@ def test_a_cue_where_no_panel_stands_gives_no_fit(twin):
     assert not empty.used and "valid depth" in empty.reason
     behind = refine_on_cue(image.depth, _pose(Pose2(-2.0, 0.0, 0.0)), twin.camera_model)
     assert not behind.used
+
+
+@pytest.mark.parametrize("between", [0.47, 0.28])
+def test_two_coplanar_panels_side_by_side_are_not_fitted_as_one_between_them(twin, between):
+    """A row of trolleys 0.75 m apart: their rear panels are one plane with a 0.23 m gap. An
+    estimate between two of them once put the fit's region over a piece of each, the inliers
+    spanned the region, and the "full width" panel stood where the estimate was (clutter/
+    row_of_three_s0 under d435i docked 22 cm off). The fit takes one face, and the centre it
+    gives is a trolley's."""
+    face = -load_trolley().panel_rear_face_x_m()
+    cam_x = twin.camera_model.optical2base[0, 3]
+    x = ROBOT[0] + cam_x + 1.2 + face
+    scene = _scene(x, 0.0, 0.0)
+    row = (TrolleyPlacement(Pose2Config((x, 0.0), 0.0), "idle", "steel_blue"), TrolleyPlacement(Pose2Config((x, 0.75), 0.0), "idle", "steel_blue"))
+    twin.reset(0, dataclasses.replace(scene, trolleys=row))
+    image = twin.render()
+    truth = twin.truth()
+    rels = [truth.robot.inverse().compose(t.pose) for t in truth.trolleys]
+    det = Detection(
+        box=np.array([0.0, 0.0, 640.0, 480.0]),
+        score=0.9,
+        keypoints=np.zeros((6, 2)),
+        keypoint_conf=np.zeros(6),
+        yaw_probs=np.full(360, 1 / 360),
+        yaw_deg=0.0,
+        yaw_sigma_deg=5.0,
+        yaw_target="observation",
+    )
+    guess = _pose(Pose2(rels[0].x, rels[0].y + between, 0.0))
+    result = refine_rear_plane(image.depth, det, guess, twin.camera_model)
+    nearest = min(abs(result.pose.y_m - r.y) for r in rels)
+    if result.used and result.lateral_from_plane:
+        assert nearest < 0.03, (result.pose.y_m, [r.y for r in rels])
+    else:
+        assert abs(result.pose.y_m - guess.y_m) < 1e-9 or nearest < 0.03  # the estimate kept, or moved onto a panel
