@@ -59,10 +59,14 @@ class RearPlaneConfig:
     # over a keypoint yaw this far off (the network's yaw is off by 25-40 deg now and then)
     max_yaw_change_full_width_deg: float = 60.0
     full_width_fraction: float = 0.9  # inliers spanning at least this much of the panel width fix the lateral position
-    # the panel is one face: inliers split across it by a gap wider than this are faces side by
-    # side in one plane (a row of trolleys' panels, 0.23 m apart), and the fit keeps the one with
-    # the most inliers (a tube in front of the panel hides ~3 cm of it)
+    # the panel is one face: inliers split across it by a gap wider than this, where the depth
+    # shows what lies beyond the plane (or nothing), are faces side by side in one plane (a row
+    # of trolleys' panels, 0.23 m apart), and the fit keeps the one with the most inliers. A gap
+    # where something stands in front of the plane (a person, a post) hides the panel and
+    # splits nothing; a tube in front of the panel hides ~3 cm of it.
     max_face_gap_m: float = 0.06
+    occluder_m: float = 0.05  # "in front": nearer the camera than the plane by this much
+    occluder_min_points: int = 20  # and at least this many depth points of the gap
     passes: int = 3  # fits, each on the region predicted from the previous fit's pose
     # the depth must agree with the image about how far the trolley is: a fitted range this far
     # from the keypoint pose's (the larger of the two bounds) is depth of something else
@@ -178,6 +182,28 @@ def _fit_plane(points: np.ndarray, cfg: RearPlaneConfig) -> tuple[np.ndarray, np
 FACING_AWAY = "the rear panel does not face the camera"
 NO_DEPTH = "no valid depth in the detection's box"
 NO_GRASP_BAR = "no grasp bar below the fitted face"  # a reason starting so says: most likely the trolley's front
+
+
+def _one_face(pts: np.ndarray, inl: np.ndarray, n2: np.ndarray, d2: float, along: np.ndarray, cfg: RearPlaneConfig) -> np.ndarray:
+    """The positions across the panel (m, along ``along``) of the inliers of the face with the most.
+
+    ``pts (N, 3)`` base_link, ``inl (N,)`` the plane's inliers, ``n2`` its normal (pointing away
+    from the camera) and ``d2`` its offset on the floor plane. The inliers split where they leave
+    a gap wider than ``max_face_gap_m`` across the panel unless the gap's depth stands in front
+    of the plane (``occluder_min_points``, most of its points, ``occluder_m`` nearer): a
+    neighbour's coplanar panel beside this one is not part of it, and an object in front only
+    hides some of it.
+    """
+    s_all = pts[:, :2] @ along
+    s = np.sort(s_all[inl])
+    cuts = []
+    for k in np.flatnonzero(np.diff(s) > cfg.max_face_gap_m):
+        in_gap = (s_all > s[k]) & (s_all < s[k + 1])
+        offset = pts[in_gap, :2] @ n2 - d2  # negative: nearer the camera than the plane
+        front = int(np.sum(offset < -cfg.occluder_m))
+        if front < cfg.occluder_min_points or front < 0.5 * len(offset):
+            cuts.append(k + 1)
+    return max(np.split(s, cuts), key=len) if cuts else s
 
 
 def _lift(depth: np.ndarray, rows: np.ndarray, cols: np.ndarray, camera: PinholeCamera) -> np.ndarray:
@@ -399,9 +425,7 @@ def _refine_once(
     d2 = float(pts[inl, :2].mean(0) @ n2)
     yaw = math.atan2(n2[1], n2[0])
     along = np.array([-n2[1], n2[0]])  # across the panel
-    s = np.sort(pts[inl, :2] @ along)
-    faces = np.split(s, np.flatnonzero(np.diff(s) > cfg.max_face_gap_m) + 1)
-    s = max(faces, key=len)  # a neighbour's panel beside this one, in the same plane, is not its edge
+    s = _one_face(pts, inl, n2, d2, along, cfg)
     lo, hi = np.percentile(s, [1, 99])
     width = 2 * trolley.panel_half_width_m
     # the frame's uprights stand just behind the panel's side edges, so the span may be a little wider

@@ -13,7 +13,7 @@ from trolleybot.perception.detector import Detection, ImageError
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.perception.pipeline import Perception
 from trolleybot.perception.rear_plane import NO_GRASP_BAR, RearPlaneConfig, check_depth, grasp_bar_check, refine_on_cue, refine_rear_plane
-from trolleybot.settings import Pose2Config, TrolleyPlacement, load_scene, load_trolley
+from trolleybot.settings import PillarConfig, Pose2Config, TrolleyPlacement, load_scene, load_trolley
 
 pytestmark = pytest.mark.sim
 
@@ -319,3 +319,29 @@ def test_two_coplanar_panels_side_by_side_are_not_fitted_as_one_between_them(twi
         assert nearest < 0.03, (result.pose.y_m, [r.y for r in rels])
     else:
         assert abs(result.pose.y_m - guess.y_m) < 1e-9 or nearest < 0.03  # the estimate kept, or moved onto a panel
+
+
+def test_a_post_in_front_of_the_panel_s_middle_does_not_split_it(twin):
+    """What hides a strip of the panel stands in front of its plane: the panel is still one face,
+    and its two side edges still place it."""
+    face = -load_trolley().panel_rear_face_x_m()
+    cam_x = twin.camera_model.optical2base[0, 3]
+    panel_x = ROBOT[0] + cam_x + 1.2
+    scene = dataclasses.replace(_scene(panel_x + face, 0.0, 0.0), pillars=(PillarConfig((panel_x - 0.35, 0.0), 0.05),))
+    twin.reset(0, scene)
+    image = twin.render()
+    truth = twin.truth()
+    rel = truth.robot.inverse().compose(truth.trolleys[0].pose)
+    det = Detection(
+        box=np.array([0.0, 0.0, 640.0, 480.0]),
+        score=0.9,
+        keypoints=np.zeros((6, 2)),
+        keypoint_conf=np.zeros(6),
+        yaw_probs=np.full(360, 1 / 360),
+        yaw_deg=0.0,
+        yaw_sigma_deg=5.0,
+        yaw_target="observation",
+    )
+    result = refine_rear_plane(image.depth, det, _pose(rel, 0.0, 0.05), twin.camera_model)
+    assert result.used and result.lateral_from_plane, result.reason
+    assert abs(result.pose.y_m - rel.y) < 0.02
