@@ -286,19 +286,15 @@ def test_a_cue_where_no_panel_stands_gives_no_fit(twin):
     assert not behind.used
 
 
-@pytest.mark.parametrize("between", [0.47, 0.28])
-def test_two_coplanar_panels_side_by_side_are_not_fitted_as_one_between_them(twin, between):
-    """A row of trolleys 0.75 m apart: their rear panels are one plane with a 0.23 m gap. An
-    estimate between two of them once put the fit's region over a piece of each, the inliers
-    spanned the region, and the "full width" panel stood where the estimate was (clutter/
-    row_of_three_s0 under d435i docked 22 cm off). The fit takes one face, and the centre it
-    gives is a trolley's."""
-    face = -load_trolley().panel_rear_face_x_m()
-    cam_x = twin.camera_model.optical2base[0, 3]
-    x = ROBOT[0] + cam_x + 1.2 + face
-    scene = _scene(x, 0.0, 0.0)
-    row = (TrolleyPlacement(Pose2Config((x, 0.0), 0.0), "idle", "steel_blue"), TrolleyPlacement(Pose2Config((x, 0.75), 0.0), "idle", "steel_blue"))
-    twin.reset(0, dataclasses.replace(scene, trolleys=row))
+def _panel_1_2_m_ahead(twin) -> float:
+    """x (world) of a trolley's origin that puts its rear panel 1.2 m ahead of the camera."""
+    return ROBOT[0] + twin.camera_model.optical2base[0, 3] + 1.2 - load_trolley().panel_rear_face_x_m()
+
+
+def _render_trolleys(twin, scene):
+    """The depth of ``scene`` from the robot's start, the trolleys' poses (base_link) and a
+    detection that says nothing (the fit goes on the pose it is given)."""
+    twin.reset(0, scene)
     image = twin.render()
     truth = twin.truth()
     rels = [truth.robot.inverse().compose(t.pose) for t in truth.trolleys]
@@ -312,8 +308,21 @@ def test_two_coplanar_panels_side_by_side_are_not_fitted_as_one_between_them(twi
         yaw_sigma_deg=5.0,
         yaw_target="observation",
     )
+    return image.depth, rels, det
+
+
+@pytest.mark.parametrize("between", [0.47, 0.28])
+def test_two_coplanar_panels_side_by_side_are_not_fitted_as_one_between_them(twin, between):
+    """A row of trolleys 0.75 m apart: their rear panels are one plane with a 0.23 m gap. An
+    estimate between two of them once put the fit's region over a piece of each, the inliers
+    spanned the region, and the "full width" panel stood where the estimate was (clutter/
+    row_of_three_s0 under d435i docked 22 cm off). The fit takes one face, and the centre it
+    gives is a trolley's."""
+    x = _panel_1_2_m_ahead(twin)
+    row = (TrolleyPlacement(Pose2Config((x, 0.0), 0.0), "idle", "steel_blue"), TrolleyPlacement(Pose2Config((x, 0.75), 0.0), "idle", "steel_blue"))
+    depth, rels, det = _render_trolleys(twin, dataclasses.replace(_scene(x, 0.0, 0.0), trolleys=row))
     guess = _pose(Pose2(rels[0].x, rels[0].y + between, 0.0))
-    result = refine_rear_plane(image.depth, det, guess, twin.camera_model)
+    result = refine_rear_plane(depth, det, guess, twin.camera_model)
     nearest = min(abs(result.pose.y_m - r.y) for r in rels)
     if result.used and result.lateral_from_plane:
         assert nearest < 0.03, (result.pose.y_m, [r.y for r in rels])
@@ -324,24 +333,9 @@ def test_two_coplanar_panels_side_by_side_are_not_fitted_as_one_between_them(twi
 def test_a_post_in_front_of_the_panel_s_middle_does_not_split_it(twin):
     """What hides a strip of the panel stands in front of its plane: the panel is still one face,
     and its two side edges still place it."""
-    face = -load_trolley().panel_rear_face_x_m()
-    cam_x = twin.camera_model.optical2base[0, 3]
-    panel_x = ROBOT[0] + cam_x + 1.2
-    scene = dataclasses.replace(_scene(panel_x + face, 0.0, 0.0), pillars=(PillarConfig((panel_x - 0.35, 0.0), 0.05),))
-    twin.reset(0, scene)
-    image = twin.render()
-    truth = twin.truth()
-    rel = truth.robot.inverse().compose(truth.trolleys[0].pose)
-    det = Detection(
-        box=np.array([0.0, 0.0, 640.0, 480.0]),
-        score=0.9,
-        keypoints=np.zeros((6, 2)),
-        keypoint_conf=np.zeros(6),
-        yaw_probs=np.full(360, 1 / 360),
-        yaw_deg=0.0,
-        yaw_sigma_deg=5.0,
-        yaw_target="observation",
-    )
-    result = refine_rear_plane(image.depth, det, _pose(rel, 0.0, 0.05), twin.camera_model)
+    x = _panel_1_2_m_ahead(twin)
+    panel_x = x + load_trolley().panel_rear_face_x_m()
+    depth, (rel,), det = _render_trolleys(twin, dataclasses.replace(_scene(x, 0.0, 0.0), pillars=(PillarConfig((panel_x - 0.35, 0.0), 0.05),)))
+    result = refine_rear_plane(depth, det, _pose(rel, 0.0, 0.05), twin.camera_model)
     assert result.used and result.lateral_from_plane, result.reason
     assert abs(result.pose.y_m - rel.y) < 0.02
