@@ -80,7 +80,7 @@ class ExecutiveConfig:
     block_lookahead_m: float = quantity("m", gt=0)  # path ahead checked against depth obstacles
     block_margin_m: float = quantity("m", ge=0)  # around the footprint
     obstacle_max_age_s: float = quantity("s", gt=0)  # depth points older than this are not trusted
-    blocker_search_m: float = quantity("m", ge=0)  # no path: the remembered point nearest the goal within this is looked at
+    blocker_search_m: float = quantity("m", ge=0)  # no path: the remembered point or other track nearest the goal within this is looked at
     look_gain_per_s: float = quantity("1/s", gt=0)  # turn rate per rad of heading error while turning to look
     look_aligned_deg: float = quantity("deg", gt=0)  # facing the blocker within this: done turning
     dock_margin_m: float = quantity("m", ge=0)  # staging -> dock drive clear of depth points by this

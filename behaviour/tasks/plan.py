@@ -82,7 +82,7 @@ class Plan(Task):
         """A path to the first free staging pose behind ``trolley``: the configured distance, then
         ``staging_fallbacks_m`` in order. Staging poses from which refine got no fit before are
         passed over, and once one of them was, the trolley's other end is tried too, unless its
-        rear is known from the panel: before this end's distances when refine saw the front
+        rear is known from the panel: instead of this end's distances when refine saw the front
         here, right after the same distance on this end when it left the end in doubt (nothing
         seen), else after this end's (``EndSeen``).
 
@@ -95,8 +95,11 @@ class Plan(Task):
         if any(ctx.is_blind(t, d) for t, d in candidates) and not cls._rear_known(ctx):
             other = [(flipped(trolley), d) for d in distances]
             if ctx.is_blind(trolley, seen=EndSeen.FRONT):
-                # the front was seen at this end: its other distances show the front again
-                candidates = [*other, *candidates]
+                # the front was seen at this end: its other distances would show the front again,
+                # so the other end's are the only ones; none free is a wait for whoever stands
+                # there (a track of a person or a ghost beside the rear must not send the robot
+                # back to the front)
+                candidates = other
             elif ctx.is_blind(trolley, seen=EndSeen.DOUBT):
                 candidates = [candidates[0], other[0], *candidates[1:], *other[1:]]
             else:
@@ -128,12 +131,16 @@ class Plan(Task):
 
     @staticmethod
     def _blocker_near_goal(ctx: MissionContext) -> np.ndarray | None:
-        """The remembered depth point nearest the staging pose (map), within ``blocker_search_m``:
-        what to look at while waiting, so the memory learns whether they are still there."""
+        """What stands nearest the staging pose (map), within ``blocker_search_m``: a remembered
+        depth point, or the centre of a tracked trolley other than the target. What to look at
+        while waiting, so that the memory learns whether they are still there, and a track with
+        nothing in its box is seen through and dropped (a false detection beside a walker,
+        out of view behind the robot, otherwise keeps the staging pose taken)."""
         if ctx.carrying or ctx.target is None:
             return None
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
-        pts = ctx.people_points()
+        tracks = [ctx.world.track_pose(tr) for tr in ctx.world.tracker.confirmed() if tr.id != ctx.target_id]
+        pts = np.vstack([ctx.people_points(), np.array([[p.x, p.y] for p in tracks]).reshape(-1, 2)])
         if not len(pts):
             return None
         d = np.hypot(pts[:, 0] - goal.x, pts[:, 1] - goal.y)

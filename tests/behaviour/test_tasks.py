@@ -291,6 +291,29 @@ def test_a_refine_that_saw_the_trolley_s_front_sends_the_next_staging_pose_to_th
     assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
 
 
+def test_after_refine_saw_the_front_a_rear_with_no_free_staging_pose_is_waited_for_not_left_for_the_front():
+    """occlusion/crowd_of_three_yaw240 under d435i: at the front the panel faced away, so the rear
+    was planned; there a walker stood in its staging poses, with a track of a trolley beside them
+    (a ghost). The front's next distance was planned instead, showed the front again, and the
+    mission ran out of time. The rear's staging poses all taken, the plan waits (``no_path``),
+    looking at the track that takes them (depth sees through a false one, which drops it); once
+    the rear is free again it is planned."""
+    ctx = _context(State.PLAN)
+    front = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi)
+    rear_staging = ctx.dock.staging_pose(TROLLEY_AT)
+    ghost = rear_staging.compose(Pose2(-0.3, 0.0, math.pi / 2))  # across every staging distance
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9), (ghost, 0.6)])
+    ctx.target = TROLLEY_AT  # the end planned for after the front was seen
+    ctx.target_track()
+    ctx.blind_stagings = [(front, PLANNING.staging_distance_m, EndSeen.FRONT)]
+    at_front = ctx.dock.staging_pose(front)
+    events = _Robot(ctx, at_front).run(Plan(), 1)
+    assert [e[1] for e in events] == ["no_path"], events
+    assert ctx.look_at is not None and math.hypot(ctx.look_at[0] - ghost.x, ctx.look_at[1] - ghost.y) < 0.05
+    ctx.world.tracker.tracks[:] = [tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id]
+    assert _close(_plan_from(ctx, at_front), rear_staging)
+
+
 @pytest.mark.parametrize("found_yaw", [0.03, math.pi - 0.03])
 def test_a_trolley_whose_panel_refine_fitted_keeps_that_end_when_a_search_finds_it_again(found_yaw):
     """Someone beside the line of sight: one fit, then none, so refine stages again from the fit,
