@@ -87,6 +87,7 @@ class ExecutiveConfig:
     dock_way_wait_s: float = quantity("s", ge=0)  # that drive blocked: wait this long, then plan again
     make_room_m: float = quantity("m", ge=0)  # after that wait, back up this far; also the step away from a trolley estimate over the robot
     look_turn_s: float = quantity("s", ge=0)  # no path: turn this long at most to face the blocker
+    make_room_near_m: float = quantity("m", ge=0)  # no path, the blocker this near the robot: then back away from it make_room_m
     wait_s: float = quantity("s", ge=0)  # in wait, before planning again
     staging_fallbacks_m: tuple[float, ...] = quantity("m", gt=0)  # staging distances tried when the configured one is occupied
     same_trolley_m: float = quantity("m", gt=0)  # estimates this close are one trolley (for the staging poses found blind)

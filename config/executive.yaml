@@ -44,6 +44,8 @@ dock_way_wait_s: 8.0            # someone on that drive: stand and wait this lon
 make_room_m: 1.0                # then back up this far (they may be waiting for the robot) before waiting;
                                 # also the straight step away from a trolley estimate whose box takes in the robot
 look_turn_s: 8.0                # no path: turn this long at most to face what blocks the goal
+make_room_near_m: 1.5           # ... and when it is this near the robot, back away make_room_m from it then
+                                # (a walker who stopped for the robot there waits while the robot waits)
 wait_s: 2.0                     # in wait, before planning again
 # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
 # tried in this order: someone standing just behind it leaves room nearer or farther on the axis

@@ -41,7 +41,11 @@ class StartOccupied(PlanningError):
 
 
 class GoalOccupied(PlanningError):
-    pass
+    """The goal, or a pose of the straight finish into it, is taken; ``at`` (map) is that pose."""
+
+    def __init__(self, message: str, at: Pose2 | None = None):
+        super().__init__(message)
+        self.at = at
 
 
 class NoPathFound(PlanningError):
@@ -125,13 +129,13 @@ class Planner:
                 raise StartOccupied(f"start ({start.x:.2f}, {start.y:.2f}, {math.degrees(start.yaw):.0f} deg) is occupied for the {footprint.name} footprint{self._by(start, footprint)}")
             start = Pose2(*escape[-1])
         if not self.is_free(goal, footprint):
-            raise GoalOccupied(f"goal ({goal.x:.2f}, {goal.y:.2f}, {math.degrees(goal.yaw):.0f} deg) is occupied for the {footprint.name} footprint{self._by(goal, footprint)}")
+            raise GoalOccupied(f"goal ({goal.x:.2f}, {goal.y:.2f}, {math.degrees(goal.yaw):.0f} deg) is occupied for the {footprint.name} footprint{self._by(goal, footprint)}", goal)
         if straight_finish_m > 0:
             n = max(2, math.ceil(straight_finish_m / self.cfg.waypoint_spacing_m) + 1)
             line = [goal.compose(Pose2(-straight_finish_m * (1 - k / (n - 1)), 0.0, 0.0)) for k in range(n)]
             blocked = [p for p in line if not self.is_free(p, footprint)]
             if blocked:
-                raise GoalOccupied(f"the straight {straight_finish_m:.2f} m finish into the goal is blocked for the {footprint.name} footprint at ({blocked[0].x:.2f}, {blocked[0].y:.2f})")
+                raise GoalOccupied(f"the straight {straight_finish_m:.2f} m finish into the goal is blocked for the {footprint.name} footprint at ({blocked[0].x:.2f}, {blocked[0].y:.2f})", blocked[0])
             head = self._plan(start, line[0], footprint, time_limit_s, t0, turning_radius_m)
             tail = np.array([[p.x, p.y, p.yaw] for p in line[1:]])
             path = Path(np.vstack((head.poses, tail)), head.length_m + straight_finish_m, time.perf_counter() - t0, footprint.name)

@@ -213,6 +213,12 @@ class MissionContext:
     def planner(self, world: WorldMap) -> Planner:
         return Planner(world, self.plan_cfg)
 
+    @property
+    def track_clear_m(self) -> float:
+        """How far a track's growth stays from the robot (m): the planning margin, and a cell of
+        the map's distance field, whose grid reads distances up to a cell short."""
+        return self.plan_cfg.clearance_margin_m + self.world.static_map.cfg.resolution_m
+
     def people_points(self, also: list[Pose2] = ()) -> np.ndarray:
         return self.world.people_points(self.target_id, self.held_at(), also)
 

@@ -28,7 +28,7 @@ class Plan(Task):
         try:
             trajectory, goal = self._make_plan(ctx, pose)
         except PlanningError as e:
-            ctx.look_at = self._blocker_near_goal(ctx)
+            ctx.look_at = self._blocker_near_goal(ctx, e.at if isinstance(e, GoalOccupied) else None)
             ctx.step_away_from = self._track_over_robot(ctx, pose) if isinstance(e, StartOccupied) else None
             return ctx.halt(), ("no_path", str(e))
         ctx.follow(trajectory, goal, robot.t)
@@ -42,18 +42,18 @@ class Plan(Task):
             goal = release_pose(slot, ctx.robot_cfg, ctx.trolley_cfg, ctx.plan_cfg)
             finish = slot.inverse().compose(corral_entry(ctx.scene)).x * -1 + ctx.cfg.corral_run_in_m
             footprint = transport_footprint(ctx.robot_cfg, ctx.trolley_cfg, ctx.plan_cfg.dock_gap_m)
-            planner = ctx.planner(ctx.world.planning_map(ctx.target_id, False, ctx.held_at(), footprint.in_map(pose), self._clear_m(ctx)))
+            planner = ctx.planner(ctx.world.planning_map(ctx.target_id, False, ctx.held_at(), footprint.in_map(pose), ctx.track_clear_m))
             path = planner.plan(pose, goal, footprint, straight_finish_m=finish, turning_radius_m=ctx.cfg.transport_turning_radius_m)
             return time_parameterise(path.poses, ctx.cfg.transport_limits, ctx.dt), goal
         # no trolley stands where the robot stands: the tracks' uncertainty boxes stop short of it
-        planner = ctx.planner(ctx.world.planning_map(ctx.target_id, True, ctx.held_at(), robot_footprint(ctx.robot_cfg).in_map(pose), self._clear_m(ctx)))
+        planner = ctx.planner(ctx.world.planning_map(ctx.target_id, True, ctx.held_at(), robot_footprint(ctx.robot_cfg).in_map(pose), ctx.track_clear_m))
         try:
             path, goal, ctx.staged_for = self._plan_to_staging(ctx, planner, pose, ctx.target)
-        except GoalOccupied:
+        except GoalOccupied as e:
             if self._rear_known(ctx):
                 raise  # the panel was seen: this is the rear, and something stands behind it
             fixed = ctx.planner(WorldMap(ctx.scene, ctx.world.trolley_obstacles(ctx.target_id, True, ctx.held_at())[0]))
-            if fixed.is_free(ctx.dock.staging_pose(ctx.target), robot_footprint(ctx.robot_cfg)):
+            if fixed.is_free(e.at if e.at is not None else ctx.dock.staging_pose(ctx.target), robot_footprint(ctx.robot_cfg)):
                 raise  # only depth points (people) are in the way: wait for them; the side is not in doubt
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
@@ -70,12 +70,6 @@ class Plan(Task):
         staging pose are the ones to trust then)."""
         tr = ctx.target_track()
         return ctx.rear_from_panel(ctx.target) or (tr is not None and tr.method == "rear_plane" and not ctx.is_blind(ctx.target, either_end=True))
-
-    @staticmethod
-    def _clear_m(ctx: MissionContext) -> float:
-        """How far a track's growth stays from the robot: the planning margin, and a cell of the
-        map's distance field, whose grid reads distances up to a cell short."""
-        return ctx.plan_cfg.clearance_margin_m + ctx.world.static_map.cfg.resolution_m
 
     @classmethod
     def _plan_to_staging(cls, ctx: MissionContext, planner: Planner, pose: Pose2, trolley: Pose2):
@@ -130,15 +124,16 @@ class Plan(Task):
         return None
 
     @staticmethod
-    def _blocker_near_goal(ctx: MissionContext) -> np.ndarray | None:
-        """What stands nearest the staging pose (map), within ``blocker_search_m``: a remembered
+    def _blocker_near_goal(ctx: MissionContext, at: Pose2 | None) -> np.ndarray | None:
+        """What stands nearest the pose found taken ``at`` (map; None: the target's staging pose),
+        within ``blocker_search_m``: a remembered
         depth point, or the centre of a tracked trolley other than the target. What to look at
         while waiting, so that the memory learns whether they are still there, and a track with
         nothing in its box is seen through and dropped (a false detection beside a walker,
         out of view behind the robot, otherwise keeps the staging pose taken)."""
         if ctx.carrying or ctx.target is None:
             return None
-        goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m)
+        goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m) if at is None else at
         tracks = [ctx.world.track_pose(tr) for tr in ctx.world.tracker.confirmed() if tr.id != ctx.target_id]
         pts = np.vstack([ctx.people_points(), np.array([[p.x, p.y] for p in tracks]).reshape(-1, 2)])
         if not len(pts):

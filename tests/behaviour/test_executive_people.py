@@ -183,3 +183,48 @@ def test_someone_standing_0_3_m_behind_the_staging_pose_leaves_it_free_wherever_
             # what the plan to staging checks first (no path search: OMPL's time limit is wall time)
             planner = ex.ctx.planner(ex.ctx.world.planning_map(ex.ctx.target_id, True, None))
             assert planner.is_free(default, robot_footprint(ROBOT)), (dx, dy)
+
+
+def test_no_path_for_someone_beside_the_robot_at_the_staging_pose_it_looks_then_backs_away_from_them():
+    """occlusion/crowd_of_three_yaw240 under d435i: a walker stopped for the robot beside the
+    staging poses, and the robot waited for them (no path) until it gave the trolley up. Having
+    turned to face them, it backs away ``make_room_m`` so that they can walk on."""
+    ex = _executive()
+    default = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
+    person = (default.x - 0.15, 0.0)  # across every staging distance on the axis
+    _see_person(ex, *person)
+    start = ex.ctx.world.start
+    here = start.inverse().compose(Pose2(person[0] - 0.2, 0.95, 0.0))  # odom: beside them, facing the trolley's side
+    ex.machine.state = State.PLAN
+    t, twist = 1.5, (0.0, 0.0)
+    ex.step(_robot(t, here), None)
+    assert ex.state == State.WAIT and ex.machine.events[-1].event == "no_path"
+    d0 = math.hypot(start.compose(here).x - person[0], start.compose(here).y - person[1])
+    vs = []
+    while ex.state == State.WAIT and t < 40.0:
+        t += 0.05
+        cmd = ex.step(_robot(t, here, twist), None)
+        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
+        twist = (cmd.v, cmd.omega)
+        vs.append(cmd.v)
+    at = start.compose(here)
+    assert min(vs) < -0.1  # reversed, having turned to face them
+    assert math.hypot(at.x - person[0], at.y - person[1]) > d0 + 0.8 * ex.ctx.cfg.make_room_m
+    assert ex.machine.events[-1].event == "wait_over"
+
+
+def test_no_path_for_someone_far_from_the_robot_it_only_looks():
+    ex = _executive()
+    default = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
+    _see_person(ex, default.x - 0.15, 0.0)
+    here = Pose2(0.0, 0.0, 0.0)  # the start, 2.5 m from them
+    ex.machine.state = State.PLAN
+    t = 1.5
+    ex.step(_robot(t, here), None)
+    assert ex.state == State.WAIT and ex.machine.events[-1].event == "no_path"
+    while ex.state == State.WAIT and t < 40.0:
+        t += 0.05
+        cmd = ex.step(_robot(t, here), None)
+        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
+        assert cmd.v == 0.0
+    assert abs(here.x) < 1e-9 and abs(here.y) < 1e-9

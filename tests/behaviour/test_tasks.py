@@ -191,7 +191,7 @@ def test_a_start_inside_only_a_loose_estimate_s_growth_is_planned_from_one_on_it
     events = _Robot(ctx, robot).run(Plan(), 1)
     if planned:
         assert [e[1] for e in events] == ["planned"], events
-        cut = ctx.planner(ctx.world.planning_map(ctx.target_id, True, None, fp.in_map(robot), Plan._clear_m(ctx)))
+        cut = ctx.planner(ctx.world.planning_map(ctx.target_id, True, None, fp.in_map(robot), ctx.track_clear_m))
         # the growth is cut on the robot's account only: the box still covers the neighbour's own footprint and more
         assert cut.is_free(robot, fp) and not cut.is_free(neighbour.compose(Pose2(0.0, -TROLLEY.width_m / 2 - 0.1, 0.0)), fp)
     else:
