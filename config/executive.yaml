@@ -36,7 +36,8 @@ arrive_extra_s: 4.0             # after the reference ends, time to catch up wit
 block_lookahead_m: 1.0          # path ahead checked against depth obstacles
 block_margin_m: 0.08            # around the footprint
 obstacle_max_age_s: 0.35        # depth points older than this are not trusted
-blocker_search_m: 1.5           # no path: the remembered point or tracked trolley nearest the staging pose within this is what to look at
+blocker_search_m: 1.5           # no path: the remembered point or tracked trolley nearest the staging pose within this is what to look at;
+                                # a tracked trolley this near it is looked at once before the plan takes the other end
 look_gain_per_s: 1.5            # turning to look: turn rate per rad of heading error (capped at scan_rate_rad_s)
 look_aligned_deg: 10.0          # facing it within this: done turning
 dock_margin_m: 0.05             # the straight drive from staging to dock pose keeps this clear of depth points

@@ -1,6 +1,6 @@
 #!/bin/bash
-# The final rerun of issue 20 on one commit, one suite at a time: d435i (paper_grid stratified to
-# 140, a generated suite of 40 from seed 5309, occlusion, faults, clutter), then the same with
+# The final rerun of issue 20 on one commit, one suite at a time: d435i (occlusion, clutter,
+# faults, a generated suite of 40 from seed 5309, paper_grid stratified to 140), then the same with
 # the ideal profile. Each suite writes its reports when it ends; every run's result is kept, so the
 # script resumes where it stopped. Run it from a clean clone of the commit the results name:
 #   [SKIP="d435i/clutter ..."] tools/final_rerun.sh OUT [ARCHIVE]
@@ -24,13 +24,14 @@ suite() {  # suite REALISM NAME COMMAND...
 for realism in d435i ideal; do
   o=$out
   [ "$realism" = ideal ] && o=$out/ideal
-  # the largest and the least tried first: a failure there is the one most likely, and any fix
-  # starts the whole rerun again
-  suite $realism paper_grid $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
+  # the suites whose failures the last fixes were for first (occlusion, then clutter, whose rows
+  # meet the same staging logic): a failure there is the one most likely, and any fix starts the
+  # whole rerun again
+  suite $realism occlusion $T scenarios sweep occlusion --realism $realism --workers 2 --out $o/occlusion
+  suite $realism clutter $T scenarios sweep clutter --realism $realism --workers 2 --out $o/clutter
+  suite $realism faults $T scenarios sweep faults --realism $realism --workers 2 --out $o/faults
   # seed 3141 served the reruns on 911c2f0 and fc54d7c, and its gen006 shaped the generator's
   # staging check: a seed not used while tuning
   suite $realism generated $T scenarios sweep --generated 5309:40 --realism $realism --workers 2 --out $o/generated
-  suite $realism occlusion $T scenarios sweep occlusion --realism $realism --workers 2 --out $o/occlusion
-  suite $realism faults $T scenarios sweep faults --realism $realism --workers 2 --out $o/faults
-  suite $realism clutter $T scenarios sweep clutter --realism $realism --workers 2 --out $o/clutter
+  suite $realism paper_grid $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
 done

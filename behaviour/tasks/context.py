@@ -108,6 +108,9 @@ class MissionContext:
     viewpoints_used: list[Pose2] = field(default_factory=list)
     scan_spots: list[Pose2] = field(default_factory=list)  # where each full turn was made (map)
     look_at: np.ndarray | None = None  # a remembered point blocking the goal, to turn to
+    # tracked trolleys that took a staging pose and were looked at once before the plan took the
+    # trolley's other end for it (``Plan._unchecked_tracks_near``)
+    tracks_looked_at: set[int] = field(default_factory=set)
     step_away_from: Pose2 | None = None  # a trolley estimate whose box takes in the robot
 
     @property

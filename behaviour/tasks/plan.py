@@ -52,14 +52,34 @@ class Plan(Task):
         except GoalOccupied as e:
             if self._rear_known(ctx):
                 raise  # the panel was seen: this is the rear, and something stands behind it
+            at = e.at if e.at is not None else ctx.dock.staging_pose(ctx.target)
             fixed = ctx.planner(WorldMap(ctx.scene, ctx.world.trolley_obstacles(ctx.target_id, True, ctx.held_at())[0]))
-            if fixed.is_free(e.at if e.at is not None else ctx.dock.staging_pose(ctx.target), robot_footprint(ctx.robot_cfg)):
+            if fixed.is_free(at, robot_footprint(ctx.robot_cfg)):
                 raise  # only depth points (people) are in the way: wait for them; the side is not in doubt
+            if self._unchecked_tracks_near(ctx, at):
+                raise  # look at the tracked trolleys there first (below)
             # the network mistakes a trolley's front for its rear now and then: a staging pose
             # inside furniture says so; the rear panel will tell at the other side
             path, goal, ctx.staged_for = self._plan_to_staging(ctx, planner, pose, flipped(ctx.target))
         ctx.target = ctx.staged_for[0]  # the end planned for is the hypothesis kept (see follow.py)
         return time_parameterise(path.poses, ctx.cfg.approach_limits, ctx.dt), goal
+
+    @staticmethod
+    def _unchecked_tracks_near(ctx: MissionContext, at: Pose2) -> bool:
+        """Whether tracked trolleys other than the target stand within ``blocker_search_m`` of the
+        staging pose ``at`` (map) that were not looked at for this before; they are marked looked
+        at now. A track is no furniture: one pulled off its trolley by a bad detection (it had
+        grown loose out of view) took the rear's staging pose of that trolley, and the plan
+        went to the front, 50 s of a 180 s scenario (occlusion/crowd_of_three_yaw240, d435i).
+        The no-path wait turns to it, and a track the frames do not bear out is dropped; one
+        still there sends the plan to the other end."""
+        near = [
+            tr.id
+            for tr in ctx.world.tracker.confirmed()
+            if tr.id != ctx.target_id and tr.id not in ctx.tracks_looked_at and math.hypot(ctx.world.track_pose(tr).x - at.x, ctx.world.track_pose(tr).y - at.y) < ctx.cfg.blocker_search_m
+        ]
+        ctx.tracks_looked_at |= set(near)
+        return bool(near)
 
     @staticmethod
     def _rear_known(ctx: MissionContext) -> bool:

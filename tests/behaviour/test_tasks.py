@@ -314,6 +314,26 @@ def test_after_refine_saw_the_front_a_rear_with_no_free_staging_pose_is_waited_f
     assert _close(_plan_from(ctx, at_front), rear_staging)
 
 
+@pytest.mark.parametrize("still_there", [True, False])
+def test_a_tracked_trolley_on_the_staging_poses_is_looked_at_once_before_the_plan_takes_the_other_end(still_there):
+    """A track of another trolley over every staging pose of the target's rear: the keypoint yaw
+    may name the wrong end, or the track may be one a bad detection pulled off its trolley
+    (occlusion/crowd_of_three_yaw240, d435i). The plan waits first, looking at it; if the frames
+    drop it the rear is planned, if it is still there the front."""
+    ctx = _context(State.PLAN)
+    behind = Pose2(TROLLEY_AT.x - 1.55, TROLLEY_AT.y, 0.0)  # its box across the rear's staging distances 0.65-1.2 m
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9), (behind, 0.9)])
+    ctx.target = TROLLEY_AT
+    ctx.target_track()
+    events = _Robot(ctx, START).run(Plan(), 1)
+    assert [e[1] for e in events] == ["no_path"], events
+    assert ctx.look_at is not None and math.hypot(ctx.look_at[0] - behind.x, ctx.look_at[1] - behind.y) < 0.05
+    if not still_there:
+        ctx.world.tracker.tracks[:] = [tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id]
+    want = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi) if still_there else TROLLEY_AT
+    assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(want))
+
+
 @pytest.mark.parametrize("found_yaw", [0.03, math.pi - 0.03])
 def test_a_trolley_whose_panel_refine_fitted_keeps_that_end_when_a_search_finds_it_again(found_yaw):
     """Someone beside the line of sight: one fit, then none, so refine stages again from the fit,
