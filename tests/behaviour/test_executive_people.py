@@ -78,21 +78,26 @@ def _robot(t: float, odom: Pose2, twist: tuple[float, float] = (0.0, 0.0)) -> Ro
     return RobotState(t, odom, twist, (0.0, 0.0, 0.0), "open")
 
 
+def _through_wait(ex: MissionExecutive, here: Pose2, t: float, t_end: float = 40.0) -> tuple[Pose2, float, list[tuple[float, float]]]:
+    """Step the executive while it waits (until ``t_end`` s), the robot driving its commands
+    perfectly from ``here`` (odom): where it ends, the time then, and the ``(v, omega)`` sent."""
+    twist, sent = (0.0, 0.0), []
+    while ex.state == State.WAIT and t < t_end:
+        t += 0.05
+        cmd = ex.step(_robot(t, here, twist), None)
+        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
+        twist = (cmd.v, cmd.omega)
+        sent.append(twist)
+    return here, t, sent
+
+
 def test_blocked_on_the_way_to_the_dock_it_backs_up_to_make_room_then_plans_again():
     ex = _executive()
     ex.machine.state = State.REFINE
     ex.machine.handle(10.0, "path_blocked", "depth points on the way to the dock pose")
     assert ex.state == State.WAIT
-    here = Pose2(0.0, 0.0, 0.0)  # odom
-    commands = [0.0]
-    t, twist = 10.0, (0.0, 0.0)
-    while ex.state == State.WAIT and t < 40.0:
-        t += 0.05
-        cmd = ex.step(_robot(t, here, twist), None)
-        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))  # a perfect drive
-        twist = (cmd.v, cmd.omega)
-        commands.append(cmd.v)
-    assert min(commands) < -0.1  # it reversed
+    here, t, sent = _through_wait(ex, Pose2(0.0, 0.0, 0.0), 10.0)
+    assert min(v for v, _ in sent) < -0.1  # it reversed
     assert abs(here.x + ex.ctx.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02
     assert ex.state == State.PLAN and ex.machine.events[-1].detail == "replan the approach"
     ex.step(_robot(t + 0.05, here), None)
@@ -104,12 +109,8 @@ def test_no_room_behind_means_it_waits_in_place():
     ex.machine.state = State.REFINE
     ex.machine.handle(10.0, "path_blocked", "depth points on the way to the dock pose")
     _see_person(ex, -4.8, 0.0)  # right behind the robot (map x = -4 + odom x)
-    here = Pose2(0.0, 0.0, 0.0)
-    t = 10.0
-    while ex.state == State.WAIT and t < 40.0:
-        t += 0.05
-        cmd = ex.step(_robot(t, here), None)
-        assert cmd.v == 0.0 and cmd.omega == 0.0
+    _, _, sent = _through_wait(ex, Pose2(0.0, 0.0, 0.0), 10.0)
+    assert all(cmd == (0.0, 0.0) for cmd in sent)
     assert ex.machine.events[-1].event == "wait_over"
 
 
@@ -131,15 +132,11 @@ def test_a_trolley_estimate_over_the_robot_makes_it_step_away_then_plan_again():
     for k in range(3):
         ex.ctx.world.tracker.update(0.1 * k, [behind], Pose2(0.0, 0.0, 0.0))
     ex.machine.state = State.PLAN
-    here, t, twist = Pose2(0.0, 0.0, 0.0), 0.3, (0.0, 0.0)
+    here, t = Pose2(0.0, 0.0, 0.0), 0.3
     ex.step(_robot(t, here), None)
     assert ex.state == State.WAIT
     assert "start" in ex.machine.events[-1].detail and "tracked trolley" in ex.machine.events[-1].detail
-    while ex.state == State.WAIT and t < 30.0:
-        t += 0.05
-        cmd = ex.step(_robot(t, here, twist), None)
-        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
-        twist = (cmd.v, cmd.omega)
+    here, t, _ = _through_wait(ex, here, t, 30.0)
     assert abs(here.x - ex.ctx.cfg.make_room_m) < 0.1 and abs(here.y) < 0.02  # ahead: away from the estimate
     assert ex.state == State.PLAN
     ex.step(_robot(t + 0.05, here), None)
@@ -196,19 +193,13 @@ def test_no_path_for_someone_beside_the_robot_at_the_staging_pose_it_looks_then_
     start = ex.ctx.world.start
     here = start.inverse().compose(Pose2(person[0] - 0.2, 0.95, 0.0))  # odom: beside them, facing the trolley's side
     ex.machine.state = State.PLAN
-    t, twist = 1.5, (0.0, 0.0)
+    t = 1.5
     ex.step(_robot(t, here), None)
     assert ex.state == State.WAIT and ex.machine.events[-1].event == "no_path"
     d0 = math.hypot(start.compose(here).x - person[0], start.compose(here).y - person[1])
-    vs = []
-    while ex.state == State.WAIT and t < 40.0:
-        t += 0.05
-        cmd = ex.step(_robot(t, here, twist), None)
-        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
-        twist = (cmd.v, cmd.omega)
-        vs.append(cmd.v)
+    here, t, sent = _through_wait(ex, here, t)
     at = start.compose(here)
-    assert min(vs) < -0.1  # reversed, having turned to face them
+    assert min(v for v, _ in sent) < -0.1  # reversed, having turned to face them
     assert math.hypot(at.x - person[0], at.y - person[1]) > d0 + 0.8 * ex.ctx.cfg.make_room_m
     assert ex.machine.events[-1].event == "wait_over"
 
@@ -222,9 +213,6 @@ def test_no_path_for_someone_far_from_the_robot_it_only_looks():
     t = 1.5
     ex.step(_robot(t, here), None)
     assert ex.state == State.WAIT and ex.machine.events[-1].event == "no_path"
-    while ex.state == State.WAIT and t < 40.0:
-        t += 0.05
-        cmd = ex.step(_robot(t, here), None)
-        here = here.compose(Pose2(cmd.v * 0.05, 0.0, cmd.omega * 0.05))
-        assert cmd.v == 0.0
+    here, t, sent = _through_wait(ex, here, t)
+    assert all(v == 0.0 for v, _ in sent)
     assert abs(here.x) < 1e-9 and abs(here.y) < 1e-9

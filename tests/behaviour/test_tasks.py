@@ -206,6 +206,11 @@ def _plan_from(ctx: MissionContext, at: Pose2) -> Pose2:
     return ctx.plan_goal
 
 
+def _drop_all_but_the_target(ctx: MissionContext) -> None:
+    """The frames dropped every track but the target's (a ghost seen through, a walker gone)."""
+    ctx.world.tracker.tracks[:] = [tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id]
+
+
 def _blind_refine(ctx: MissionContext) -> None:
     """A refine at the planned staging pose that sees nothing: target lost."""
     ctx.staging_scanned = True
@@ -310,7 +315,7 @@ def test_after_refine_saw_the_front_a_rear_with_no_free_staging_pose_is_waited_f
     events = _Robot(ctx, at_front).run(Plan(), 1)
     assert [e[1] for e in events] == ["no_path"], events
     assert ctx.look_at is not None and math.hypot(ctx.look_at[0] - ghost.x, ctx.look_at[1] - ghost.y) < 0.05
-    ctx.world.tracker.tracks[:] = [tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id]
+    _drop_all_but_the_target(ctx)
     assert _close(_plan_from(ctx, at_front), rear_staging)
 
 
@@ -329,7 +334,7 @@ def test_a_tracked_trolley_on_the_staging_poses_is_looked_at_once_before_the_pla
     assert [e[1] for e in events] == ["no_path"], events
     assert ctx.look_at is not None and math.hypot(ctx.look_at[0] - behind.x, ctx.look_at[1] - behind.y) < 0.05
     if not still_there:
-        ctx.world.tracker.tracks[:] = [tr for tr in ctx.world.tracker.tracks if tr.id == ctx.target_id]
+        _drop_all_but_the_target(ctx)
     want = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi) if still_there else TROLLEY_AT
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(want))
 
