@@ -133,10 +133,15 @@ def robot_urdf(cfg: RobotConfig) -> str:
             joint(f"{side}_wheel_joint", "continuous", "base_link", f"{side}_wheel", (0.0, sign * w.track_m / 2, w.radius_m), (0, 1, 0))
         )
     ball = Shape("sphere", (c.radius_m,), rgba=dark)
-    for name, sign in (("front", 1.0), ("rear", -1.0)):
+    # The manipulator on the front face makes the robot nose-heavy. With both balls 1 mm clear of
+    # the floor it stood on its front ball, pitched 0.34 deg forward: the camera 3.5 mm ahead of
+    # where the robot's camera model has it, and every rear-plane fit, so every dock, 3.5 mm short
+    # (a bias of every suite under both realism profiles). The front ball touches a level floor and
+    # the robot stands level; the rear one hangs 1 mm clear, so the driven wheels always carry the
+    # load. Both balls are frictionless (robot.py): touching, they take no traction.
+    for name, sign, clear_m in (("front", 1.0, 0.0), ("rear", -1.0, 0.001)):
         parts.append(link(f"{name}_caster", [ball], 0.2))
-        # the ball hangs 1 mm clear of a level floor so the driven wheels always carry the load
-        parts.append(joint(f"{name}_caster_joint", "fixed", "base_link", f"{name}_caster", (sign * c.offset_x_m, 0.0, c.radius_m + 0.001)))
+        parts.append(joint(f"{name}_caster_joint", "fixed", "base_link", f"{name}_caster", (sign * c.offset_x_m, 0.0, c.radius_m + clear_m)))
     mount = cfg.camera_mount
     parts.append(link("camera_link", [Shape("box", (0.025, 0.09, 0.025), rgba=dark, collide=False)], 0.05))
     parts.append(joint("camera_joint", "fixed", "base_link", "camera_link", (mount.x_m, mount.y_m, mount.z_m), rpy=(0.0, mount.pitch_rad, 0.0)))

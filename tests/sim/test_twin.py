@@ -244,6 +244,25 @@ def test_depth_is_metric_and_aligned(twin):
     assert labels.depth[i] == pytest.approx(expected, abs=0.01)
 
 
+def test_the_standing_robot_is_level_so_the_panel_is_as_far_as_the_camera_model_says(twin):
+    # 0.8 m from camera to the rear panel's face, the robot standing still; the depth at the
+    # image centre is that distance along the optical axis when the chassis stands level (the
+    # nose-heavy robot tipped onto a front ball 1 mm clear of the floor put the camera 3.5 mm
+    # ahead, and the panel as near)
+    face_x = twin.trolley_cfg.panel_rear_face_x_m()
+    cam_x = twin.camera_model.optical2base[0, 3]
+    trolley_x = ROBOT_START[0] + cam_x + 0.8 - face_x
+    obs = twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+    for _ in range(40):  # 2 s to settle on wheels and balls
+        obs = twin.step(Command(0.0, 0.0))
+    truth = twin.truth()
+    expected = truth.trolleys[0].pose.x + face_x - (truth.robot.x + cam_x)
+    image = twin.render()
+    h, w = image.depth.shape
+    centre = image.depth[h // 2 - 4 : h // 2 + 5, w // 2 - 4 : w // 2 + 5]
+    assert np.nanmedian(centre) == pytest.approx(expected, abs=0.001)
+
+
 def _docking_geometry(twin: Twin, gap: float = 0.05) -> tuple[float, float, float]:
     """Trolley x (yaw 0, rear toward the robot at its start, ``gap`` m from its front) and the
     lift and reach that put the grasp point on the trolley's grasp bar."""
