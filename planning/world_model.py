@@ -203,6 +203,23 @@ class WorldModel:
         """How often the trolley at ``p`` (map) was given up."""
         return sum(math.hypot(p.x - g.x, p.y - g.y) < self.cfg.give_up_match_m for g in self.given_up)
 
+    def other_trolleys(self, target_id: int | None) -> list[tuple[Track, Pose2]]:
+        """Confirmed tracks other than the target's, with their poses (map), less the trolleys
+        this robot left in the corral (their slot poses are known exactly: nothing to look at)."""
+        out = []
+        for tr in self.tracker.confirmed():
+            if tr.id == target_id:
+                continue
+            p = self.track_pose(tr)
+            if self.left_in_corral(p):
+                continue
+            out.append((tr, p))
+        return out
+
+    def left_in_corral(self, p: Pose2) -> bool:
+        """Whether a trolley seen at ``p`` (map) is one this robot delivered to the corral."""
+        return self.in_corral(p) and any(math.hypot(p.x - d.x, p.y - d.y) < self.cfg.corral_track_match_m for d in self.delivered)
+
     def in_corral(self, p: Pose2) -> bool:
         c = self.scene.corral
         q = Pose2(c.pose.xy_m[0], c.pose.xy_m[1], c.pose.yaw).inverse().compose(p)
@@ -247,7 +264,7 @@ class WorldModel:
                 continue
             if held is not None and math.hypot(p.x - held.x, p.y - held.y) < self.cfg.held_track_match_m:
                 continue  # the trolley in the gripper (its track may have a new id by now)
-            if self.in_corral(p) and any(math.hypot(p.x - d.x, p.y - d.y) < self.cfg.corral_track_match_m for d in self.delivered):
+            if self.left_in_corral(p):
                 continue  # one we left there: its slot pose (below) is exact, a far view of it is not
             rects.append(p)
             # a trolley is where the track says within its uncertainty: keep clear of all of it

@@ -75,8 +75,8 @@ class Plan(Task):
         still there sends the plan to the other end."""
         near = [
             tr.id
-            for tr in ctx.world.tracker.confirmed()
-            if tr.id != ctx.target_id and tr.id not in ctx.tracks_looked_at and math.hypot(ctx.world.track_pose(tr).x - at.x, ctx.world.track_pose(tr).y - at.y) < ctx.cfg.blocker_search_m
+            for tr, p in ctx.world.other_trolleys(ctx.target_id)
+            if tr.id not in ctx.tracks_looked_at and math.hypot(p.x - at.x, p.y - at.y) < ctx.cfg.blocker_search_m
         ]
         ctx.tracks_looked_at |= set(near)
         return bool(near)
@@ -146,15 +146,15 @@ class Plan(Task):
     @staticmethod
     def _blocker_near_goal(ctx: MissionContext, at: Pose2 | None) -> np.ndarray | None:
         """What stands nearest the pose found taken ``at`` (map; None: the target's staging pose),
-        within ``blocker_search_m``: a remembered
-        depth point, or the centre of a tracked trolley other than the target. What to look at
-        while waiting, so that the memory learns whether they are still there, and a track with
-        nothing in its box is seen through and dropped (a false detection beside a walker,
-        out of view behind the robot, otherwise keeps the staging pose taken)."""
+        within ``blocker_search_m``: a remembered depth point, or the centre of a tracked trolley
+        other than the target (not one left in the corral). What to look at while waiting, so
+        that the memory learns whether they are still there, and a track with nothing in its box
+        is seen through and dropped (a false detection beside a walker, out of view behind the
+        robot, otherwise keeps the staging pose taken)."""
         if ctx.carrying or ctx.target is None:
             return None
         goal = ctx.dock.staging_pose(ctx.target, ctx.staging_m) if at is None else at
-        tracks = [ctx.world.track_pose(tr) for tr in ctx.world.tracker.confirmed() if tr.id != ctx.target_id]
+        tracks = [p for _, p in ctx.world.other_trolleys(ctx.target_id)]
         pts = np.vstack([ctx.people_points(), np.array([[p.x, p.y] for p in tracks]).reshape(-1, 2)])
         if not len(pts):
             return None

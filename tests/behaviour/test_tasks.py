@@ -507,6 +507,20 @@ def test_observe_with_as_many_delivered_as_wanted_says_none_left_without_a_scan(
     assert events[0][0] == 0.0  # no scan: nothing more is wanted
 
 
+def test_the_other_trolleys_leave_out_the_target_and_the_ones_left_in_the_corral():
+    ctx = _context()
+    slot = ctx.slots[0]
+    beside = TROLLEY_AT.compose(Pose2(0.0, 1.5, 0.0))
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9), (beside, 0.9), (slot, 0.9)])
+    ctx.target_id = ctx.world.target_track(None, TROLLEY_AT).id
+    before = ctx.world.other_trolleys(ctx.target_id)
+    ctx.world.delivered.append(slot)
+    after = ctx.world.other_trolleys(ctx.target_id)
+    near = lambda found, at: [p for _, p in found if math.hypot(p.x - at.x, p.y - at.y) < 0.1]  # noqa: E731
+    assert len(before) == 2 and near(before, beside) and near(before, slot)
+    assert len(after) == 1 and near(after, beside) and not near(after, TROLLEY_AT)
+
+
 def test_release_records_the_delivered_trolley_and_its_slot():
     ctx = _context(State.RELEASE)
     ctx.target_id, ctx.target = 7, TROLLEY_AT

@@ -252,9 +252,9 @@ def test_the_standing_robot_is_level_so_the_panel_is_as_far_as_the_camera_model_
     face_x = twin.trolley_cfg.panel_rear_face_x_m()
     cam_x = twin.camera_model.optical2base[0, 3]
     trolley_x = ROBOT_START[0] + cam_x + 0.8 - face_x
-    obs = twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
+    twin.reset(0, scene_with(trolleys=[(trolley_x, 0.0, 0.0)]))
     for _ in range(40):  # 2 s to settle on wheels and balls
-        obs = twin.step(Command(0.0, 0.0))
+        twin.step(Command(0.0, 0.0))
     truth = twin.truth()
     expected = truth.trolleys[0].pose.x + face_x - (truth.robot.x + cam_x)
     image = twin.render()
