@@ -49,8 +49,11 @@ make_room_near_m: 1.5           # ... and when it is this near the robot, back a
                                 # (a walker who stopped for the robot there waits while the robot waits)
 wait_s: 2.0                     # in wait, before planning again
 # robot front to trolley rear at the staging pose when planning.yaml's (0.8 m) is occupied,
-# tried in this order: someone standing just behind it leaves room nearer or farther on the axis
-staging_fallbacks_m: [0.65, 1.0, 1.2]
+# tried in this order: someone standing just behind it leaves room nearer or farther on the axis.
+# 0.5 m: a person 0.6 m behind the staging pose, their remembered depth within the margin of the
+# 0.65 m pose with a keypoint estimate 7 cm near (occlusion/standing_beside_line_yaw000, d435i);
+# the camera is then 0.54 m from the panel, beyond dock_refresh_min_m, the fit region in view
+staging_fallbacks_m: [0.65, 0.5, 1.0, 1.2]
 # a staging pose from which refine got no rear-plane fit (the trolley hidden, or its front taken
 # for its rear) is not planned again for that trolley: its other end first (unless the panel was
 # seen), then the distances above. Keypoint estimates of one trolley from afar scatter by up to

@@ -339,6 +339,31 @@ def test_a_tracked_trolley_on_the_staging_poses_is_looked_at_once_before_the_pla
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(want))
 
 
+def test_someone_standing_behind_the_nearer_staging_poses_leaves_room_nearer_still():
+    # occlusion/standing_beside_line_yaw000 (d435i): a person 0.45 m off the axis about 0.6 m
+    # behind the staging pose, their remembered depth (each seen point with the body behind it)
+    # within the margin of the 0.8 m and the 0.65 m poses' footprints with the keypoint estimate
+    # 7 cm near; the farther distances are nearer the person still. The robot waited at its start
+    # until it gave the trolley up; from 0.5 m it docks.
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    d65 = ctx.cfg.staging_fallbacks_m[0]
+    # the remembered body (points seen, and each one body_depth_m on along its ray) reaches to
+    # 10 cm behind the 0.65 m pose's footprint, within its margin and the distance field's cell
+    behind = ctx.dock.staging_pose(TROLLEY_AT, d65).compose(Pose2(-ROBOT.base.length_m / 2 - 0.10, 0.0, 0.0))
+    person = np.array([behind.compose(Pose2(0.0, y, 0.0)).as_array()[:2] for y in np.linspace(-0.15, 0.15, 7)])
+    odom = ctx.world.start.inverse()
+    for dt in np.arange(0.0, 1.0, 0.1):
+        ctx.world.memory.add(dt, odom.transform_points(person), odom.compose(START))
+    planner = ctx.planner(ctx.world.planning_map(ctx.target_id, False, None))
+    taken = [PLANNING.staging_distance_m, *(d for d in ctx.cfg.staging_fallbacks_m if d >= d65)]
+    assert not any(planner.is_free(ctx.dock.staging_pose(TROLLEY_AT, d), robot_footprint(ROBOT)) for d in taken), "the premise"
+    nearer = [d for d in ctx.cfg.staging_fallbacks_m if d < d65]
+    assert nearer, "a fallback nearer than the first one"
+    assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT, nearer[0]))
+
+
 @pytest.mark.parametrize("found_yaw", [0.03, math.pi - 0.03])
 def test_a_trolley_whose_panel_refine_fitted_keeps_that_end_when_a_search_finds_it_again(found_yaw):
     """Someone beside the line of sight: one fit, then none, so refine stages again from the fit,
