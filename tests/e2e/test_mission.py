@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
@@ -29,6 +31,15 @@ def _scene(start_xy, people=()):
     )
 
 
+def _mission(*args, **kwargs) -> dict:
+    """``run_mission`` in a fresh process, as a suite runs each scenario. OMPL takes its seed only
+    before a process's first plan, so a second mission in one process plans on from where the first
+    left the random stream: in one pytest worker a test's outcome would hang on the tests run before
+    it (the person-in-path mission held alone and ran out of time third in line)."""
+    with ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return pool.submit(run_mission, *args, **kwargs).result()
+
+
 def _within_bars(err: dict) -> None:
     assert abs(err["lateral_m"]) <= 0.02
     assert abs(err["longitudinal_m"]) <= 0.02
@@ -40,7 +51,7 @@ def _events(report) -> list[str]:
 
 
 def test_one_trolley_mission_delivers_with_the_shipped_model(tmp_path):
-    report = run_mission(tmp_path, _scene((1.0, -1.0)), seed=0, max_sim_s=200, progress=False)
+    report = _mission(tmp_path, _scene((1.0, -1.0)), seed=0, max_sim_s=200, progress=False)
     assert report["outcome"] == "done", report["abort_reason"]
     assert report["delivered"] == 1
     assert report["collisions"] == []
@@ -83,7 +94,7 @@ def test_a_trolley_nudged_during_the_approach_and_a_second_s_dropout_after_are_r
     # pushed 1.5 s into the approach, and the camera gives nothing for a second at 15 s, on the
     # approach planned again for where the trolley went
     faults = Faults(nudge=Nudge(after_s=1.5, dx_m=0.3, dy_m=0.5, dyaw_deg=25.0), dropouts=(Dropout(start_s=15.0, duration_s=1.0),))
-    report = run_mission(tmp_path, _scene((-2.0, -1.0)), seed=2, max_sim_s=150, faults=faults, progress=False, stop_event="held")
+    report = _mission(tmp_path, _scene((-2.0, -1.0)), seed=2, max_sim_s=150, faults=faults, progress=False, stop_event="held")
     assert report["faults"][0]["fault"] == "nudge"
     assert report["perception"]["frames_dropped_by_fault"] == 10
     assert [e["to"] for e in report["events"] if e["t"] <= 15.0][-1] == "approach", report["events"]  # the dropout falls on the approach
@@ -101,7 +112,7 @@ def test_a_person_stepping_into_the_path_stops_the_robot_until_the_way_is_clear(
     base = load_scene("default")
     bystander = dataclasses.replace(base.people[0], waypoints_m=((-6.0, 5.0),), speed_m_s=0.0)
     faults = Faults(person=PersonInPath(index=0, after_s=2.0, ahead_m=1.3, hold_s=5.0))
-    report = run_mission(tmp_path, _scene((-2.0, -1.0), people=(bystander,)), seed=3, max_sim_s=150, faults=faults, progress=False, stop_event="held")
+    report = _mission(tmp_path, _scene((-2.0, -1.0), people=(bystander,)), seed=3, max_sim_s=150, faults=faults, progress=False, stop_event="held")
     events = _events(report)
     assert "path_blocked" in events and "wait_over" in events and "held" in events, report["events"]
     assert events.index("path_blocked") < events.index("held")

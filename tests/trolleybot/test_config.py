@@ -172,7 +172,7 @@ def test_mission_values():
 def test_executive_values():
     ex = load_executive()
     assert ex.approach_limits.v_max_m_s == 0.5 and ex.transport_limits.omega_max_rad_s == 0.35
-    assert ex.staging_fallbacks_m == (0.65, 1.0, 1.2)
+    assert ex.staging_fallbacks_m == (0.65, 0.5, 1.0, 1.2)
     assert ex.world.memory.memory_s == 45.0 and ex.world.tracker.yaw_ambiguous_methods == ("umcp", "epnp")
     assert ex.machine.timeouts_s["refine"] == 35.0 and ex.machine.timeouts_s["search"] == 45.0
 
