@@ -1,8 +1,10 @@
 """One perception step per camera frame: detections, trolley poses and depth obstacles.
 
 ``Perception.process`` composes the runtime stages (``detect`` -> ``localise`` ->
-``refine_rear_plane`` where in range) and the depth obstacle points, and returns a ``Percept``
-in base_link. The mission runner in the twin and the perception node on the robot call it alike.
+``refine_rear_plane`` where in range; a keypoint pose of a trolley hidden in part behind
+something nearer becomes a guess, ``occlusion``) and the depth obstacle points, and returns a
+``Percept`` in base_link. The mission runner in the twin and the perception node on the robot
+call it alike.
 """
 
 from __future__ import annotations
@@ -16,8 +18,9 @@ import numpy as np
 from trolleybot.camera_model import PinholeCamera
 from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, Detector, ImageError
-from trolleybot.perception.localise import TrolleyPose, localise
+from trolleybot.perception.localise import TrolleyPose, default_trolley, localise
 from trolleybot.perception.obstacles import ObstacleConfig, depth_obstacles
+from trolleybot.perception.occlusion import KEYPOINT_METHODS, OcclusionConfig, as_a_guess, occluded_share
 from trolleybot.perception.rear_plane import RearPlaneConfig, RearPlaneResult, check_depth, refine_on_cue, refine_rear_plane
 
 # the spread given to a cue (the executive's target estimate): enough that it decides nothing
@@ -60,11 +63,20 @@ class Percept:
 class Perception:
     """The per-frame perception stages for one camera."""
 
-    def __init__(self, detector: Detector, camera: PinholeCamera, rear_plane: RearPlaneConfig = RearPlaneConfig(), obstacles: ObstacleConfig = ObstacleConfig()) -> None:  # noqa: B008
+    def __init__(
+        self,
+        detector: Detector,
+        camera: PinholeCamera,
+        rear_plane: RearPlaneConfig = RearPlaneConfig(),  # noqa: B008
+        obstacles: ObstacleConfig = ObstacleConfig(),  # noqa: B008
+        occlusion: OcclusionConfig = OcclusionConfig(),  # noqa: B008
+    ) -> None:
         self.detector = detector
         self.camera = camera
         self.rear_cfg = rear_plane
         self.obstacle_cfg = obstacles
+        self.occlusion_cfg = occlusion
+        self.trolley = default_trolley()
 
     def process(self, t: float, rgb: np.ndarray, depth: np.ndarray, detect: bool = True, cue: Pose2 | None = None) -> Percept:
         """Perceive one RGB-D frame; ``detect=False`` skips the network (obstacles only).
@@ -105,7 +117,13 @@ class Perception:
                 prior = cue.yaw if cue is not None and math.hypot(p[0].x_m - cue.x, p[0].y_m - cue.y) < CUE_PRIOR_M else None
                 r = refine_rear_plane(depth, d, p[0], self.camera, cfg=self.rear_cfg, prior_yaw=prior)
                 timings["rear_plane"] = timings.get("rear_plane", 0.0) + (time.perf_counter() - t1) * 1e3
-                poses.append(r.pose)
+                pose = r.pose
+                if pose.method in KEYPOINT_METHODS:
+                    t1 = time.perf_counter()
+                    if occluded_share(depth, d.box, pose, self.camera, self.trolley, self.occlusion_cfg) > self.occlusion_cfg.max_share:
+                        pose = as_a_guess(pose, self.occlusion_cfg)  # seen, but hidden in part: not where
+                    timings["occlusion"] = timings.get("occlusion", 0.0) + (time.perf_counter() - t1) * 1e3
+                poses.append(pose)
                 dets.append(d)
                 reasons.append(r)
         cue_fit = None
