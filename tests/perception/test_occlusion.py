@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from fake_detectors import Given  # tests/fake_detectors.py
 
 from trolleybot.behaviour.executive_config import load_executive
 from trolleybot.frames import Pose2
@@ -80,22 +81,13 @@ def test_a_box_without_depth_decides_nothing(twin):
     assert occluded_share(image.depth, det.box, behind, twin.camera_model, load_trolley()) == 0.0
 
 
-class _Given:
-    """A detector that finds what it is given."""
-
-    def __init__(self, found: list[Detection]) -> None:
-        self.found = found
-
-    def detect(self, image, stages=None):
-        return list(self.found)
-
 
 def test_the_pipeline_makes_the_pose_of_a_hidden_trolley_a_guess(twin):
     guess = np.diag(np.diag(as_a_guess(TrolleyPose(0, 0, 0, np.eye(3), "umcp", 6, 0.9)).covariance))
     for person, hidden in ((None, False), (1.3, True)):
         image, det, _ = _view(twin, _scene(person))
         det = dataclasses.replace(det, keypoints=_keypoints(twin), keypoint_conf=np.ones(6))
-        percept = Perception(_Given([det]), twin.camera_model).process(0.0, image.rgb, image.depth)
+        percept = Perception(Given([det]), twin.camera_model).process(0.0, image.rgb, image.depth)
         assert len(percept.poses) == 1 and percept.poses[0].method == "umcp"
         assert np.allclose(percept.poses[0].covariance, guess) == hidden, percept.poses[0].covariance
 

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from fake_detectors import Blind, Given  # tests/fake_detectors.py
 
 from trolleybot.frames import Pose2
 from trolleybot.perception.detector import Detection, ImageError
@@ -219,15 +220,6 @@ def test_a_partial_fit_agreeing_with_the_expected_yaw_is_taken_though_the_keypoi
     assert not far.used, far
 
 
-class _Given:
-    """A detector that finds what it is given."""
-
-    def __init__(self, found: list[Detection]) -> None:
-        self.found = found
-
-    def detect(self, image, stages=None):
-        return list(self.found)
-
 
 def test_the_pipeline_checks_a_detection_of_the_cued_trolley_against_the_cue_s_yaw(twin):
     # the same close view; the network's yaw 45 deg off, the executive's estimate 30 cm aside and
@@ -236,7 +228,7 @@ def test_the_pipeline_checks_a_detection_of_the_cued_trolley_against_the_cue_s_y
     image, det, truth = _view(twin, 0.6, -0.23, -3.0)
     camera_yaw = math.degrees(math.atan2(*twin.camera_model.optical2base[1::-1, 2]))
     det = dataclasses.replace(det, yaw_target="camera", yaw_deg=math.degrees(truth.yaw) - 45.0 - camera_yaw, keypoint_conf=np.ones(6))
-    perception = Perception(_Given([det]), twin.camera_model)
+    perception = Perception(Given([det]), twin.camera_model)
     near = Pose2(truth.x + 0.05, truth.y + 0.3, truth.yaw + math.radians(10.0))
     far = Pose2(truth.x, truth.y + 0.8, truth.yaw)
     without, cued, other = (perception.process(0.0, image.rgb, image.depth, cue=c).rear_plane[0] for c in (None, near, far))
@@ -245,12 +237,6 @@ def test_the_pipeline_checks_a_detection_of_the_cued_trolley_against_the_cue_s_y
     assert _yaw_error_deg(cued.pose, truth) < 1.0
     assert not other.used, other
 
-
-class _Blind:
-    """A detector that finds nothing: the network with the handle and wheels out of view."""
-
-    def detect(self, image, stages=None):
-        return []
 
 
 def test_close_in_the_panel_is_fitted_where_the_cue_puts_it_with_no_detection(twin):
@@ -264,7 +250,7 @@ def test_close_in_the_panel_is_fitted_where_the_cue_puts_it_with_no_detection(tw
     p = result.pose
     assert math.hypot(p.x_m - truth.x, p.y_m - truth.y) < 0.02
     assert abs(math.degrees(math.atan2(math.sin(p.yaw_rad - truth.yaw), math.cos(p.yaw_rad - truth.yaw)))) < 1.0
-    perception = Perception(_Blind(), twin.camera_model)
+    perception = Perception(Blind(), twin.camera_model)
     seen = perception.process(0.0, image.rgb, image.depth, cue=cue)
     assert seen.poses == () and seen.cue_fit is not None and seen.cue_fit.pose.method == "rear_plane_cue"
     assert math.hypot(seen.cue_fit.pose.x_m - truth.x, seen.cue_fit.pose.y_m - truth.y) < 0.02
