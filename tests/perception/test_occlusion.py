@@ -120,3 +120,16 @@ def test_a_bad_occlusion_config_is_refused():
         OcclusionConfig(max_share=1.5)
     with pytest.raises(ValueError, match="margin_m"):
         OcclusionConfig(margin_m=float("nan"))
+
+
+def test_a_track_started_by_guesses_takes_the_first_clear_view():
+    # a trolley first seen only while hidden: its track starts at the guesses, 1 m off, and the
+    # first clear sighting puts it where that sighting says
+    tracker = Tracker(load_executive().world.tracker)
+    clear = TrolleyPose(5.0, 0.0, 0.0, np.diag([0.3**2, 0.3**2, math.radians(5.0) ** 2]), "umcp", 6, 0.9)
+    hidden = as_a_guess(dataclasses.replace(clear, x_m=6.0), OcclusionConfig())
+    for k in range(5):
+        tracker.update(0.1 * k, [hidden], Pose2(0.0, 0.0, 0.0))
+    tracker.update(0.5, [clear], Pose2(0.0, 0.0, 0.0))
+    (track,) = tracker.confirmed()
+    assert abs(track.mean[0] - 5.0) < 0.02 and track.last_t == pytest.approx(0.5)
