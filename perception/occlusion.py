@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from trolleybot.camera_model import PinholeCamera
+from trolleybot.frames import Pose2
 from trolleybot.perception.localise import TrolleyPose
 from trolleybot.settings import TrolleyConfig
 
@@ -75,11 +76,10 @@ def occluded_share(depth: np.ndarray, box: np.ndarray, pose: TrolleyPose, camera
     """
     # the nearest any part of the trolley can be: the least optical depth of its box's corners
     L, W = trolley.length_m / 2, trolley.width_m / 2
-    c, s = math.cos(pose.yaw_rad), math.sin(pose.yaw_rad)
-    corners = np.array([[pose.x_m + c * dx - s * dy, pose.y_m + s * dx + c * dy, z] for dx in (-L, L) for dy in (-W, W) for z in (0.0, trolley.height_m)])
+    xy = Pose2(pose.x_m, pose.y_m, pose.yaw_rad).transform_points(np.array([[-L, -W], [-L, W], [L, -W], [L, W]]))
+    corners = np.vstack([np.column_stack((xy, np.full(4, z))) for z in (0.0, trolley.height_m)])
     T = camera.base2optical
-    z_corners = corners @ T[2, :3] + T[2, 3]
-    nearest = float(z_corners.min())
+    nearest = float((corners @ T[2, :3] + T[2, 3]).min())
     if nearest <= 0.0:
         return 0.0
     h, w = depth.shape
@@ -94,8 +94,7 @@ def occluded_share(depth: np.ndarray, box: np.ndarray, pose: TrolleyPose, camera
     if int(good.sum()) < cfg.min_samples:
         return 0.0
     z, rows, cols = z[good], rows[good], cols[good]
-    K = camera.K
-    opt = np.column_stack(((cols - K[0, 2]) / K[0, 0] * z, (rows - K[1, 2]) / K[1, 1] * z, z))
+    opt = camera.rays(np.column_stack((cols, rows))) * z[:, None]
     height = opt @ camera.optical2base[2, :3] + camera.optical2base[2, 3]
     front = (z < nearest - cfg.margin_m - cfg.margin_per_m * nearest) & (height > cfg.min_height_m)
     return float(front.sum()) / float(len(z))

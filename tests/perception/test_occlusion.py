@@ -81,7 +81,6 @@ def test_a_box_without_depth_decides_nothing(twin):
     assert occluded_share(image.depth, det.box, behind, twin.camera_model, load_trolley()) == 0.0
 
 
-
 def test_the_pipeline_makes_the_pose_of_a_hidden_trolley_a_guess(twin):
     guess = np.diag(np.diag(as_a_guess(TrolleyPose(0, 0, 0, np.eye(3), "umcp", 6, 0.9)).covariance))
     for person, hidden in ((None, False), (1.3, True)):

@@ -220,7 +220,6 @@ def test_a_partial_fit_agreeing_with_the_expected_yaw_is_taken_though_the_keypoi
     assert not far.used, far
 
 
-
 def test_the_pipeline_checks_a_detection_of_the_cued_trolley_against_the_cue_s_yaw(twin):
     # the same close view; the network's yaw 45 deg off, the executive's estimate 30 cm aside and
     # 10 deg off: the fit is taken with the cue, refused without, and a cue 0.8 m away is of
@@ -236,7 +235,6 @@ def test_the_pipeline_checks_a_detection_of_the_cued_trolley_against_the_cue_s_y
     assert cued.used, cued.reason
     assert _yaw_error_deg(cued.pose, truth) < 1.0
     assert not other.used, other
-
 
 
 def test_close_in_the_panel_is_fitted_where_the_cue_puts_it_with_no_detection(twin):
