@@ -143,14 +143,14 @@ class TrolleyDock:
         feasible = abs(bar[1]) <= self.cfg.grasp_lateral_max_m and m.reach_range_m[0] <= reach <= m.reach_range_m[1]
         return GraspReach(float(bar[0]), float(bar[1]), float(reach), self.trolley_cfg.grasp_feature_m[2], bool(feasible))
 
-    def way_blocked(self, pose: Pose2, target: Pose2, points: np.ndarray, world: WorldModel, held_at: Pose2 | None, also: tuple[Pose2, ...] = ()) -> str:
-        """Why the straight drive from ``pose`` to the dock pose of ``target`` is not clear of
-        ``points`` (map; points on the map and on the trolleys are dropped: people, mostly), or
-        "" when it is. ``also``: more poses of trolleys whose points to drop (the target where
-        it was last seen, when that is not where ``target`` puts it)."""
+    def way_hit(self, pose: Pose2, target: Pose2, points: np.ndarray, world: WorldModel, held_at: Pose2 | None, also: tuple[Pose2, ...] = ()) -> np.ndarray | None:
+        """The point ``(2,)`` (map) of ``points`` (map; those on the map and on the trolleys are
+        dropped: people, mostly) that blocks the straight drive from ``pose`` to the dock pose of
+        ``target`` (the nearest on the first blocked pose of it), or None when the way is clear.
+        ``also``: more poses of trolleys whose points to drop (the target where it was last
+        seen, when that is not where ``target`` puts it)."""
         goal = self.dock_pose(target)
         _, rects = world.trolley_obstacles(None, True, held_at)
         pts = points[world.static_map.clearance(points) > self.cfg.world.map_explained_m] if len(points) else points
         pts = world.unexplained(pts, rects + [target, *also], held_at)
-        hit = self.checker.sweep_hit(pts, line_to(pose, goal), self.cfg.dock_margin_m, held_at is not None)
-        return "" if hit is None else f"depth points at ({hit[0]:.2f}, {hit[1]:.2f}) m on the way to the dock pose"
+        return self.checker.sweep_hit(pts, line_to(pose, goal), self.cfg.dock_margin_m, held_at is not None)

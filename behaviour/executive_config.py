@@ -85,6 +85,8 @@ class ExecutiveConfig:
     look_aligned_deg: float = quantity("deg", gt=0)  # facing the blocker within this: done turning
     dock_margin_m: float = quantity("m", ge=0)  # staging -> dock drive clear of depth points by this
     dock_way_wait_s: float = quantity("s", ge=0)  # that drive blocked: wait this long, then plan again
+    dock_way_still_s: float = quantity("s", ge=0)  # ... or this long, when what blocks it stands still (waiting for the robot)
+    dock_way_still_m: float = quantity("m", ge=0)  # standing still: its nearest point on the way moves less than this
     make_room_m: float = quantity("m", ge=0)  # after that wait, back up this far; also the step away from a trolley estimate over the robot
     look_turn_s: float = quantity("s", ge=0)  # no path: turn this long at most to face the blocker
     make_room_near_m: float = quantity("m", ge=0)  # no path, the blocker this near the robot: then back away from it make_room_m

@@ -7,8 +7,11 @@ event; ``MissionMachine.handle(t, event)`` returns the next state, applying the 
 - target moved (approach; refine that sees no rear panel): plan again to a new staging pose, up
   to ``max_replans`` times, then give the trolley up; an estimate that turned (the trolley's
   position where it was planned for, its yaw from afar settling) plans again uncounted;
-- path blocked (approach, transport, and the straight way from staging to dock): wait, then plan again, up to ``max_replans`` times; then
+- path blocked (approach, transport): wait, then plan again, up to ``max_replans`` times; then
   give the trolley up (approach) or abort (transport: the held trolley cannot be left anywhere);
+- the straight way from staging to dock blocked (someone stands on it): wait (making room), then
+  plan again, up to ``max_dock_way_waits`` times, counted apart from the approach's replans (the
+  approach's troubles are not the dock's); then give the trolley up;
 - nothing found by a full turn, but something stood in the view: search from aside
   (``view_blocked``) before concluding that no trolley is left;
 - dock out of tolerance or grasp refused: back off to the staging pose and refine again, up to
@@ -53,6 +56,7 @@ class MachineConfig:
     max_dock_retries: int = 2
     max_searches: int = 3  # per trolley, before it is given up
     max_replans: int = 5  # per leg (approach or transport)
+    max_dock_way_waits: int = 5  # per trolley: waits for the way from staging to dock pose to clear
     timeouts_s: dict[str, float] = field(
         default_factory=lambda: {
             "observe": 10.0,
@@ -135,6 +139,7 @@ class MissionMachine:
     dock_retries: int = 0
     searches: int = 0
     replans: int = 0
+    dock_way_waits: int = 0
     carrying: bool = False  # a trolley is held (transport leg) or being released
     abort_reason: str = ""
     given_up: int = 0
@@ -185,6 +190,11 @@ class MissionMachine:
             self.replans += 1
             if self.replans > self.cfg.max_replans:
                 return self._give_up(t, event, f"target kept moving: {self.cfg.max_replans} replans used")
+        if event == "wait_over" and s == State.WAIT and self._waited_for_the_dock_way():
+            self.dock_way_waits += 1
+            if self.dock_way_waits > self.cfg.max_dock_way_waits:
+                return self._give_up(t, event, f"the way to the dock pose still blocked after {self.cfg.max_dock_way_waits} waits")
+            return self._go(t, State.PLAN, event, "replan the approach")
         if event == "wait_over" and s == State.WAIT:
             self.replans += 1
             if self.replans > self.cfg.max_replans:
@@ -203,15 +213,20 @@ class MissionMachine:
         if event == "trolley_found":
             self.searches = 0
             self.dock_retries = 0
-            self.replans = 0
+            self.replans = self.dock_way_waits = 0
         if event == "planned" and self.carrying:
             target = State.TRANSPORT
         return self._go(t, target, event, detail)
 
+    def _waited_for_the_dock_way(self) -> bool:
+        """Whether the wait now ending began on the way from staging to dock pose blocked."""
+        last = self.events[-1] if self.events else None
+        return last is not None and last.event == "path_blocked" and last.source in (State.REFINE, State.DOCK)
+
     def _give_up(self, t: float, event: str, detail: str) -> State:
         """Leave this trolley: back off if near it, else look for the next one."""
         self.given_up += 1
-        self.dock_retries = self.searches = self.replans = 0
+        self.dock_retries = self.searches = self.replans = self.dock_way_waits = 0
         if self.carrying:
             return self.abort(t, f"lost the held trolley: {detail}")
         return self._go(t, State.OBSERVE, event, f"trolley given up: {detail}")

@@ -42,6 +42,11 @@ look_gain_per_s: 1.5            # turning to look: turn rate per rad of heading 
 look_aligned_deg: 10.0          # facing it within this: done turning
 dock_margin_m: 0.05             # the straight drive from staging to dock pose keeps this clear of depth points
 dock_way_wait_s: 8.0            # someone on that drive: stand and wait this long before planning again
+dock_way_still_s: 3.0           # ... or this long when they stand still there: most likely waiting for the robot
+                                # (walkers yield to it); a person crossing clears the way in 1-2 s, and the trail
+                                # they leave in the obstacle memory (planning.yaml passing_s, 2 s) stands still too
+dock_way_still_m: 0.15          # standing still: their nearest point on the way moves less than this (d435i noise
+                                # at 1-2 m is ~1 cm; a walker at 0.5 m/s covers it in 0.3 s)
 make_room_m: 1.0                # then back up this far (they may be waiting for the robot) before waiting;
                                 # also the straight step away from a trolley estimate whose box takes in the robot
 look_turn_s: 8.0                # no path: turn this long at most to face what blocks the goal
@@ -199,4 +204,5 @@ machine:
   max_dock_retries: 2
   max_searches: 3               # per trolley, before it is given up
   max_replans: 5                # per leg (approach or transport)
+  max_dock_way_waits: 5         # per trolley: someone standing on the way from staging to dock pose, made room for
   timeouts_s: {observe: 30.0, plan: 5.0, approach: 120.0, refine: 35.0, dock: 40.0, grasp: 20.0, transport: 180.0, release: 20.0, back_off: 20.0, search: 45.0, wait: 30.0}

@@ -34,8 +34,11 @@ class SweepChecker:
         return held_trolley_points(pts, pose, self.held_x_m, self.trolley, margin_m)
 
     def sweep_hit(self, pts: np.ndarray, poses: np.ndarray, margin_m: float, carrying: bool) -> np.ndarray | None:
-        """The first of the points ``(N, 2)`` inside the footprint (with the held trolley when
-        ``carrying``) grown by ``margin_m`` at any of ``poses (K, 3)``; None if all are clear."""
+        """Of the points ``(N, 2)`` inside the footprint (with the held trolley when ``carrying``)
+        grown by ``margin_m`` at the first of ``poses (K, 3)`` where any are, the one nearest that
+        pose; None if all are clear. The nearest, not the first in ``pts``' order: the point then
+        stands still while what it belongs to does (the dock's wait tells a person standing in
+        the way from one passing by it)."""
         b = self.robot.base
         x_lo, x_hi, hw = -b.length_m / 2 - margin_m, b.length_m / 2 + margin_m, b.width_m / 2 + margin_m
         if carrying:
@@ -46,7 +49,8 @@ class SweepChecker:
         for x, y, yaw in poses:
             inside = points_in_box(Pose2(float(x), float(y), float(yaw)).inverse().transform_points(pts), x_lo, x_hi, hw)
             if np.any(inside):
-                return pts[np.argmax(inside)]
+                hits = pts[inside]
+                return hits[np.argmin(np.hypot(hits[:, 0] - x, hits[:, 1] - y))]
         return None
 
     def path_ahead_hit(self, pts: np.ndarray, pose: Pose2, trajectory: Trajectory, t_rel_s: float, lookahead_m: float, margin_m: float, carrying: bool) -> np.ndarray | None:

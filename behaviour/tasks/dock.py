@@ -6,24 +6,59 @@ from __future__ import annotations
 
 import math
 
-from trolleybot.behaviour.executive_config import RobotCommand, RobotState
+import numpy as np
+
+from trolleybot.behaviour.executive_config import ExecutiveConfig, RobotCommand, RobotState
 from trolleybot.behaviour.tasks.context import MissionContext, Outcome, Task
 
 
 class WayClock:
-    """How long the way to the dock has been blocked; the clock restarts on a clear check."""
+    """How long the way to the dock has been blocked, and how long what blocks it has stood still.
+
+    Someone crossing the way clears it in a second or two. Someone who stopped for the robot (a
+    walker yields short of it, as people and the twin's walkers do) stands as long as the robot
+    does: waiting ``dock_way_wait_s`` for them made the robot the other half of a standoff that
+    ran a walker scenario out of time (occlusion/walking_along_yaw240 under d435i: three 8 s
+    waits and as many replans). So a blocker whose nearest point on the way stays within
+    ``dock_way_still_m`` for ``dock_way_still_s`` ends the wait then, and the robot makes room
+    (``wait.py``).
+    """
 
     def __init__(self) -> None:
-        self.since_t: float | None = None
+        self.since_t: float | None = None  # s, blocked since
+        self.still_t = 0.0  # s, the blocking point within dock_way_still_m of still_at since
+        self.still_at: np.ndarray | None = None  # (2,) map
 
     def reset(self) -> None:
-        self.since_t = None
+        self.since_t, self.still_at = None, None
 
-    def blocked_for(self, t: float) -> float:
-        """Seconds blocked, this check at ``t`` included."""
+    def update(self, t: float, hit: np.ndarray | None, still_m: float) -> None:
+        """Record the check at ``t`` (s) that found ``hit`` ((2,) map: the point blocking the
+        way, see ``DockPlanner.way_hit``; None: the way is clear)."""
+        if hit is None:
+            self.reset()
+            return
         if self.since_t is None:
             self.since_t = t
-        return t - self.since_t
+        if self.still_at is None or math.hypot(hit[0] - self.still_at[0], hit[1] - self.still_at[1]) > still_m:
+            self.still_at, self.still_t = np.array(hit, dtype=float), t
+
+    @property
+    def blocked(self) -> bool:
+        """Whether the last check found the way blocked."""
+        return self.since_t is not None
+
+    def over(self, t: float, cfg: ExecutiveConfig) -> str:
+        """Why to stop waiting for the way at ``t`` (the detail of a ``path_blocked``), or "" to
+        wait on (or go: the way is clear)."""
+        if not self.blocked:
+            return ""
+        at = f"depth points at ({self.still_at[0]:.2f}, {self.still_at[1]:.2f}) m on the way to the dock pose"
+        if t - self.still_t >= cfg.dock_way_still_s:
+            return f"{at}, standing there {cfg.dock_way_still_s:.0f} s: make room"
+        if t - self.since_t > cfg.dock_way_wait_s:
+            return f"{at} for {cfg.dock_way_wait_s:.0f} s"
+        return ""
 
 
 class Dock(Task):
@@ -49,13 +84,13 @@ class Dock(Task):
             ctx.target = drift.target
         goal = dock.dock_pose(ctx.target)
         if robot.t - world.obstacles_t <= cfg.obstacle_max_age_s and len(world.obstacles_map):
-            why = dock.way_blocked(pose, ctx.target, world.obstacles_map, world, ctx.held_at())
-            if why and self.way.blocked_for(robot.t) > cfg.dock_way_wait_s:
-                return ctx.halt(), ("path_blocked", f"{why} for {cfg.dock_way_wait_s:.0f} s")
+            self.way.update(robot.t, dock.way_hit(pose, ctx.target, world.obstacles_map, world, ctx.held_at()), cfg.dock_way_still_m)
+            why = self.way.over(robot.t, cfg)
             if why:
+                return ctx.halt(), ("path_blocked", why)
+            if self.way.blocked:
                 self.settled_s = 0.0
                 return ctx.halt(), None
-            self.way.reset()
         ctx.controller.dock((goal.x, goal.y, goal.yaw))
         cmd = ctx.controller.step(robot.t, (pose.x, pose.y, pose.yaw), robot.twist)
         still = abs(cmd.v) < cfg.dock_still_m_s and abs(cmd.omega) < cfg.dock_still_rad_s and abs(robot.twist[0]) < cfg.dock_still_m_s

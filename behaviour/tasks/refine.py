@@ -75,9 +75,6 @@ class Refine(Task):
             if turn is not None:
                 return turn, None
             self.phase, self.fit_t0 = RefinePhase.FIT, robot.t
-        # the clock runs from the last fit taken: a panel half hidden (someone beside the line of
-        # sight) gives a fit now and then, and those are worth waiting for
-        t_fit = max(ctx.machine.entered_t, self.fit_t0, dock.fit_t)
         if len(dock.fits) >= cfg.refine_samples:
             ctx.target = dock.fits.estimate(ctx.odometry_m, (pose.x, pose.y)).target  # standing: the average
             ctx.note_panel()
@@ -91,12 +88,16 @@ class Refine(Task):
             if held:
                 return RobotCommand(), event
             return RobotCommand(), ("refined", f"{len(dock.fits)} rear-plane fits, {where}")
+        # someone between the robot and the trolley hides it (a walker stops for the robot
+        # there): that is a blocked way, not a lost trolley; wait, and make room for them to pass
+        # once they stand (checked from the first step: the fits' clock is no measure of it)
+        held, event = self._way_held(ctx, robot)
+        if held:
+            return RobotCommand(), event
+        # the clock runs from the last fit taken: a panel half hidden (someone beside the line of
+        # sight) gives a fit now and then, and those are worth waiting for
+        t_fit = max(ctx.machine.entered_t, self.fit_t0, dock.fit_t)
         if robot.t - t_fit > cfg.refine_restage_s:
-            # someone between the robot and the trolley hides it (a walker stops for the robot
-            # there): that is a blocked way, not a lost trolley; make room for them to pass
-            held, event = self._way_held(ctx, robot)
-            if held:
-                return RobotCommand(), event
             if len(dock.fits):
                 # a few fits, then none (someone stepped in): they place the trolley better than
                 # any keypoint pose, and say which end this is
@@ -133,13 +134,18 @@ class Refine(Task):
 
     def _way_held(self, ctx: MissionContext, robot: RobotState):
         """``(hold, event)``: hold while remembered points block the drive to the dock pose, for
-        ``dock_way_wait_s``; then the event ``path_blocked``. The target's points are those at
+        ``dock_way_wait_s`` or while they stand still ``dock_way_still_s`` (``WayClock``); then
+        the event ``path_blocked``. The target's points are those at
         its estimate and at its last sighting here: with no fit yet, a staging pose planned from
         a keypoint estimate 30-40 cm off leaves the trolley's own points beside the estimate."""
-        why = ctx.dock.way_blocked(ctx.pose, ctx.target, ctx.world.remembered_points(), ctx.world, ctx.held_at(), (ctx.dock.seen_pose,))
-        if not why:
-            self.way.reset()
+        hit = ctx.dock.way_hit(ctx.pose, ctx.target, ctx.world.remembered_points(), ctx.world, ctx.held_at(), (ctx.dock.seen_pose,))
+        was_blocked = self.way.blocked
+        self.way.update(robot.t, hit, ctx.cfg.dock_way_still_m)
+        if not self.way.blocked:
+            if was_blocked:
+                self.fit_t0 = robot.t  # clear again: the fits' clock starts afresh (whoever stood there hid the panel)
             return False, None
-        if self.way.blocked_for(robot.t) > ctx.cfg.dock_way_wait_s:
-            return True, ("path_blocked", f"{why} for {ctx.cfg.dock_way_wait_s:.0f} s")
+        why = self.way.over(robot.t, ctx.cfg)
+        if why:
+            return True, ("path_blocked", why)
         return True, None  # someone passing, most likely: wait here for the way to clear

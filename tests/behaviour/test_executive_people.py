@@ -59,19 +59,19 @@ def test_without_anyone_in_the_way_the_configured_staging_distance_is_used():
 def test_the_straight_drive_to_the_dock_pose_is_checked_against_remembered_people():
     ex = _executive()
     at = staging_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
-    assert _way(ex, at, ex.ctx.world.remembered_points()) == ""
+    assert _way(ex, at, ex.ctx.world.remembered_points()) is None
     dock = dock_pose(TROLLEY_AT, ROBOT, TROLLEY, PLANNING)
     _see_person(ex, (at.x + dock.x) / 2, 0.25)  # beside the way, overlapping the robot's side
-    why = _way(ex, at, ex.ctx.world.remembered_points())
-    assert "on the way to the dock pose" in why
+    hit = _way(ex, at, ex.ctx.world.remembered_points())
+    assert hit is not None and abs(hit[0] - (at.x + dock.x) / 2) < 0.3 and hit[1] > 0.0
     # the trolley's own depth points (its rear panel, just ahead of the dock pose) block nothing
     ex2 = _executive()
     panel = np.array([[-TROLLEY.length_m / 2, y] for y in np.linspace(-0.25, 0.25, 8)])
-    assert _way(ex2, at, panel) == ""
+    assert _way(ex2, at, panel) is None
 
 
-def _way(ex: MissionExecutive, at: Pose2, points: np.ndarray) -> str:
-    return ex.ctx.dock.way_blocked(at, TROLLEY_AT, points, ex.ctx.world, None)
+def _way(ex: MissionExecutive, at: Pose2, points: np.ndarray) -> np.ndarray | None:
+    return ex.ctx.dock.way_hit(at, TROLLEY_AT, points, ex.ctx.world, None)
 
 
 def _robot(t: float, odom: Pose2, twist: tuple[float, float] = (0.0, 0.0)) -> RobotState:

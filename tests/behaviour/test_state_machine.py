@@ -75,6 +75,26 @@ def test_an_approach_that_stays_blocked_gives_the_trolley_up():
     assert m.given_up == 1 and "path still blocked after 2 replans" in m.events[-1].detail
 
 
+def test_waits_for_the_way_to_the_dock_are_counted_apart_from_the_approach_s_replans():
+    """A walker crossing the approach used up its replans; a person standing on the way from
+    staging to dock pose is a trouble of its own, with its own budget."""
+    m = MissionMachine(MachineConfig(max_replans=1, max_dock_way_waits=2))
+    t = _run(m, HAPPY[:2])
+    m.handle(t + 1, "path_blocked")
+    assert m.handle(t + 2, "wait_over") == State.PLAN and m.replans == 1  # the approach's one replan
+    t = _run(m, [("planned", State.APPROACH), ("arrived", State.REFINE)], t + 2)
+    for k, blocked_in in enumerate((State.REFINE, State.DOCK)):
+        if blocked_in == State.DOCK:
+            t = _run(m, [("refined", State.DOCK)], t)
+        assert m.handle(t + 1, "path_blocked") == State.WAIT
+        assert m.handle(t + 2, "wait_over") == State.PLAN and m.dock_way_waits == k + 1 and m.replans == 1
+        t = _run(m, [("planned", State.APPROACH), ("arrived", State.REFINE)], t + 2)
+    m.handle(t + 1, "path_blocked")
+    assert m.handle(t + 2, "wait_over") == State.OBSERVE
+    assert m.given_up == 1 and "the way to the dock pose still blocked after 2 waits" in m.events[-1].detail
+    assert m.handle(t + 3, "trolley_found") == State.PLAN and m.dock_way_waits == 0 == m.replans
+
+
 def test_a_transport_that_stays_blocked_aborts():
     m = MissionMachine(MachineConfig(max_replans=1))
     _run(m, HAPPY[:7])

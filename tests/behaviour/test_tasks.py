@@ -686,8 +686,8 @@ def test_refine_staged_off_a_keypoint_estimate_40_cm_out_stages_again_from_the_s
     for dt in np.arange(0.0, 1.0, 0.1):
         ctx.world.memory.add(robot.t - 1.0 + dt, odom.transform_points(points), odom.compose(ctx.pose))
     remembered = ctx.world.remembered_points()
-    assert ctx.dock.way_blocked(ctx.pose, ctx.target, remembered, ctx.world, None), "the premise: the estimate alone leaves the trolley's points in the way"
-    assert ctx.dock.way_blocked(ctx.pose, ctx.target, remembered, ctx.world, None, (truth,)) == ""
+    assert ctx.dock.way_hit(ctx.pose, ctx.target, remembered, ctx.world, None) is not None, "the premise: the estimate alone leaves the trolley's points in the way"
+    assert ctx.dock.way_hit(ctx.pose, ctx.target, remembered, ctx.world, None, (truth,)) is None
     ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, truth, used=False, reason="the panel's edges were not both seen"), [0], ctx.pose, ctx.target, ctx.odometry_m)
     ctx.machine.entered_t = robot.t
     ctx.dock.seen_t = robot.t + ctx.cfg.refine_restage_s  # still in view when the clock runs out
@@ -720,6 +720,135 @@ def test_dock_settled_out_of_tolerance_asks_for_a_retry():
     events = robot.run(Dock(), 100)
     assert [e[1] for e in events] == ["dock_out_of_tolerance"] and ctx.retry
     assert "+30.0 mm across" in events[0][2]
+
+
+def _person(x: float, y: float, rng: np.random.Generator | None = None) -> np.ndarray:
+    """Depth points (map) of a person at ``(x, y)``: a ring of 0.2 m radius (+- 2 cm of noise with ``rng``)."""
+    a = np.linspace(0.0, 2 * math.pi, 24, endpoint=False)
+    pts = np.c_[x + 0.2 * np.cos(a), y + 0.2 * np.sin(a)]
+    return pts if rng is None else pts + rng.normal(0.0, 0.02, pts.shape)
+
+
+def _dock_beside(person_at, seconds: float) -> tuple[list[tuple[float, str, str]], float, MissionContext, _Robot]:
+    """Dock from the staging pose of ``TROLLEY_AT`` while depth sees a person at ``person_at(t)``
+    (map, or None: no one) each period, for up to ``seconds``; the events, the start time, the
+    context and the robot."""
+    ctx = _context(State.DOCK)
+    ctx.target = TROLLEY_AT
+    robot = _Robot(ctx, ctx.dock.staging_pose(TROLLEY_AT), t=20.0)
+    t0, task = robot.t, Dock()
+    task.enter(ctx, robot.state())
+    for _ in range(int(seconds / DT)):
+        at = person_at(robot.t - t0)
+        ctx.world.obstacles_map, ctx.world.obstacles_t = (np.zeros((0, 2)) if at is None else at), robot.t
+        cmd, event = task.step(ctx, robot.state())
+        if event is not None:
+            return [(robot.t, *event)], t0, ctx, robot
+        robot.apply(cmd)
+    return [], t0, ctx, robot
+
+
+def test_someone_standing_still_on_the_way_to_the_dock_ends_the_wait_after_the_still_time_not_the_full_wait():
+    """A walker who stopped for the robot (occlusion/walking_along, d435i) stands as long as the
+    robot does: the dock ends its wait after ``dock_way_still_s`` and the robot makes room, rather
+    than after ``dock_way_wait_s``. Their depth points jitter by centimetres; that is standing."""
+    staging, dock = (p := _context()).dock.staging_pose(TROLLEY_AT), p.dock.dock_pose(TROLLEY_AT)
+    mid = ((staging.x + dock.x) / 2, (staging.y + dock.y) / 2)
+    rng = np.random.default_rng(3)
+    events, t0, ctx, _ = _dock_beside(lambda t: _person(*mid, rng), 12.0)
+    assert ctx.cfg.dock_way_still_s + 1.0 < ctx.cfg.dock_way_wait_s  # the premise: the two differ
+    assert [e[1] for e in events] == ["path_blocked"] and "standing there" in events[0][2], events
+    assert ctx.cfg.dock_way_still_s - DT <= events[0][0] - t0 <= ctx.cfg.dock_way_still_s + 3 * DT
+
+
+def test_someone_crossing_the_way_to_the_dock_is_waited_for_and_the_dock_goes_on():
+    staging = _context().dock.staging_pose(TROLLEY_AT)
+    across = staging.compose(Pose2(0.6, 0.0, 0.0))  # 0.6 m ahead of the robot, on the way
+    speed = 0.5  # m/s: a slow walker, crossing from 1.2 m to one side to 1.2 m to the other
+    seen: list[bool] = []
+
+    def walker(t: float) -> np.ndarray | None:
+        side = -1.2 + speed * t
+        if side > 1.2:
+            return None
+        seen.append(True)
+        return _person(*across.compose(Pose2(0.0, side, 0.0)).as_array()[:2])
+
+    events, _, ctx, robot = _dock_beside(walker, 25.0)
+    assert [e[1] for e in events] == ["docked"], events
+    assert len(seen) * DT > 4.0  # the premise: they were there, in view and in the way, for a while
+
+
+def test_refined_with_someone_standing_still_on_the_way_refine_ends_its_hold_after_the_still_time():
+    """The same in refine, whose check reads the obstacle memory: the fits are in, a person
+    stands on the way (seen every frame, points jittering); ``path_blocked`` after
+    ``dock_way_still_s``."""
+    ctx, robot = _at_staging()
+    task = Refine()
+    task.enter(ctx, robot.state())
+    for _ in range(ctx.cfg.refine_samples):
+        ctx.dock.take_fits(robot.t, _fit_percept(ctx, robot.t, TROLLEY_AT), [0], ctx.pose, ctx.target, ctx.odometry_m)
+    mid = ctx.pose.compose(Pose2(0.6, 0.0, 0.0))
+    rng, odom, t0, events = np.random.default_rng(5), ctx.world.start.inverse(), robot.t, []
+    for _ in range(int(ctx.cfg.dock_way_wait_s / DT)):
+        ctx.world.memory.add(robot.t, odom.transform_points(_person(mid.x, mid.y, rng)), odom.compose(ctx.pose))
+        events = robot.run(task, 1, enter=False)
+        if events:
+            break
+    assert [e[1] for e in events] == ["path_blocked"] and "standing there" in events[0][2], events
+    assert ctx.cfg.dock_way_still_s - DT <= events[0][0] - t0 <= ctx.cfg.dock_way_still_s + 3 * DT
+
+
+def _refine_with_someone_on_the_way(leaves_after_s: float) -> tuple[list[tuple[float, str, str]], float, MissionContext]:
+    """Refine at the staging pose, no fit coming, while a person stands on the way to the dock
+    pose (seen every frame, points jittering) until ``leaves_after_s`` s, when the camera sees
+    past where they stood; the target stays in view. The events, the start time, the context."""
+    ctx, robot = _at_staging()
+    task = Refine()
+    task.enter(ctx, robot.state())
+    ctx.machine.entered_t = robot.t
+    mid, odom = ctx.pose.compose(Pose2(0.6, 0.0, 0.0)), ctx.world.start.inverse()
+    rng, t0, events = np.random.default_rng(7), robot.t, []
+    for _ in range(int(2 * ctx.cfg.dock_way_wait_s / DT)):
+        ctx.dock.seen_t = robot.t
+        if robot.t - t0 < leaves_after_s:
+            ctx.world.memory.add(robot.t, odom.transform_points(_person(mid.x, mid.y, rng)), odom.compose(ctx.pose))
+        else:
+            ctx.world.memory.forget_near(odom.transform_points(np.array([[mid.x, mid.y]]))[0], 0.6)
+        events = robot.run(task, 1, enter=False)
+        if events:
+            break
+    return events, t0, ctx
+
+
+def test_refine_with_someone_standing_on_the_way_before_any_fit_makes_room_after_the_still_time():
+    """A walker who stopped for the robot between it and the trolley hides the panel from the
+    first frame at the staging pose: that is the blocked way, not a trolley whose panel cannot
+    be fitted from here. ``path_blocked`` after ``dock_way_still_s``, though the fits' clock
+    (``refine_restage_s``) would have run out first."""
+    events, t0, ctx = _refine_with_someone_on_the_way(math.inf)
+    assert [e[1] for e in events] == ["path_blocked"] and "standing there" in events[0][2], events
+    assert ctx.cfg.dock_way_still_s - DT <= events[0][0] - t0 <= ctx.cfg.dock_way_still_s + 3 * DT
+
+
+def test_once_someone_on_the_way_walks_on_the_fits_clock_starts_afresh():
+    leaves = 0.6 * _context().cfg.dock_way_still_s
+    events, t0, ctx = _refine_with_someone_on_the_way(leaves)
+    assert [e[1] for e in events] == ["target_moved"] and "no rear-plane fit from here" in events[0][2], events
+    assert events[0][0] - t0 >= leaves + ctx.cfg.refine_restage_s - DT  # not refine_restage_s after arriving
+
+
+def test_a_blocker_that_moves_about_on_the_way_is_waited_for_the_full_wait():
+    """Something on the way that keeps moving (people milling about) is not standing for the
+    robot: the full ``dock_way_wait_s``, then ``path_blocked``."""
+    staging = _context().dock.staging_pose(TROLLEY_AT)
+
+    def milling(t: float) -> np.ndarray:
+        return _person(*staging.compose(Pose2(0.6, 0.15 * math.sin(2.0 * t) * 2, 0.0)).as_array()[:2])
+
+    events, t0, ctx, _ = _dock_beside(milling, 15.0)
+    assert [e[1] for e in events] == ["path_blocked"] and "standing there" not in events[0][2], events
+    assert ctx.cfg.dock_way_wait_s <= events[0][0] - t0 <= ctx.cfg.dock_way_wait_s + 3 * DT
 
 
 # -- grasp and back off ------------------------------------------------------------------------
