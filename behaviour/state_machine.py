@@ -7,8 +7,11 @@ event; ``MissionMachine.handle(t, event)`` returns the next state, applying the 
 - target moved (approach; refine that sees no rear panel): plan again to a new staging pose, up
   to ``max_replans`` times, then give the trolley up; an estimate that turned (the trolley's
   position where it was planned for, its yaw from afar settling) plans again uncounted;
-- path blocked (approach, transport): wait, then plan again, up to ``max_replans`` times; then
-  give the trolley up (approach) or abort (transport: the held trolley cannot be left anywhere);
+- path blocked (approach, transport): wait, then plan again, up to ``max_replans`` times, counted
+  apart from the target's moves (``waits``: people milling about a trolley block the way again
+  and again while the trolley stands still, and five such waits used to leave no replan for the
+  move that refine's first view of the trolley makes); then give the trolley up (approach) or
+  abort (transport: the held trolley cannot be left anywhere);
 - the straight way from staging to dock blocked (someone stands on it): wait (making room), then
   plan again, up to ``max_dock_way_waits`` times, counted apart from the approach's replans (the
   approach's troubles are not the dock's); then give the trolley up;
@@ -55,7 +58,7 @@ class MachineConfig:
 
     max_dock_retries: int = 2
     max_searches: int = 3  # per trolley, before it is given up
-    max_replans: int = 5  # per leg (approach or transport)
+    max_replans: int = 5  # per leg (approach or transport): the target's moves, and apart from them, waits for a blocked path
     max_dock_way_waits: int = 5  # per trolley: waits for the way from staging to dock pose to clear
     timeouts_s: dict[str, float] = field(
         default_factory=lambda: {
@@ -138,7 +141,8 @@ class MissionMachine:
     events: list[Event] = field(default_factory=list)
     dock_retries: int = 0
     searches: int = 0
-    replans: int = 0
+    replans: int = 0  # plans again because the target moved
+    waits: int = 0  # plans again after a wait for a blocked path (approach or transport)
     dock_way_waits: int = 0
     carrying: bool = False  # a trolley is held (transport leg) or being released
     abort_reason: str = ""
@@ -196,8 +200,8 @@ class MissionMachine:
                 return self._give_up(t, event, f"the way to the dock pose still blocked after {self.cfg.max_dock_way_waits} waits")
             return self._go(t, State.PLAN, event, "replan the approach")
         if event == "wait_over" and s == State.WAIT:
-            self.replans += 1
-            if self.replans > self.cfg.max_replans:
+            self.waits += 1
+            if self.waits > self.cfg.max_replans:
                 if not self.carrying:  # the way to this trolley stays blocked: try the next one
                     return self._give_up(t, event, f"path still blocked after {self.cfg.max_replans} replans")
                 return self.abort(t, f"path still blocked after {self.cfg.max_replans} replans")
@@ -207,13 +211,13 @@ class MissionMachine:
         target = TABLE[(s, event)]
         if event == "held":
             self.carrying = True
-            self.replans = 0
+            self.replans = self.waits = 0
         if event == "released":
             self.carrying = False
         if event == "trolley_found":
             self.searches = 0
             self.dock_retries = 0
-            self.replans = self.dock_way_waits = 0
+            self.replans = self.waits = self.dock_way_waits = 0
         if event == "planned" and self.carrying:
             target = State.TRANSPORT
         return self._go(t, target, event, detail)
@@ -226,7 +230,7 @@ class MissionMachine:
     def _give_up(self, t: float, event: str, detail: str) -> State:
         """Leave this trolley: back off if near it, else look for the next one."""
         self.given_up += 1
-        self.dock_retries = self.searches = self.replans = self.dock_way_waits = 0
+        self.dock_retries = self.searches = self.replans = self.waits = self.dock_way_waits = 0
         if self.carrying:
             return self.abort(t, f"lost the held trolley: {detail}")
         return self._go(t, State.OBSERVE, event, f"trolley given up: {detail}")

@@ -203,6 +203,6 @@ world:
 machine:
   max_dock_retries: 2
   max_searches: 3               # per trolley, before it is given up
-  max_replans: 5                # per leg (approach or transport)
+  max_replans: 5                # per leg (approach or transport): the target's moves, and apart from them the waits for a blocked path
   max_dock_way_waits: 5         # per trolley: someone standing on the way from staging to dock pose, made room for
   timeouts_s: {observe: 30.0, plan: 5.0, approach: 120.0, refine: 35.0, dock: 40.0, grasp: 20.0, transport: 180.0, release: 20.0, back_off: 20.0, search: 45.0, wait: 30.0}

@@ -81,18 +81,18 @@ def test_waits_for_the_way_to_the_dock_are_counted_apart_from_the_approach_s_rep
     m = MissionMachine(MachineConfig(max_replans=1, max_dock_way_waits=2))
     t = _run(m, HAPPY[:2])
     m.handle(t + 1, "path_blocked")
-    assert m.handle(t + 2, "wait_over") == State.PLAN and m.replans == 1  # the approach's one replan
+    assert m.handle(t + 2, "wait_over") == State.PLAN and m.waits == 1  # the approach's one wait
     t = _run(m, [("planned", State.APPROACH), ("arrived", State.REFINE)], t + 2)
     for k, blocked_in in enumerate((State.REFINE, State.DOCK)):
         if blocked_in == State.DOCK:
             t = _run(m, [("refined", State.DOCK)], t)
         assert m.handle(t + 1, "path_blocked") == State.WAIT
-        assert m.handle(t + 2, "wait_over") == State.PLAN and m.dock_way_waits == k + 1 and m.replans == 1
+        assert m.handle(t + 2, "wait_over") == State.PLAN and m.dock_way_waits == k + 1 and m.waits == 1
         t = _run(m, [("planned", State.APPROACH), ("arrived", State.REFINE)], t + 2)
     m.handle(t + 1, "path_blocked")
     assert m.handle(t + 2, "wait_over") == State.OBSERVE
     assert m.given_up == 1 and "the way to the dock pose still blocked after 2 waits" in m.events[-1].detail
-    assert m.handle(t + 3, "trolley_found") == State.PLAN and m.dock_way_waits == 0 == m.replans
+    assert m.handle(t + 3, "trolley_found") == State.PLAN and m.dock_way_waits == 0 == m.waits
 
 
 def test_a_transport_that_stays_blocked_aborts():
@@ -178,6 +178,29 @@ def test_target_moved_replans_then_gives_the_trolley_up(state_events):
             m.handle(t + 3 + 3 * k, "arrived")
     assert m.handle(t + 10, "target_moved") == State.OBSERVE
     assert m.given_up == 1 and "kept moving" in m.events[-1].detail
+
+
+def test_waits_for_a_blocked_path_leave_the_target_s_moves_their_own_budget():
+    """People milling about a standing trolley block the way to its staging pose again and again
+    (occlusion/crowd_of_three_yaw300 under ``ideal``: five waits, then refine's first view of the
+    trolley moved it, and the sixth count gave the trolley up); the moves keep their budget, and
+    each kind still gives the trolley up at its own limit."""
+    m = MissionMachine(MachineConfig(max_replans=2))
+    t = _run(m, HAPPY[:2])  # approaching
+    for k in range(2):
+        assert m.handle(t + 1 + 3 * k, "path_blocked") == State.WAIT
+        assert m.handle(t + 2 + 3 * k, "wait_over") == State.PLAN
+        assert m.handle(t + 3 + 3 * k, "planned") == State.APPROACH
+    assert (m.waits, m.replans) == (2, 0)
+    t = _run(m, [("arrived", State.REFINE)], t + 10)
+    for k in range(2):
+        assert m.handle(t + 1 + 3 * k, "target_moved") == State.PLAN
+        m.handle(t + 2 + 3 * k, "planned")
+        m.handle(t + 3 + 3 * k, "arrived")
+    assert (m.waits, m.replans) == (2, 2) and m.given_up == 0
+    assert m.handle(t + 10, "target_moved") == State.OBSERVE
+    assert m.given_up == 1 and "kept moving" in m.events[-1].detail
+    assert (m.waits, m.replans) == (0, 0)
 
 
 def test_an_estimate_that_turned_replans_without_counting():
