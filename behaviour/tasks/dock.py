@@ -34,7 +34,7 @@ class WayClock:
 
     def update(self, t: float, hit: np.ndarray | None, still_m: float) -> None:
         """Record the check at ``t`` (s) that found ``hit`` ((2,) map: the point blocking the
-        way, see ``DockPlanner.way_hit``; None: the way is clear)."""
+        way, see ``TrolleyDock.way_hit``; None: the way is clear)."""
         if hit is None:
             self.reset()
             return
