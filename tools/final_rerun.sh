@@ -22,28 +22,19 @@ suite() {  # suite REALISM NAME COMMAND...
   if [[ "$skip" == *" $realism/$name "* ]]; then echo "=== skip $realism/$name (SKIP)"; return; fi
   run "$@"
 }
-ideal_occlusion() {
-  suite ideal occlusion $T scenarios sweep occlusion --realism ideal --workers 2 --out $out/ideal/occlusion
-}
+S="$T scenarios sweep" R="$T scenarios run" I=$out/ideal
 # ideal's occlusion first: on 894a175 it was the one suite worse than the ideal baseline
-# (crowd_of_three_yaw300), and a failure there starts the whole rerun again
-ideal_occlusion
-for realism in d435i ideal; do
-  o=$out
-  [ "$realism" = ideal ] && o=$out/ideal
-  # the suites whose failures the last fixes were for first (occlusion, then clutter, whose rows
-  # meet the same staging logic): a failure there is the one most likely
-  [ "$realism" = d435i ] && suite $realism occlusion $T scenarios sweep occlusion --realism $realism --workers 2 --out $o/occlusion
-  suite $realism clutter $T scenarios sweep clutter --realism $realism --workers 2 --out $o/clutter
-  suite $realism faults $T scenarios sweep faults --realism $realism --workers 2 --out $o/faults
-  # seed 3141 served the reruns on 911c2f0 and fc54d7c, and its gen006 shaped the generator's
-  # staging check: a seed not used while tuning. Under ideal, paper_grid (which has an ideal
-  # baseline) before the generated suite (which has none)
-  if [ "$realism" = d435i ]; then
-    suite $realism generated $T scenarios sweep --generated 5309:40 --realism $realism --workers 2 --out $o/generated
-    suite $realism paper_grid $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
-  else
-    suite $realism paper_grid $T scenarios run paper_grid --grid-yaws 4 --realism $realism --workers 2 --out $o/paper_grid
-    suite $realism generated $T scenarios sweep --generated 5309:40 --realism $realism --workers 2 --out $o/generated
-  fi
-done
+# (crowd_of_three_yaw300), and a failure there starts the whole rerun again. Then d435i, occlusion
+# and clutter first (their rows meet the staging logic the last fixes were for). Seed 5309: 3141
+# served the reruns on 911c2f0 and fc54d7c, and its gen006 shaped the generator's staging check.
+# Under ideal, paper_grid (which has an ideal baseline) before the generated suite (which has none)
+suite ideal occlusion $S occlusion --realism ideal --workers 2 --out $I/occlusion
+suite d435i occlusion $S occlusion --realism d435i --workers 2 --out $out/occlusion
+suite d435i clutter $S clutter --realism d435i --workers 2 --out $out/clutter
+suite d435i faults $S faults --realism d435i --workers 2 --out $out/faults
+suite d435i generated $S --generated 5309:40 --realism d435i --workers 2 --out $out/generated
+suite d435i paper_grid $R paper_grid --grid-yaws 4 --realism d435i --workers 2 --out $out/paper_grid
+suite ideal clutter $S clutter --realism ideal --workers 2 --out $I/clutter
+suite ideal faults $S faults --realism ideal --workers 2 --out $I/faults
+suite ideal paper_grid $R paper_grid --grid-yaws 4 --realism ideal --workers 2 --out $I/paper_grid
+suite ideal generated $S --generated 5309:40 --realism ideal --workers 2 --out $I/generated
