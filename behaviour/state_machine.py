@@ -215,9 +215,7 @@ class MissionMachine:
         if event == "released":
             self.carrying = False
         if event == "trolley_found":
-            self.searches = 0
-            self.dock_retries = 0
-            self.replans = self.waits = self.dock_way_waits = 0
+            self._reset_trolley_counters()
         if event == "planned" and self.carrying:
             target = State.TRANSPORT
         return self._go(t, target, event, detail)
@@ -227,10 +225,14 @@ class MissionMachine:
         last = self.events[-1] if self.events else None
         return last is not None and last.event == "path_blocked" and last.source in (State.REFINE, State.DOCK)
 
+    def _reset_trolley_counters(self) -> None:
+        """Start every per-trolley budget afresh (a trolley found, or one given up)."""
+        self.dock_retries = self.searches = self.replans = self.waits = self.dock_way_waits = 0
+
     def _give_up(self, t: float, event: str, detail: str) -> State:
         """Leave this trolley: back off if near it, else look for the next one."""
         self.given_up += 1
-        self.dock_retries = self.searches = self.replans = self.waits = self.dock_way_waits = 0
+        self._reset_trolley_counters()
         if self.carrying:
             return self.abort(t, f"lost the held trolley: {detail}")
         return self._go(t, State.OBSERVE, event, f"trolley given up: {detail}")
