@@ -2,8 +2,9 @@
 
 - plan: approach plans (robot start to each trolley's staging pose, the other trolleys as
   obstacles) and transport plans (each dock pose to a corral release pose, robot + trolley
-  footprint) in the default scene, repeated; and the MPC's solve time per step at N = 20 and 40
-  over docking runs on the kinematic model.
+  footprint) in the default scene, repeated; the time to drive the approach over paper_grid's
+  placements; per choice of state spaces and planner. And the MPC's solve time per step at N = 20
+  and 40 over docking runs on the kinematic model.
 - dock --oracle: in the twin, the robot starts at a grid of offsets from the staging pose
   (lateral +-0.3 m, yaw +-20 deg) and docks with the true trolley pose as its target (the camera
   off: this measures control alone). Final errors are the robot's pose against the dock pose in the
@@ -23,7 +24,7 @@ from trolleybot.control.controller import MotionController
 from trolleybot.control.mpc import load_control
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import robot_footprint, transport_footprint
-from trolleybot.planning.planner import Planner, PlannerTimedOut
+from trolleybot.planning.planner import Planner, PlannerTimedOut, seed_planners
 from trolleybot.planning.poses import (
     corral_entry,
     corral_slots,
@@ -31,6 +32,7 @@ from trolleybot.planning.poses import (
     release_pose,
     staging_pose,
 )
+from trolleybot.planning.profile import ProfileLimits, time_parameterise
 from trolleybot.planning.world import WorldMap, trolley_obstacle
 from trolleybot.report import report_header, stats, write_json
 from trolleybot.settings import (
@@ -42,22 +44,44 @@ from trolleybot.settings import (
     load_trolley,
 )
 
+# (label, overrides of config/planning.yaml); "configured" is the file itself
+PLAN_CHOICES: tuple[tuple[str, dict], ...] = (
+    ("configured", {}),
+    ("reeds_shepp/rrt_connect x1", {"state_spaces": ("reeds_shepp",), "planner": "rrt_connect", "solutions_per_space": 1}),
+    ("dubins/rrt_connect x1", {"state_spaces": ("dubins",), "planner": "rrt_connect", "solutions_per_space": 1}),
+    ("se2/rrt_connect x1", {"state_spaces": ("se2",), "planner": "rrt_connect", "solutions_per_space": 1}),
+    ("reeds_shepp/bit_star x1", {"state_spaces": ("reeds_shepp",), "planner": "bit_star", "solutions_per_space": 1}),
+)
 
-def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
-    """Planning times (ms) for approach and transport plans, per state space and planner.
+
+def bench_plan(limits: ProfileLimits, repeats: int = 10, scene_name: str = "default", grid_step: int = 3) -> dict:
+    """Planning times (ms) for approach and transport plans, and the time to drive the approach,
+    per choice of state spaces and planner (:data:`PLAN_CHOICES`).
+
+    - Times: approach plans from the scene's start to each trolley's staging pose (the other
+      trolleys as obstacles) and transport plans from each dock pose to a corral release pose, in
+      ``scene_name``, ``repeats`` times.
+    - Driving: the approach from the robot's start to the staging pose of every ``grid_step``-th
+      placement of ``paper_grid`` (the trolley as an obstacle), time-parameterised with
+      ``limits`` (the executive's approach limits): ``approach_drive_s`` and ``approach_s_per_m`` (per metre of
+      straight line from start to goal). A detour shows here, not in the planning time.
 
     A plan that finds no path in the planner's time limit (a loaded machine) is a result, counted
-    in ``approach_timeouts`` / ``transport_timeouts``; its time is not in the statistics."""
+    in ``approach_timeouts`` / ``transport_timeouts`` / ``approach_drive_timeouts``; its time is not in the statistics."""
+    from trolleybot.sim.suites.scenarios import expand, load_suite  # noqa: PLC0415 - only this bench needs the suites
+
     scene = load_scene(scene_name)
-    robot, trolley, cfg = load_robot(), load_trolley(), load_planning()
+    robot, trolley, base = load_robot(), load_trolley(), load_planning()
     start = Pose2(scene.robot_start.xy_m[0], scene.robot_start.xy_m[1], scene.robot_start.yaw)
     poses = [Pose2(t.pose.xy_m[0], t.pose.xy_m[1], t.pose.yaw) for t in scene.trolleys]
-    slots = corral_slots(scene, trolley, cfg)
+    slots = corral_slots(scene, trolley, base)
+    grid = expand(load_suite("paper_grid"))[::grid_step]
     out = {}
-    for space, planner_name in (("reeds_shepp", "rrt_connect"), ("se2", "rrt_connect"), ("reeds_shepp", "bit_star"), ("se2", "bit_star")):
-        c = dataclasses.replace(cfg, state_space=space, planner=planner_name)
+    for label, overrides in PLAN_CHOICES:
+        c = dataclasses.replace(base, **overrides)
+        seed_planners(0)
         approach, transport, lengths = [], [], []
-        timeouts = {"approach": 0, "transport": 0}
+        timeouts = {"approach": 0, "transport": 0, "drive": 0}
         for _ in range(repeats):
             for i, p in enumerate(poses):
                 others = [trolley_obstacle(q, trolley) for j, q in enumerate(poses) if j != i]
@@ -76,12 +100,28 @@ def bench_plan(repeats: int = 10, scene_name: str = "default") -> dict:
                     transport.append(path.planning_time_s)
                 except PlannerTimedOut:
                     timeouts["transport"] += 1
-        out[f"{space}/{planner_name}"] = {
+        drive, per_m = [], []
+        for sc in grid:
+            s0 = Pose2(sc.scene.robot_start.xy_m[0], sc.scene.robot_start.xy_m[1], sc.scene.robot_start.yaw)
+            tp = sc.scene.trolleys[0].pose
+            p = Pose2(tp.xy_m[0], tp.xy_m[1], tp.yaw)
+            goal = staging_pose(p, robot, trolley, c)
+            try:
+                path = Planner(WorldMap(sc.scene, [trolley_obstacle(p, trolley)]), c).plan(s0, goal, robot_footprint(robot))
+            except PlannerTimedOut:
+                timeouts["drive"] += 1
+                continue
+            drive.append(time_parameterise(path.poses, limits, 0.05).duration_s)
+            per_m.append(drive[-1] / math.hypot(goal.x - s0.x, goal.y - s0.y))
+        out[label] = {
             "approach_ms": stats(approach, scale=1000),
             "transport_ms": stats(transport, scale=1000),
             "approach_length_m_median": float(np.median(lengths)) if lengths else None,
+            "approach_drive_s": stats(drive),
+            "approach_s_per_m": stats(per_m),
             "approach_timeouts": timeouts["approach"],
             "transport_timeouts": timeouts["transport"],
+            "approach_drive_timeouts": timeouts["drive"],
         }
     return out
 
@@ -188,20 +228,23 @@ def bench_dock_oracle(offsets_lateral_m: tuple[float, ...] = LATERAL_OFFSETS_M, 
     return {"summary": summary, "runs": runs}
 
 
-def run_bench_plan(out: Path, repeats: int = 10) -> dict:
+def run_bench_plan(out: Path, limits: ProfileLimits, repeats: int = 10) -> dict:
     t0 = time.perf_counter()
-    plan = bench_plan(repeats)
+    plan = bench_plan(limits, repeats)
     mpc = bench_mpc()
     cfg = load_planning()
-    chosen = f"{cfg.state_space}/{cfg.planner}"
+    chosen = plan["configured"]
     report = {
         **report_header("ompl", "casadi", "ruckig", "numpy"),
         "plan": {
-            "configured": chosen,
-            "approach_ms_median": plan[chosen]["approach_ms"]["median"],
-            "approach_ms_p90": plan[chosen]["approach_ms"]["p90"],
-            "transport_ms_median": plan[chosen]["transport_ms"]["median"],
-            "transport_ms_p90": plan[chosen]["transport_ms"]["p90"],
+            "configured": f"{'+'.join(cfg.state_spaces)}/{cfg.planner} x{cfg.solutions_per_space}",
+            "approach_ms_median": chosen["approach_ms"]["median"],
+            "approach_ms_p90": chosen["approach_ms"]["p90"],
+            "transport_ms_median": chosen["transport_ms"]["median"],
+            "transport_ms_p90": chosen["transport_ms"]["p90"],
+            "approach_drive_s_median": chosen["approach_drive_s"]["median"],
+            "approach_drive_s_p90": chosen["approach_drive_s"]["p90"],
+            "approach_drive_s_max": chosen["approach_drive_s"]["max"],
             "by_choice": plan,
         },
         "mpc": mpc,

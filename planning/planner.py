@@ -8,9 +8,10 @@ interpolated for the controller, or raises a typed ``PlanningError``:
   narrowest part (a flood fill of the distance field proves it, fast);
 - ``PlannerTimedOut``: OMPL found no path within the time limit.
 
-State space (SE(2) or Reeds-Shepp curves) and planner are config choices; ``bench plan`` measures
-them. A differential-drive robot can follow Reeds-Shepp curves (forward, reverse, turning radius)
-exactly; plain SE(2) paths need in-place turns at their vertices.
+State spaces (SE(2), Reeds-Shepp or Dubins curves) and planner are config choices; ``bench plan``
+measures them. A differential-drive robot can follow Reeds-Shepp curves (forward, reverse, turning
+radius) and Dubins curves (forward only) exactly; plain SE(2) paths need in-place turns at their
+vertices. Each request plans in every configured space and keeps the cheapest path.
 """
 
 from __future__ import annotations
@@ -166,13 +167,60 @@ class Planner:
         return None
 
     def _plan(self, start: Pose2, goal: Pose2, footprint: Footprint, time_limit_s: float | None, t0: float, turning_radius_m: float | None = None) -> Path:
-        from ompl import base as ob
-        from ompl import geometric as og
+        """The cheapest of ``solutions_per_space`` paths in each configured state space, in the
+        time limit: length plus ``turn_cost_m_per_rad`` per radian turned (turns in place
+        included, which a length alone would not count).
 
+        Why several: a sampling planner's first solution, shortcut, keeps the detours of the tree
+        it came from. Over the 140 stratified paper_grid approaches, one Reeds-Shepp path each took
+        a median 18.9 s to drive (p90 32.6, max 43.7 s); the cheapest of two Reeds-Shepp and two
+        Dubins paths takes 16.0 s (p90 24.3, max 33.1 s). Dubins curves drive forward only, so
+        they need no turn-in-place of a reverse stretch (``_forward``); Reeds-Shepp curves stay for
+        the tight places a forward-only path cannot turn in. Shortcutting longer does not help:
+        0.05, 0.2 and 0.5 s gave the same paths.
+        """
         if not self._connected(start, goal, footprint):
             raise NoPathFound(f"no corridor wide enough for the {footprint.name} footprint joins start and goal")
         radius = self.cfg.turning_radius_m if turning_radius_m is None else turning_radius_m
-        space = ob.ReedsSheppStateSpace(radius) if self.cfg.state_space == "reeds_shepp" else ob.SE2StateSpace()
+        limit = time_limit_s if time_limit_s is not None else self.cfg.time_limit_s
+        deadline = time.perf_counter() + limit
+        margin = self.cfg.clearance_margin_m
+        best: tuple[float, np.ndarray] | None = None
+        grazed = 0
+        for name in self.cfg.state_spaces:
+            si, s, g = self._space(name, radius, start, goal, footprint)
+            found = 0
+            # a solution whose waypoints graze the margin is made again while time is left
+            while found < self.cfg.solutions_per_space and time.perf_counter() < deadline:
+                poses = self._solve(si, s, g, deadline)
+                if poses is None:
+                    break  # out of time in this space
+                # OMPL checks motions at discrete states (every ~2.5 cm); a waypoint between two of
+                # them can graze the margin by a few mm where shortcutting pulled the path tight
+                # (about 1 plan in 60 past a pillar with the trolley's footprint). The controller
+                # follows the waypoints, so each must clear the margin.
+                if not all(self.is_free(Pose2(*p), footprint) for p in poses):
+                    grazed += 1
+                    continue
+                if self.cfg.max_reverse_m is not None and footprint.front_back_symmetric:
+                    poses = self._forward(poses, footprint, self.cfg.max_reverse_m)
+                found += 1
+                cost = self._cost(poses)
+                if best is None or cost < best[0]:
+                    best = (cost, poses)
+        if best is None:
+            why = f" whose every waypoint clears the {margin:.2f} m margin ({grazed} grazed it)" if grazed else ""
+            raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint{why} ({', '.join(self.cfg.state_spaces)})")
+        poses = best[1]
+        planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
+        return Path(poses, planar, time.perf_counter() - t0, footprint.name)
+
+    def _space(self, name: str, radius: float, start: Pose2, goal: Pose2, footprint: Footprint):
+        """OMPL's space information for state space ``name`` over the hall, with the footprint's
+        validity checker, and the start and goal states in it."""
+        from ompl import base as ob
+
+        space = {"reeds_shepp": lambda: ob.ReedsSheppStateSpace(radius), "dubins": lambda: ob.DubinsStateSpace(radius), "se2": ob.SE2StateSpace}[name]()
         sx, sy = self.world.scene.hall.size_m
         bounds = ob.RealVectorBounds(2)
         bounds.setLow(0, -sx / 2)
@@ -197,37 +245,35 @@ class Planner:
             st.setX(p.x)
             st.setY(p.y)
             st.setYaw(_so2(p.yaw))
-        limit = time_limit_s if time_limit_s is not None else self.cfg.time_limit_s
-        deadline = time.perf_counter() + limit
-        make = {"rrt_connect": og.RRTConnect, "bit_star": og.BITstar, "prm_star": og.PRMstar}[self.cfg.planner]
-        while True:
-            pdef = ob.ProblemDefinition(si)
-            pdef.setStartAndGoalStates(s, g, 1e-3)
-            planner = make(si)
-            planner.setProblemDefinition(pdef)
-            planner.setup()
-            status = planner.solve(max(deadline - time.perf_counter(), 1e-6))
-            if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
-                raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint ({status.asString()})")
-            path = pdef.getSolutionPath()
-            if self.cfg.simplify_time_s > 0:
-                og.PathSimplifier(si).simplify(path, self.cfg.simplify_time_s)
-            # the space's path length (Reeds-Shepp: along the curves; SE(2): with a yaw term) sets
-            # the number of waypoints, so they come out at about the configured spacing or closer
-            path.interpolate(max(2, math.ceil(path.length() / self.cfg.waypoint_spacing_m) + 1))
-            poses = np.array([[path.getState(i).getX(), path.getState(i).getY(), path.getState(i).getYaw()] for i in range(path.getStateCount())])
-            # OMPL checks motions at discrete states (every ~2.5 cm); a waypoint between two of them
-            # can graze the margin by a few mm where shortcutting pulled the path tight (about 1 plan
-            # in 60 past a pillar with the trolley's footprint). The controller follows the
-            # waypoints, so each must clear the margin: such a plan is made again, in the time left.
-            if all(self.is_free(Pose2(*p), footprint) for p in poses):
-                if self.cfg.max_reverse_m is not None and footprint.front_back_symmetric:
-                    poses = self._forward(poses, footprint, self.cfg.max_reverse_m)
-                break
-            if time.perf_counter() >= deadline:
-                raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint whose every waypoint clears the {margin:.2f} m margin")
+        return si, s, g
+
+    def _solve(self, si, s, g, deadline: float) -> np.ndarray | None:
+        """Poses ``(N, 3)`` of one exact solution, shortcut and interpolated at about the waypoint
+        spacing; None if the planner found none by ``deadline`` (perf_counter s)."""
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        pdef = ob.ProblemDefinition(si)
+        pdef.setStartAndGoalStates(s, g, 1e-3)
+        planner = {"rrt_connect": og.RRTConnect, "bit_star": og.BITstar, "prm_star": og.PRMstar}[self.cfg.planner](si)
+        planner.setProblemDefinition(pdef)
+        planner.setup()
+        status = planner.solve(max(deadline - time.perf_counter(), 1e-6))
+        if status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+            return None
+        path = pdef.getSolutionPath()
+        if self.cfg.simplify_time_s > 0:
+            og.PathSimplifier(si).simplify(path, self.cfg.simplify_time_s)
+        # the space's path length (Reeds-Shepp, Dubins: along the curves; SE(2): with a yaw term)
+        # sets the number of waypoints, so they come out at about the configured spacing or closer
+        path.interpolate(max(2, math.ceil(path.length() / self.cfg.waypoint_spacing_m) + 1))
+        return np.array([[path.getState(i).getX(), path.getState(i).getY(), path.getState(i).getYaw()] for i in range(path.getStateCount())])
+
+    def _cost(self, poses: np.ndarray) -> float:
+        """Length (m) of ``poses (N, 3)`` in the plane plus ``turn_cost_m_per_rad`` per radian of
+        yaw change: a proxy for the time to drive it (0.5 m/s against 0.9 rad/s on the approach)."""
         planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
-        return Path(poses, planar, time.perf_counter() - t0, footprint.name)
+        return planar + self.cfg.turn_cost_m_per_rad * float(np.sum(np.abs(wrap_angle(np.diff(poses[:, 2])))))
 
     def _forward(self, poses: np.ndarray, footprint: Footprint, max_reverse_m: float) -> np.ndarray:
         """``poses (N, 3)`` with each reverse stretch longer than ``max_reverse_m`` driven forward:

@@ -535,9 +535,10 @@ def _cmd_bench_train(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench_plan(args: argparse.Namespace) -> int:
+    from trolleybot.behaviour.executive_config import load_executive
     from trolleybot.control.bench import run_bench_plan
 
-    report = run_bench_plan(Path(args.out), args.repeats)
+    report = run_bench_plan(Path(args.out), load_executive().approach_limits, args.repeats)
     print(json.dumps({"plan": {k: v for k, v in report["plan"].items() if k != "by_choice"}, "mpc": report["mpc"]}, indent=2))
     print(f"wrote {Path(args.out) / 'plan.json'}")
     return 0

@@ -400,6 +400,9 @@ class TimingConfig:
             )
 
 
+STATE_SPACES = ("se2", "reeds_shepp", "dubins")
+
+
 @dataclass(frozen=True)
 class PlanningConfig:
     """Planning (``config/planning.yaml``)."""
@@ -407,19 +410,21 @@ class PlanningConfig:
     staging_distance_m: float = quantity("m", gt=0)  # robot front to trolley rear at the staging pose
     dock_gap_m: float = quantity("m", ge=0)  # robot front to trolley rear when docked
     clearance_margin_m: float = quantity("m", ge=0)
-    state_space: str  # se2 | reeds_shepp
+    state_spaces: tuple[str, ...]  # each of se2 | reeds_shepp | dubins, planned in turn; the cheapest path is kept
     turning_radius_m: float = quantity("m", gt=0)
     planner: str  # rrt_connect | bit_star | prm_star
     time_limit_s: float = quantity("s", gt=0)
     simplify_time_s: float = quantity("s", ge=0)
+    solutions_per_space: int = quantity("1", ge=1)  # paths planned in each state space (sampling planners find another each time)
+    turn_cost_m_per_rad: float = quantity("m/rad", ge=0)  # a path's cost: its length plus this per radian turned
     waypoint_spacing_m: float = quantity("m", gt=0)
     corral_slot_gap_m: float = quantity("m", ge=0)
     start_escape_m: float = quantity("m", ge=0)  # a start inside the margin is left along a straight line this long at most
     max_reverse_m: float | None = quantity("m", default=None, ge=0)  # longer reverse stretches are driven forward, turned in place at their ends (None: as planned)
 
     def __post_init__(self) -> None:
-        if self.state_space not in ("se2", "reeds_shepp"):
-            raise ConfigError("must be 'se2' or 'reeds_shepp'", key="state_space", value=self.state_space)
+        if not self.state_spaces or any(sp not in STATE_SPACES for sp in self.state_spaces):
+            raise ConfigError(f"must list one or more of {', '.join(STATE_SPACES)}", key="state_spaces", value=list(self.state_spaces))
         if self.planner not in ("rrt_connect", "bit_star", "prm_star"):
             raise ConfigError("must be 'rrt_connect', 'bit_star' or 'prm_star'", key="planner", value=self.planner)
 

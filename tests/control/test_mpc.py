@@ -93,7 +93,8 @@ def test_bench_plan_counts_a_timed_out_plan_instead_of_stopping(monkeypatch):
         raise PlannerTimedOut("no path within 1.0 s")
 
     monkeypatch.setattr(Planner, "plan", timed_out)
-    out = bench.bench_plan(repeats=1)
+    out = bench.bench_plan(load_control().follow_limits, repeats=1, grid_step=200)  # paper_grid placements 0, 200 and 400
     for figures in out.values():
         assert figures["approach_timeouts"] > 0 and figures["transport_timeouts"] == figures["approach_timeouts"]
         assert figures["approach_ms"]["n"] == 0 and figures["approach_ms"]["median"] is None and figures["approach_length_m_median"] is None
+        assert figures["approach_drive_timeouts"] == 3 and figures["approach_drive_s"]["n"] == 0

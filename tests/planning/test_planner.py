@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,11 +28,11 @@ def _path_is_free(planner: Planner, path, footprint) -> None:
     assert steps.max() < 0.1
 
 
-@pytest.mark.parametrize("space", ["se2", "reeds_shepp"])
+@pytest.mark.parametrize("space", ["se2", "reeds_shepp", "dubins"])
 @pytest.mark.parametrize("goal", [(3.0, 0.0, 90.0), (6.5, -1.0, -90.0), (-1.0, 5.0, 180.0)])
 def test_paths_in_the_default_hall_are_collision_free(space, goal):
     world = WorldMap(load_scene("default"))
-    planner = Planner(world, dataclasses.replace(CFG, state_space=space))
+    planner = Planner(world, dataclasses.replace(CFG, state_spaces=(space,)))
     fp = robot_footprint(ROBOT)
     g = Pose2(goal[0], goal[1], math.radians(goal[2]))
     path = planner.plan(Pose2(-7.5, 0.0, 0.0), g, fp)
@@ -142,6 +143,47 @@ def test_plans_for_the_robot_reverse_no_more_than_the_configured_stretch_and_tra
     assert not transport_footprint(ROBOT, TROLLEY, CFG.dock_gap_m).front_back_symmetric  # turned about, it would sweep other ground
 
 
+def test_the_path_kept_is_the_cheapest_of_those_planned_in_every_space(monkeypatch):
+    world = WorldMap(load_scene("default"))
+    cfg = dataclasses.replace(CFG, state_spaces=("reeds_shepp", "dubins"), solutions_per_space=2)
+    planner = Planner(world, cfg)
+    fp = robot_footprint(ROBOT)
+    solved, real = [], Planner._solve
+
+    def record(self, si, s, g, deadline):
+        poses = real(self, si, s, g, deadline)
+        solved.append((si.getStateSpace().getName(), poses))
+        return poses
+
+    monkeypatch.setattr(Planner, "_solve", record)
+    path = planner.plan(Pose2(-7.5, 0.0, math.pi), Pose2(6.5, -1.0, -math.pi / 2), fp)
+    assert len(solved) == 4 and all(p is not None for _, p in solved)
+    costs = [planner._cost(planner._forward(p, fp, cfg.max_reverse_m)) for _, p in solved]
+    assert planner._cost(path.poses) == pytest.approx(min(costs))
+    # the cost counts turns: a half turn in place costs what 0.55 m x pi of driving does
+    turn = np.column_stack((np.zeros(37), np.zeros(37), np.radians(np.arange(0, 181, 5.0))))
+    assert planner._cost(turn) == pytest.approx(cfg.turn_cost_m_per_rad * math.pi)
+
+
+def test_a_dubins_path_drives_forward_and_reeds_shepp_takes_over_where_no_forward_path_turns():
+    fp = robot_footprint(ROBOT)
+    dubins = Planner(WorldMap(load_scene("default")), dataclasses.replace(CFG, state_spaces=("dubins",), max_reverse_m=None))
+    path = dubins.plan(Pose2(-7.5, 0.0, 0.0), Pose2(-8.5, 0.0, 0.0), fp)  # 1 m straight behind: a loop, forward
+    assert _longest_reverse(path.poses) < 1e-9 and path.length_m > 1.5
+    # a dead end too narrow to turn in, facing its end, the goal 1.5 m behind: only reversing gets there
+    half = ROBOT.base.width_m / 2 + CFG.clearance_margin_m + 0.04
+    walls = [Rect(Pose2(-1.0, side * (half + 0.1), 0.0), 4.0, 0.2, "corridor wall") for side in (1.0, -1.0)]
+    walls.append(Rect(Pose2(0.6, 0.0, 0.0), 0.2, 2 * half + 0.4, "corridor end"))
+    world = WorldMap(load_scene("default"), walls)
+    start, goal = Pose2(0.0, 0.0, 0.0), Pose2(-1.5, 0.0, 0.0)
+    with pytest.raises(PlannerTimedOut, match="dubins"):
+        Planner(world, dataclasses.replace(CFG, state_spaces=("dubins",))).plan(start, goal, fp, time_limit_s=0.3)
+    both = Planner(world, dataclasses.replace(CFG, state_spaces=("reeds_shepp", "dubins")))  # in order: the first has the time first
+    path = both.plan(start, goal, fp, time_limit_s=1.0)
+    assert _longest_reverse(path.poses) > 1.0  # it stays in reverse: there is no room to turn round
+    _path_is_free(both, path, fp)
+
+
 def test_footprint_points_outline_the_rectangle_densely():
     fp = rectangle("box", (-0.3, 0.5), 0.2)
     assert fp.points[:, 0].min() == -0.3 and fp.points[:, 0].max() == 0.5
@@ -194,3 +236,24 @@ def test_a_pose_that_is_not_finite_is_an_invalid_pose_not_an_occupied_one():
     for start, goal in ((Pose2(math.nan, 0.0, 0.0), Pose2(1.0, 1.0, 0.0)), (Pose2(-7.5, 0.0, 0.0), Pose2(1.0, math.inf, 0.0))):
         with pytest.raises(InvalidPose, match="not finite"):
             planner.plan(start, goal, robot_footprint(ROBOT))
+
+
+@pytest.mark.parametrize(
+    "line, reason",
+    [
+        ("state_spaces: reeds_shepp", "expected a list"),
+        ("state_spaces: [reeds_shep]", "must list one or more of"),
+        ("state_spaces: []", "must list one or more of"),
+        ("solutions_per_space: 0", "solutions_per_space"),
+    ],
+)
+def test_a_bad_state_space_list_in_planning_yaml_is_refused_with_its_key(tmp_path, line, reason):
+    from trolleybot.config import ConfigError, config_path
+
+    key = line.split(":")[0]
+    lines = Path(config_path("planning.yaml")).read_text().splitlines()
+    text = "\n".join(line if raw.startswith(key + ":") else raw for raw in lines)
+    (tmp_path / "planning.yaml").write_text(text)
+    with pytest.raises(ConfigError, match=key) as err:
+        load_planning(tmp_path / "planning.yaml")
+    assert reason in str(err.value)
