@@ -93,6 +93,7 @@ class ExecutiveConfig:
     wait_s: float = quantity("s", ge=0)  # in wait, before planning again
     staging_fallbacks_m: tuple[float, ...] = quantity("m", gt=0)  # staging distances tried when the configured one is occupied
     same_trolley_m: float = quantity("m", gt=0)  # estimates this close are one trolley (for the staging poses found blind)
+    same_view_deg: float = quantity("deg", gt=0, le=90)  # ... and yaws this close see it from the same staging pose
     viewpoint: ViewpointConfig
     max_viewpoints: int = quantity("", ge=0)  # looks from aside before "no trolley left"
     refine_samples: int = quantity("", ge=1)  # rear-plane fits averaged at the staging pose

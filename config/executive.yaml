@@ -64,6 +64,11 @@ staging_fallbacks_m: [0.65, 0.5, 1.0, 1.2]
 # seen), then the distances above. Keypoint estimates of one trolley from afar scatter by up to
 # 0.6 m (measured in occlusion/standing_beside_line), so they count as one within this:
 same_trolley_m: 1.0
+# ... and estimates of its yaw within this look at it from one staging pose. Wider (90 deg, "the
+# same end"), a first estimate 71 deg off left the rear blind in the record when the robot had
+# looked from 1.6 m beside its staging pose; the plan went to the front, and the mission ran out
+# of time (paper_grid/dir030_d03.0_yaw210, ideal and d435i)
+same_view_deg: 30.0
 viewpoint:                      # a full turn found no trolley while someone (or a pillar) hid the floor: look from aside
   cluster_link_m: 0.35          # points closer than this belong to one occluder
   min_points: 3                 # smaller clusters are noise

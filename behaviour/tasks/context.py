@@ -48,7 +48,8 @@ class EndSeen(Enum):
     orders the staging poses tried next (``Plan._plan_to_staging``)."""
 
     REAR = "rear"  # the target, its keypoints naming this end (a panel-like face hidden in part): this end's other distances first
-    DOUBT = "doubt"  # nothing, or keypoints naming the other end: the other end at the same distance next
+    NOTHING = "nothing"  # the target not detected (too near, or at an angle): this end from its farthest distance next, then the other end
+    DOUBT = "doubt"  # keypoints naming the other end: the other end at the same distance next
     FRONT = "front"  # the trolley's front: its panel facing away, or a face with no grasp bar below it: the other end first
 
 
@@ -166,12 +167,17 @@ class MissionContext:
 
     def is_blind(self, trolley: Pose2, distance_m: float | None = None, either_end: bool = False, seen: EndSeen | None = None) -> bool:
         """Whether refine got no fit from ``distance_m`` (None: any distance) behind this trolley
-        hypothesis before: the same trolley (estimates within ``same_trolley_m``), the same end
-        (within 90 deg; ``either_end``: either) and the same distance; ``seen``: only where it
-        saw that of the end."""
+        hypothesis before: the same trolley (estimates within ``same_trolley_m``), the same view
+        of it (yaws within ``same_view_deg``; ``either_end``: any yaw) and the same distance;
+        ``seen``: only where it saw that of the end.
+
+        The view, not the end (90 deg): a staging pose planned for an estimate 30 deg or more
+        off stood 0.72 m or more beside this one (the robot 1.4 m from the trolley's centre at
+        0.8 m), and what refine did not see from there says little about this end from here."""
+        view = math.radians(self.cfg.same_view_deg)
         return any(
             math.hypot(t.x - trolley.x, t.y - trolley.y) < self.cfg.same_trolley_m
-            and (either_end or same_end(t, trolley))
+            and (either_end or abs(float(wrap_angle(t.yaw - trolley.yaw))) <= view)
             and (distance_m is None or math.isclose(d, distance_m, abs_tol=1e-3))
             and (seen is None or kind is seen)
             for t, d, kind in self.blind_stagings

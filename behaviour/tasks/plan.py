@@ -97,8 +97,9 @@ class Plan(Task):
         ``staging_fallbacks_m`` in order. Staging poses from which refine got no fit before are
         passed over, and once one of them was, the trolley's other end is tried too, unless its
         rear is known from the panel: instead of this end's distances when refine saw the front
-        here, right after the same distance on this end when it left the end in doubt (nothing
-        seen), else after this end's (``EndSeen``).
+        here, right after the same distance on this end when the keypoints named the other end,
+        right after this end's farthest distance when it detected nothing, else after this end's
+        (``EndSeen``).
 
         Returns ``(path, goal, (trolley hypothesis, distance m))``; GoalOccupied for the first
         candidate when none is free. When every candidate was found blind, the record of them
@@ -116,6 +117,14 @@ class Plan(Task):
                 candidates = other
             elif ctx.is_blind(trolley, seen=EndSeen.DOUBT):
                 candidates = [candidates[0], other[0], *candidates[1:], *other[1:]]
+            elif ctx.is_blind(trolley, seen=EndSeen.NOTHING):
+                # the network detected nothing: the trolley too near (an estimate 0.27 m far),
+                # half out of view beside the robot, or seen at an angle. 5 of the 6 such refines
+                # in c1968ed's rerun stood behind the rear (the sixth staged for a wrong track);
+                # each next plan took the front, and 3 of the 5 missions ran out of time. This
+                # end from farthest first, the whole trolley in view, then the other end
+                far = max(candidates, key=lambda c: c[1])
+                candidates = [far, candidates[0], other[0], *(c for c in candidates[1:] if c != far), *other[1:]]
             else:
                 # a panel-like face was seen, more likely hidden in part than the wrong end, so
                 # this end's distances come first

@@ -113,7 +113,7 @@ class Refine(Task):
             lost = robot.t - dock.seen_t > cfg.refine_seen_s
             seen = ctx.keep_end(dock.seen_pose, "keypoints")
             front = dock.rear_reason == FACING_AWAY or dock.rear_reason.startswith(NO_GRASP_BAR)
-            ctx.mark_blind(EndSeen.FRONT if front else EndSeen.DOUBT if lost or seen != dock.seen_pose else EndSeen.REAR)
+            ctx.mark_blind(EndSeen.FRONT if front else EndSeen.NOTHING if lost else EndSeen.DOUBT if seen != dock.seen_pose else EndSeen.REAR)
             if lost:
                 return RobotCommand(), ("target_lost", f"no detection of the target at the staging pose (frames: {dock.outcomes_text()})")
             ctx.target = seen

@@ -229,24 +229,31 @@ def _close(a: Pose2, b: Pose2) -> bool:
     return math.hypot(a.x - b.x, a.y - b.y) < 1e-6 and abs(math.remainder(a.yaw - b.yaw, 2 * math.pi)) < 1e-6
 
 
-def test_a_staging_pose_refine_found_blind_is_not_planned_again_the_trolley_s_other_end_is_tried_first():
-    """From its front a loaded trolley can show nothing but luggage: a keypoint yaw half a turn off
-    sends the robot there, and refine sees no panel. The next plan for that trolley (an estimate
-    scattered by tens of cm) goes to its other end, then to the other staging distances."""
+def test_a_staging_pose_where_refine_detected_nothing_is_tried_from_farther_then_the_other_end():
+    """Refine at the staging pose detected nothing: the trolley too near (an estimate 0.27 m
+    far), half out of view, or seen at an angle (paper_grid/dir030_d03.0_yaw210, dir015_d07.5_yaw150
+    on c1968ed: both at the rear, and the front next cost them the time). The next plan for that
+    trolley (an estimate scattered by tens of cm) is this end from its farthest distance, then the
+    other end, then the other distances."""
     ctx = _context(State.PLAN)
     _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
     ctx.target = TROLLEY_AT
     flipped = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi)
+    far = max(ctx.cfg.staging_fallbacks_m)
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT)) and ctx.staged_for == (TROLLEY_AT, PLANNING.staging_distance_m)
     _blind_refine(ctx)
-    ctx.target = Pose2(0.2, -0.1, 0.05)  # found again by a search, a little elsewhere
-    ctx.machine.state = State.PLAN
+    assert ctx.blind_stagings[-1][2] is EndSeen.NOTHING
+    found = Pose2(0.2, -0.1, 0.05)  # found again by a search, a little elsewhere
+    ctx.target, ctx.machine.state = found, State.PLAN
+    assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(found, far)) and ctx.staged_for == (found, far)
+    _blind_refine(ctx)
+    ctx.target, ctx.machine.state = found, State.PLAN
     goal = _plan_from(ctx, ctx.pose)
     assert _close(goal, ctx.dock.staging_pose(Pose2(0.2, -0.1, 0.05 + math.pi)))
     assert abs(math.remainder(ctx.target.yaw - (0.05 + math.pi), 2 * math.pi)) < 1e-9  # the end planned for is the hypothesis now
     _blind_refine(ctx)
     ctx.target, ctx.machine.state = TROLLEY_AT, State.PLAN
-    # both ends blind at the configured distance: this end at the first fallback distance
+    # this end blind at the configured and the farthest distance, the other at the configured: this end's first fallback
     assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(TROLLEY_AT, ctx.cfg.staging_fallbacks_m[0]))
     # every candidate blind: the record of this trolley goes and the configured order starts again
     ctx.blind_stagings = [(t, d, EndSeen.DOUBT) for t in (TROLLEY_AT, flipped) for d in (PLANNING.staging_distance_m, *ctx.cfg.staging_fallbacks_m)]
@@ -254,6 +261,36 @@ def test_a_staging_pose_refine_found_blind_is_not_planned_again_the_trolley_s_ot
     ctx.target, ctx.machine.state = TROLLEY_AT, State.PLAN
     assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(TROLLEY_AT))
     assert ctx.blind_stagings == [(Pose2(5.0, 3.0, 0.0), PLANNING.staging_distance_m, EndSeen.DOUBT)]
+
+
+def test_a_staging_pose_where_the_keypoints_named_the_other_end_sends_the_next_plan_there():
+    """From its front a loaded trolley can show nothing but luggage and its keypoints, half a turn
+    off, name the far end: the next plan is the other end at the same distance."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    ctx.blind_stagings = [(TROLLEY_AT, PLANNING.staging_distance_m, EndSeen.DOUBT)]
+    assert _close(_plan_from(ctx, START), ctx.dock.staging_pose(Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi)))
+
+
+@pytest.mark.parametrize("turned_deg, same_view", [(20.0, True), (-25.0, True), (40.0, False), (71.0, False), (-75.0, False)])
+def test_a_staging_pose_found_blind_counts_for_estimates_that_see_the_trolley_from_there_only(turned_deg, same_view):
+    """paper_grid/dir030_d03.0_yaw210 under ideal: the first estimate was 71 deg off, so its
+    staging pose stood 1.6 m beside the rear's, and refine saw nothing there. Found again with the
+    right yaw, the rear counted as blind (the same end: within 90 deg), the robot went to the
+    front, and the mission ran out of time. A record counts for estimates within
+    ``same_view_deg`` of its yaw (this end from farther next); beyond, this end's staging pose at
+    the configured distance is planned."""
+    ctx = _context(State.PLAN)
+    _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
+    ctx.target = TROLLEY_AT
+    _plan_from(ctx, START)
+    _blind_refine(ctx)
+    found = Pose2(0.2, -0.1, TROLLEY_AT.yaw + math.radians(turned_deg))  # found again by a search
+    ctx.target, ctx.machine.state = found, State.PLAN
+    goal = _plan_from(ctx, ctx.pose)
+    want = ctx.dock.staging_pose(found, max(ctx.cfg.staging_fallbacks_m) if same_view else PLANNING.staging_distance_m)
+    assert _close(goal, want), (goal, want)
 
 
 @pytest.mark.parametrize("from_panel", [True, False])
@@ -271,15 +308,16 @@ def test_a_staging_pose_found_blind_with_the_end_not_in_doubt_or_known_moves_alo
 
 
 def test_a_refine_that_saw_the_trolley_s_front_sends_the_next_staging_pose_to_the_other_end():
-    """The rear's staging pose found blind with the target lost there (the end in doubt), so the
-    front was tried next; there the panel faced away from the camera (the keypoints name the far
-    end, and no panel fits at this one). The front's other distances would show the front again:
-    the next staging pose is the rear at its next distance."""
+    """The rear's staging pose found blind with the keypoints naming the other end there (the end
+    in doubt), so the front was tried next; there the panel faced away from the camera (the
+    keypoints name the far end, and no panel fits at this one). The front's other distances would
+    show the front again: the next staging pose is the rear at its next distance."""
     ctx = _context(State.PLAN)
     _confirmed_trolleys(ctx, [(TROLLEY_AT, 0.9)])
     ctx.target = TROLLEY_AT
     _plan_from(ctx, START)
-    _blind_refine(ctx)
+    ctx.mark_blind(EndSeen.DOUBT)
+    ctx.staging_scanned = True
     ctx.machine.state = State.PLAN
     front = Pose2(TROLLEY_AT.x, TROLLEY_AT.y, math.pi)
     assert _close(_plan_from(ctx, ctx.pose), ctx.dock.staging_pose(front))
