@@ -86,6 +86,11 @@ def _quiet_ompl() -> None:
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
 
+def _length(poses: np.ndarray) -> float:
+    """Length (m) of the polyline through ``poses (N, 3)`` in the plane."""
+    return float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
+
+
 def seed_planners(seed: int) -> None:
     """Seed OMPL's random sampling for this process (it takes effect before the first plan only;
     path shortcutting is time-limited, so plans repeat exactly only on an idle machine)."""
@@ -212,7 +217,7 @@ class Planner:
             why = f" whose every waypoint clears the {margin:.2f} m margin ({grazed} grazed it)" if grazed else ""
             raise PlannerTimedOut(f"no path within {limit:.2f} s for the {footprint.name} footprint{why} ({', '.join(self.cfg.state_spaces)})")
         poses = best[1]
-        planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
+        planar = _length(poses)
         return Path(poses, planar, time.perf_counter() - t0, footprint.name)
 
     def _space(self, name: str, radius: float, start: Pose2, goal: Pose2, footprint: Footprint):
@@ -272,7 +277,7 @@ class Planner:
     def _cost(self, poses: np.ndarray) -> float:
         """Length (m) of ``poses (N, 3)`` in the plane plus ``turn_cost_m_per_rad`` per radian of
         yaw change: a proxy for the time to drive it (0.5 m/s against 0.9 rad/s on the approach)."""
-        planar = float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
+        planar = _length(poses)
         return planar + self.cfg.turn_cost_m_per_rad * float(np.sum(np.abs(wrap_angle(np.diff(poses[:, 2])))))
 
     def _forward(self, poses: np.ndarray, footprint: Footprint, max_reverse_m: float) -> np.ndarray:
@@ -281,8 +286,15 @@ class Planner:
         turns back at its end. Same places, same footprint (it is front-back symmetric), but the
         camera sees where the robot goes: Reeds-Shepp paths reverse as readily as they go forward
         (over half of 60 random plans in the default hall reversed more than 1 m), and a person
-        who steps in behind a reversing robot is out of its view. A stretch whose turns in place
-        would touch something (either way round) stays in reverse."""
+        who steps in behind a reversing robot is out of its view.
+
+        Where the robot cannot turn round at the stretch's start (something within the margin of
+        its swept corners), it reverses to the first pose along the stretch where it can, and
+        likewise turns back at the last such pose before the stretch's end. Left in reverse
+        whole, such a stretch drove 2.5 m blind out of a tight staging pose into someone
+        standing behind the robot, out of view and out of the obstacle memory
+        (occlusion/standing_on_line_yaw000 under ideal, on 8dc99f2). A stretch with no such
+        pose (a corridor too narrow to turn in) stays in reverse."""
         d = np.diff(poses[:, :2], axis=0)
         along = np.einsum("ij,ij->i", d, np.column_stack((np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2]))))
         back = along < 0.0
@@ -293,12 +305,13 @@ class Planner:
             while j < len(along) and back[j] == back[i]:
                 j += 1
             run = poses[i : j + 1]
-            if back[i] and float(np.sum(np.hypot(*np.diff(run[:, :2], axis=0).T))) > max_reverse_m:
+            if back[i] and _length(run) > max_reverse_m:
                 ahead = run.copy()
                 ahead[:, 2] = wrap_angle(run[:, 2] + math.pi)
-                turn_in, turn_out = self._turn(run[0], math.pi, footprint), self._turn(ahead[-1], math.pi, footprint)
-                if turn_in is not None and turn_out is not None:
-                    out += [turn_in[1:], ahead[1:], turn_out[1:]]
+                k, turn_in = next(((k, t) for k in range(len(run)) if (t := self._turn(run[k], math.pi, footprint)) is not None), (None, None))
+                m, turn_out = next(((m, t) for m in range(len(run) - 1, -1, -1) if (t := self._turn(ahead[m], math.pi, footprint)) is not None), (None, None))
+                if k is not None and m is not None and m > k and _length(run[k : m + 1]) > 0.0:
+                    out += [run[1 : k + 1], turn_in[1:], ahead[k + 1 : m + 1], turn_out[1:], run[m + 1 :]]
                     i = j
                     continue
             out.append(run[1:])

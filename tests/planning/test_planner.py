@@ -130,6 +130,25 @@ def test_a_long_reverse_stretch_is_driven_forward_with_a_half_turn_in_place_at_e
     assert np.array_equal(narrow._forward(back, fp, 0.3), back)
 
 
+def test_a_long_reverse_stretch_from_where_the_robot_cannot_turn_reverses_only_until_it_can():
+    """occlusion/standing_on_line_yaw000 (ideal, 8dc99f2): at a staging pose 0.15 m from a
+    trolley's box the robot could not turn round, so a 2.5 m reverse stretch stayed in reverse and
+    drove blind into someone standing behind it. It reverses to the first pose where it can turn,
+    and drives the rest facing the way it goes."""
+    fp = robot_footprint(ROBOT)
+    front = ROBOT.base.length_m / 2
+    wall = Rect(Pose2(front + 0.13 + 0.1, 0.0, 0.0), 0.2, 3.0, "box ahead")  # 0.13 m ahead: free, but no room to turn
+    planner = Planner(WorldMap(load_scene("default"), [wall]), CFG)
+    back = np.column_stack((np.linspace(0.0, -2.0, 41), np.zeros(41), np.zeros(41)))
+    assert planner.is_free(Pose2(*back[0]), fp) and planner._turn(back[0], math.pi, fp) is None
+    poses = planner._forward(back, fp, 0.3)
+    assert np.allclose(poses[0], back[0]) and np.allclose(poses[-1], back[-1])
+    assert 0.0 < _longest_reverse(poses) < 0.2  # back until the corners clear the box, no farther
+    assert all(planner.is_free(Pose2(*p), fp) for p in poses)
+    turns = np.hypot(*np.diff(poses[:, :2], axis=0).T) < 1e-9
+    assert turns.sum() >= 2 * 36  # turned round, and back at the end
+
+
 def test_plans_for_the_robot_reverse_no_more_than_the_configured_stretch_and_transport_plans_keep_reverse():
     world = WorldMap(load_scene("default"))
     planner = Planner(world, CFG)
