@@ -77,9 +77,9 @@ def bench_plan(limits: ProfileLimits, repeats: int = 10, scene_name: str = "defa
     slots = corral_slots(scene, trolley, base)
     grid = expand(load_suite("paper_grid"))[::grid_step]
     out = {}
+    seed_planners(0)  # once: OMPL takes a seed before its first plan only
     for label, overrides in PLAN_CHOICES:
         c = dataclasses.replace(base, **overrides)
-        seed_planners(0)
         approach, transport, lengths = [], [], []
         timeouts = {"approach": 0, "transport": 0, "drive": 0}
         for _ in range(repeats):

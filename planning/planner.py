@@ -91,6 +91,13 @@ def _length(poses: np.ndarray) -> float:
     return float(np.sum(np.hypot(*np.diff(poses[:, :2], axis=0).T)))
 
 
+def along_heading(poses: np.ndarray) -> np.ndarray:
+    """Signed length (m) of each step of ``poses (N, 3)`` along the heading it starts from:
+    ``(N-1,)``, negative where the robot reverses."""
+    d = np.diff(poses[:, :2], axis=0)
+    return np.einsum("ij,ij->i", d, np.column_stack((np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2]))))
+
+
 def seed_planners(seed: int) -> None:
     """Seed OMPL's random sampling for this process (it takes effect before the first plan only;
     path shortcutting is time-limited, so plans repeat exactly only on an idle machine)."""
@@ -177,9 +184,10 @@ class Planner:
         included, which a length alone would not count).
 
         Why several: a sampling planner's first solution, shortcut, keeps the detours of the tree
-        it came from. Over the 140 stratified paper_grid approaches, one Reeds-Shepp path each took
-        a median 18.9 s to drive (p90 32.6, max 43.7 s); the cheapest of two Reeds-Shepp and two
-        Dubins paths takes 16.0 s (p90 24.3, max 33.1 s). Dubins curves drive forward only, so
+        it came from. Over the 140 stratified paper_grid approaches (``trolleybot bench plan``,
+        2026-12-24), one Reeds-Shepp path each took a median 18.9 s to drive (p90 32.3, max
+        46.9 s); the cheapest of two Reeds-Shepp and two Dubins paths 16.0 s (p90 24.0, max
+        29.9 s). Dubins curves drive forward only, so
         they need no turn-in-place of a reverse stretch (``_forward``); Reeds-Shepp curves stay for
         the tight places a forward-only path cannot turn in. Shortcutting longer does not help:
         0.05, 0.2 and 0.5 s gave the same paths.
@@ -295,8 +303,7 @@ class Planner:
         standing behind the robot, out of view and out of the obstacle memory
         (occlusion/standing_on_line_yaw000 under ideal, on 8dc99f2). A stretch with no such
         pose (a corridor too narrow to turn in) stays in reverse."""
-        d = np.diff(poses[:, :2], axis=0)
-        along = np.einsum("ij,ij->i", d, np.column_stack((np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2]))))
+        along = along_heading(poses)
         back = along < 0.0
         out = [poses[:1]]
         i = 0
@@ -309,8 +316,8 @@ class Planner:
                 ahead = run.copy()
                 ahead[:, 2] = wrap_angle(run[:, 2] + math.pi)
                 k, turn_in = next(((k, t) for k in range(len(run)) if (t := self._turn(run[k], math.pi, footprint)) is not None), (None, None))
-                m, turn_out = next(((m, t) for m in range(len(run) - 1, -1, -1) if (t := self._turn(ahead[m], math.pi, footprint)) is not None), (None, None))
-                if k is not None and m is not None and m > k and _length(run[k : m + 1]) > 0.0:
+                m, turn_out = (None, None) if k is None else next(((m, t) for m in range(len(run) - 1, k, -1) if (t := self._turn(ahead[m], math.pi, footprint)) is not None), (None, None))
+                if m is not None and _length(run[k : m + 1]) > 0.0:
                     out += [run[1 : k + 1], turn_in[1:], ahead[k + 1 : m + 1], turn_out[1:], run[m + 1 :]]
                     i = j
                     continue

@@ -1,10 +1,16 @@
 """The 2D world the planner sees: a distance field over the hall floor.
 
 Static obstacles (walls, pillars, benches, the corral's rails) come from the scene YAML; trolleys
-and people are handed in at run time (``with_dynamic``), as perception sees them. Everything is
-rasterised into an occupancy grid and turned into a distance field (metres to the nearest occupied
-cell), so a footprint check is a handful of lookups: the footprint is covered by discs and a pose is
-free when every disc centre is farther from the nearest obstacle than the disc's radius plus a margin.
+and people are handed in at run time (``with_dynamic``), as perception sees them. The field holds,
+at every cell centre, the exact distance to the nearest obstacle (capped at ``max_range_m``), and a
+query interpolates it, so a footprint check is a handful of lookups: a footprint is a set of points
+(:mod:`trolleybot.planning.footprint`), and a pose is free when every point is farther than a margin
+from the nearest obstacle.
+
+Why exact: the field used to be an occupancy raster through OpenCV's distance transform. Drawing at
+whole cells and measuring between cell centres put its readings up to 3.8 cm over the true distance
+(20 random scenes, 2.5 cm cells), a third of the planner's 12 cm margin, and a transport path passed
+a pillar 2.5 mm inside it (the planner tests caught it, once in many runs).
 """
 
 from __future__ import annotations
@@ -12,7 +18,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 
 from trolleybot.frames import Pose2
@@ -25,6 +30,12 @@ class WorldConfig:
 
     resolution_m: float = 0.025  # grid cell size
     person_radius_m: float = 0.3  # a standing person as a disc
+    max_range_m: float = 1.0  # the field is exact to this distance and reads it beyond (every clearance asked of it is nearer)
+    # A query interpolates four cell centres. The distance to a convex obstacle is a convex function
+    # whose curvature at distance rho is at most 1/rho, so the interpolation reads at most
+    # r^2 / (4 rho) over it (r the cell size); this is that bound at rho = 5 cm (3.1 mm at 2.5 cm
+    # cells), taken off every reading: readings of 5 cm and more are lower bounds.
+    bound_from_m: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -94,15 +105,67 @@ class WorldMap:
         self.origin = np.array([-sx / 2, -sy / 2])
         r = cfg.resolution_m
         self.shape = (math.ceil(sy / r), math.ceil(sx / r))
-        free = np.full(self.shape, 255, np.uint8)
-        free[0, :] = free[-1, :] = free[:, 0] = free[:, -1] = 0  # walls
+        # centres of the cells and of a ring of cells outside the hall, where the walls' distance
+        # is negative: a query outside the hall then reads 0 without a test of its own
+        self._centre0 = self.origin - 0.5 * r  # the first (outside) centre
+        self._xs = self._centre0[0] + np.arange(self.shape[1] + 2) * r
+        self._ys = self._centre0[1] + np.arange(self.shape[0] + 2) * r
+        field = np.minimum(self._wall_distance(self._xs[None, :], self._ys[:, None]), cfg.max_range_m)
         for ob in self.obstacles:
-            if isinstance(ob, Disc):
-                c = self._cell(np.array(ob.xy))
-                cv2.circle(free, (int(c[0]), int(c[1])), max(1, round(ob.radius_m / r)), 0, -1)
-            else:
-                cv2.fillConvexPoly(free, np.round(self._cell(ob.corners())).astype(np.int32), 0)
-        self.distance = cv2.distanceTransform(free, cv2.DIST_L2, 5).astype(np.float64) * r
+            if isinstance(ob, Rect):
+                self._lower(field, ob)
+        discs = [ob for ob in self.obstacles if isinstance(ob, Disc)]
+        for k in range(0, len(discs), 64):  # together: a planning map has a disc per memory cell
+            self._lower_discs(field, discs[k : k + 64])
+        self.distance = np.maximum(field[1:-1, 1:-1], 0.0)  # (rows, cols): metres at the cell centres
+        self._flat = field.ravel()
+        self._per_m = 1.0 / r
+        self._last = np.array([field.shape[1] - 2, field.shape[0] - 2])
+        self._corners = np.array([0, 1, field.shape[1], field.shape[1] + 1])
+        self._row = field.shape[1]
+        self._slack = r * r / (4 * cfg.bound_from_m)
+
+    def _wall_distance(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Distance (m) from points to the hall's walls (negative outside the hall)."""
+        sx, sy = self.scene.hall.size_m
+        return np.minimum(sx / 2 - np.abs(x), sy / 2 - np.abs(y))
+
+    def _window(self, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """First and past-last (col, row) of the cell centres within ``max_range_m`` of the box
+        ``lo``-``hi`` (m), clipped to the grid."""
+        reach, r = self.cfg.max_range_m, self.cfg.resolution_m
+        c0 = np.maximum(np.floor((lo - reach - self._centre0) / r).astype(int), 0)
+        c1 = np.minimum(np.ceil((hi + reach - self._centre0) / r).astype(int) + 1, (len(self._xs), len(self._ys)))
+        return c0, c1
+
+    def _lower(self, field: np.ndarray, ob: Rect) -> None:
+        """Lower ``field`` to the exact distance to ``ob`` at every cell centre within
+        ``max_range_m`` of it (in place)."""
+        corners = ob.corners()
+        c0, c1 = self._window(corners.min(axis=0), corners.max(axis=0))
+        if np.any(c1 <= c0):
+            return  # wholly outside the hall
+        gx, gy = np.meshgrid(self._xs[c0[0] : c1[0]], self._ys[c0[1] : c1[1]])
+        d = ob.distance(np.column_stack((gx.ravel(), gy.ravel()))).reshape(gx.shape)
+        window = field[c0[1] : c1[1], c0[0] : c1[0]]
+        np.minimum(window, d, out=window)
+
+    def _lower_discs(self, field: np.ndarray, discs: list[Disc]) -> None:
+        """:meth:`_lower` for discs, all at once over windows of one size."""
+        if not discs:
+            return
+        xy = np.array([d.xy for d in discs])  # (D, 2)
+        radius = np.array([d.radius_m for d in discs])
+        c0, _ = self._window(xy - radius.max(), xy)
+        n = math.ceil(2 * (radius.max() + self.cfg.max_range_m) / self.cfg.resolution_m) + 2
+        cols = c0[:, 0, None] + np.arange(n)  # (D, n)
+        rows = c0[:, 1, None] + np.arange(n)
+        dx = self._xs[np.minimum(cols, len(self._xs) - 1)] - xy[:, 0, None]
+        dy = self._ys[np.minimum(rows, len(self._ys) - 1)] - xy[:, 1, None]
+        d = np.maximum(np.hypot(dx[:, None, :], dy[:, :, None]) - radius[:, None, None], 0.0)  # (D, n, n)
+        for (col, row), di in zip(c0, d, strict=True):
+            window = field[row : row + n, col : col + n]  # cut short at the grid's far edges
+            np.minimum(window, di[: window.shape[0], : window.shape[1]], out=window)
 
     def with_dynamic(self, trolleys: list[Rect] = (), people: list[tuple[float, float]] = ()) -> WorldMap:
         """This map plus run-time obstacles (trolleys as rectangles, people as discs)."""
@@ -127,11 +190,14 @@ class WorldMap:
         return (np.asarray(xy, np.float64) - self.origin) / self.cfg.resolution_m
 
     def clearance(self, xy: np.ndarray) -> np.ndarray:
-        """Distance (m) from points ``(N, 2)`` in the map to the nearest obstacle; 0 outside the hall."""
-        c = np.floor(self._cell(np.atleast_2d(xy))).astype(int)
-        inside = (c[:, 0] >= 0) & (c[:, 0] < self.shape[1]) & (c[:, 1] >= 0) & (c[:, 1] < self.shape[0])
-        out = np.zeros(len(c))
-        out[inside] = self.distance[c[inside, 1], c[inside, 0]]
-        # the field is measured between cell centres: take half a cell off to stay conservative
-        return np.maximum(out - 0.5 * self.cfg.resolution_m, 0.0)
-
+        """Distance (m) from points ``(N, 2)`` in the map to the nearest obstacle: a lower bound
+        from 5 cm (``bound_from_m``) up to ``max_range_m``, which it reads beyond; 0 outside the
+        hall. (This is the planner's inner loop, hence the flat indexing.)"""
+        xy = np.atleast_2d(xy)
+        u = (xy - self._centre0) * self._per_m  # fractional index among the cell centres (col, row)
+        i0 = np.minimum(np.maximum(u.astype(np.intp), 0), self._last)
+        f = np.minimum(np.maximum(u - i0, 0.0), 1.0)
+        q = self._flat[(i0[:, 1] * self._row + i0[:, 0])[:, None] + self._corners]  # (N, 4)
+        x0 = q[:, 0] + (q[:, 1] - q[:, 0]) * f[:, 0]
+        x1 = q[:, 2] + (q[:, 3] - q[:, 2]) * f[:, 0]
+        return np.maximum(x0 + (x1 - x0) * f[:, 1] - self._slack, 0.0)

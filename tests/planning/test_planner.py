@@ -12,7 +12,7 @@ import pytest
 from trolleybot.control.mpc import load_control
 from trolleybot.frames import Pose2
 from trolleybot.planning.footprint import rectangle, robot_footprint, transport_footprint
-from trolleybot.planning.planner import GoalOccupied, NoPathFound, Planner, PlannerTimedOut, StartOccupied
+from trolleybot.planning.planner import GoalOccupied, NoPathFound, Planner, PlannerTimedOut, StartOccupied, along_heading
 from trolleybot.planning.poses import corral_slots, dock_pose, staging_pose
 from trolleybot.planning.profile import time_parameterise
 from trolleybot.planning.world import Disc, Rect, WorldMap, trolley_obstacle
@@ -98,10 +98,8 @@ def test_transport_footprint_keeps_the_trolley_off_a_pillar_the_robot_alone_clea
 
 
 def _longest_reverse(poses: np.ndarray) -> float:
-    d = np.diff(poses[:, :2], axis=0)
-    along = np.einsum("ij,ij->i", d, np.column_stack((np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2]))))
     run = best = 0.0
-    for a in along:
+    for a in along_heading(poses):
         run = run - a if a < 0 else 0.0
         best = max(best, run)
     return best
